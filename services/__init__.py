@@ -1,0 +1,1 @@
+"""The four Sayso services and the composition root (`services.cli`)."""

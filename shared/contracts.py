@@ -1,0 +1,488 @@
+"""The contracts every service speaks: pydantic v2 models, one source of truth.
+
+Names and spellings follow ../shared/design/INTERFACES.md exactly. Models reject NaN, infinities,
+out-of-range numbers, unknown enum values and unsafe ids with messages that name the field.
+Binary data (images, overlays) is never put in JSON: fields listed in a model's `BLOBS` travel as
+raw bytes beside the JSON (see `shared.codec`).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from datetime import UTC, datetime
+from enum import StrEnum
+from typing import Annotated, ClassVar, Literal
+
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    model_validator,
+)
+
+from shared import policy
+from shared.ids import SafeId, new_id
+from shared.policy import Character, Feasibility, Level, Recipient, TimeSensitivity
+
+__all__ = [
+    "AssessmentEvent",
+    "AssessmentRequest",
+    "Assessment",
+    "Channel",
+    "Character",
+    "Context",
+    "Decision",
+    "Delivery",
+    "DeliveryStatus",
+    "Feasibility",
+    "Hazard",
+    "HeatmapSummary",
+    "Incident",
+    "IncidentEvent",
+    "IncidentState",
+    "Latency",
+    "Level",
+    "Observation",
+    "ObservationDocument",
+    "ObservationStatus",
+    "Recipient",
+    "Scene",
+    "Source",
+    "Suppression",
+    "SuppressionReason",
+    "TimeSensitivity",
+]
+
+
+def utcnow() -> datetime:
+    return datetime.now(UTC)
+
+
+# ---------------------------------------------------------------------------------------------
+# Enumerations (spelled exactly as INTERFACES.md)
+# ---------------------------------------------------------------------------------------------
+
+
+class Hazard(StrEnum):
+    SHARP_OBJECT = "sharp_object"
+    WEAPON = "weapon"
+    PERSON_DOWN = "person_down"
+    DISTRESS = "distress"
+    FIRE_SMOKE = "fire_smoke"
+    SPILL = "spill"
+    OBSTRUCTION = "obstruction"
+    UNATTENDED_ITEM = "unattended_item"
+    TRASH = "trash"
+    NONE = "none"
+
+
+# Sayso's own site extension: `unknown` is used only by the T_max fallback when nothing about the
+# scene is known yet (no caption, no triage, no history for the zone).
+UNKNOWN_HAZARD = "unknown"
+
+
+def known_hazards() -> frozenset[str]:
+    """The built-in hazards, `unknown`, and any a site adds with SAYSO_SITE_HAZARDS (comma-separated)."""
+    extra = {h.strip() for h in os.environ.get("SAYSO_SITE_HAZARDS", "").split(",") if h.strip()}
+    return frozenset(h.value for h in Hazard) | {UNKNOWN_HAZARD} | extra
+
+
+def _check_hazard(value: str) -> str:
+    if value not in known_hazards():
+        raise ValueError(
+            f"unknown hazard {value!r}; expected one of {sorted(known_hazards())} "
+            "(a site adds its own with SAYSO_SITE_HAZARDS)"
+        )
+    return value
+
+
+HazardName = Annotated[str, AfterValidator(_check_hazard)]
+
+
+class Source(StrEnum):
+    """Which reasoner produced a decision."""
+
+    LLM = "llm"
+    SEMANTIC = "semantic"
+    RULES = "rules"
+    BASELINE = "baseline"
+    FALLBACK = "fallback"
+
+
+class ObservationStatus(StrEnum):
+    RECEIVED = "received"
+    PERCEIVED = "perceived"
+    DECIDED = "decided"
+    FAILED = "failed"
+
+
+class IncidentState(StrEnum):
+    OPEN = "open"
+    ACKNOWLEDGED = "acknowledged"
+    RESOLVED = "resolved"
+
+
+class SuppressionReason(StrEnum):
+    COOLDOWN = "cooldown"
+    INHIBITED = "inhibited"
+    SILENCED = "silenced"
+    SHED = "shed"
+
+
+class Channel(StrEnum):
+    """Delivery channels, grouped by recipient in `CHANNELS_BY_RECIPIENT`."""
+
+    SPEECH = "speech"
+    VISUAL = "visual"
+    ALARM = "alarm"
+    EMAIL = "email"
+    WEBHOOK = "webhook"
+    API = "api"
+    CAP = "cap"
+
+
+CHANNELS_BY_RECIPIENT: dict[Recipient, tuple[Channel, ...]] = {
+    Recipient.NEARBY: (Channel.SPEECH, Channel.VISUAL, Channel.ALARM),
+    Recipient.REMOTE: (Channel.EMAIL, Channel.WEBHOOK),
+    Recipient.COORDINATION: (Channel.API, Channel.CAP),
+}
+
+
+class DeliveryStatus(StrEnum):
+    PENDING = "pending"
+    RETRYING = "retrying"
+    DELIVERED = "delivered"
+    DEAD_LETTER = "dead_letter"
+
+
+# ---------------------------------------------------------------------------------------------
+# Field types
+# ---------------------------------------------------------------------------------------------
+
+
+def _finite(value: float) -> float:
+    if math.isnan(value) or math.isinf(value):
+        raise ValueError("must be a finite number, not NaN or infinity")
+    return value
+
+
+Seconds = Annotated[float, Field(ge=0), AfterValidator(_finite)]
+RiskScore = Annotated[float, Field(ge=0, le=10), AfterValidator(_finite)]
+Share = Annotated[float, Field(ge=0, le=1), AfterValidator(_finite)]
+LocationType = Annotated[
+    str,
+    Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9 _.-]+$"),
+]
+Text = Annotated[str, Field(max_length=2000)]
+MessageText = Annotated[str, Field(min_length=1, max_length=600)]
+
+
+class Strict(BaseModel):
+    """Base for every contract: unknown fields are errors, NaN never passes."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=False)
+    BLOBS: ClassVar[tuple[str, ...]] = ()
+
+
+# ---------------------------------------------------------------------------------------------
+# Observation → Scene
+# ---------------------------------------------------------------------------------------------
+
+
+class Context(Strict):
+    """θ_env: where the robot is and who is around."""
+
+    location_type: LocationType
+    zone: SafeId
+    people_count: Annotated[int, Field(ge=0, le=100_000)] = 0
+    vulnerable_present: bool = False
+
+
+class Latency(Strict):
+    """Seconds per stage (Eq. 14). None where a stage did not run."""
+
+    camera_s: Seconds | None = None
+    heatmap_s: Seconds | None = None
+    caption_s: Seconds | None = None
+    llm_s: Seconds | None = None
+    comm_s: Seconds | None = None
+    total_s: Seconds | None = None
+
+    def with_total(self) -> Latency:
+        """Sum of the stages that ran: durations measured where they happened, never clock skew."""
+        parts = [self.camera_s, self.heatmap_s, self.caption_s, self.llm_s, self.comm_s]
+        ran = [p for p in parts if p is not None]
+        return self.model_copy(update={"total_s": sum(ran) if ran else None})
+
+
+class Box(Strict):
+    """A box in normalised image coordinates, 0..1, x to the right and y down."""
+
+    x0: Share
+    y0: Share
+    x1: Share
+    y1: Share
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Box:
+        if self.x1 < self.x0 or self.y1 < self.y0:
+            raise ValueError("box corners must satisfy x0 <= x1 and y0 <= y1")
+        return self
+
+
+class LabelScore(Strict):
+    label: Annotated[str, Field(min_length=1, max_length=200)]
+    probability: Share
+
+
+class HeatmapSummary(Strict):
+    """The paper's visual attention summary: what the reasoner reads of H = g(X)."""
+
+    peak: Annotated[str, Field(min_length=1, max_length=40)]  # e.g. "lower left"
+    salient_share: Share  # share of the frame above the attention threshold
+    box: Box  # the salient region ψ crops
+    top_labels: Annotated[list[LabelScore], Field(max_length=10)] = []
+
+    def describe(self) -> str:
+        """One line for a prompt or a rule: where attention sits and what the classifier saw."""
+        labels = ", ".join(f"{x.label} ({x.probability:.2f})" for x in self.top_labels)
+        return (
+            f"attention peaks {self.peak}, covering {self.salient_share:.0%} of the frame"
+            + (f"; classifier top labels: {labels}" if labels else "")
+        )
+
+
+class Observation(Strict):
+    """What the edge publishes on `sayso/<robot>/observation`. `image` travels as raw bytes."""
+
+    BLOBS: ClassVar[tuple[str, ...]] = ("image", "overlay_jpeg")
+
+    observation_id: SafeId = Field(default_factory=new_id)
+    robot_id: SafeId
+    context: Context
+    captured_at: datetime = Field(default_factory=utcnow)
+    image: bytes = Field(default=b"", exclude=True, repr=False)
+    image_format: Literal["jpeg", "png"] = "jpeg"
+    width: Annotated[int, Field(ge=0)] = 0
+    height: Annotated[int, Field(ge=0)] = 0
+    caption: Text | None = None  # supplied by the client: skips captioning
+    heatmap_summary: HeatmapSummary | None = None
+    overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
+    latency: Latency = Field(default_factory=Latency)
+
+
+class Scene(Strict):
+    """What perception publishes on `sayso/<robot>/scene`: the caption(s) and what came with them."""
+
+    BLOBS: ClassVar[tuple[str, ...]] = ("overlay_jpeg",)
+
+    observation_id: SafeId
+    robot_id: SafeId
+    context: Context
+    captured_at: datetime
+    caption: Text
+    region_caption: Text | None = None
+    caption_source: Literal["model", "client"] = "model"
+    heatmap_summary: HeatmapSummary | None = None
+    overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
+    latency: Latency = Field(default_factory=Latency)
+
+
+# ---------------------------------------------------------------------------------------------
+# Assessment (what a reasoner returns) → Decision (what the policy makes of it)
+# ---------------------------------------------------------------------------------------------
+
+
+class Assessment(Strict):
+    """a_t, θ_t = (d, τ, φ), ρ and m_t: exactly the names an LLM is asked to answer with."""
+
+    hazard: HazardName
+    criticality_level: Level
+    time_sensitivity: TimeSensitivity
+    feasibility: Feasibility
+    risk_score: RiskScore
+    message: MessageText
+    rationale: Annotated[str, Field(max_length=1000)] = ""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Assessment:
+        # "No hazard" with a dangerous score is a contradiction, not something to average away:
+        # the reasoner must repair or fall back instead of silently picking one side.
+        if self.hazard == Hazard.NONE and (self.risk_score >= 5 or self.criticality_level == Level.HIGH):
+            raise ValueError(
+                "hazard 'none' contradicts risk_score >= 5 or criticality_level High; "
+                "name the hazard or lower the score"
+            )
+        return self
+
+
+class AssessmentEvent(Strict):
+    """What the reasoner publishes on `sayso/<robot>/assessment`."""
+
+    BLOBS: ClassVar[tuple[str, ...]] = ("overlay_jpeg",)
+
+    observation_id: SafeId
+    robot_id: SafeId
+    context: Context
+    captured_at: datetime
+    assessment: Assessment
+    source: Source
+    caption: Text = ""
+    dispatch: bool = True
+    final: bool = True  # False for a hybrid triage answer that an LLM answer may still refine
+    overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
+    latency: Latency = Field(default_factory=Latency)
+
+
+class AssessmentRequest(Strict):
+    """Body of `POST /v1/assessments`: a client that brings its own caption."""
+
+    robot_id: SafeId
+    zone: SafeId
+    location_type: LocationType
+    caption: Annotated[str, Field(min_length=1, max_length=2000)]
+    people_count: Annotated[int, Field(ge=0, le=100_000)] = 0
+    vulnerable_present: bool = False
+    dispatch: bool = False
+
+    def context(self) -> Context:
+        return Context(
+            location_type=self.location_type,
+            zone=self.zone,
+            people_count=self.people_count,
+            vulnerable_present=self.vulnerable_present,
+        )
+
+
+class Decision(Strict):
+    """The decision document of INTERFACES.md. The policy fields are checked on every construction,
+    so a Decision that breaks Eq. 11-13 cannot exist, whatever produced it."""
+
+    observation_id: SafeId
+    robot_id: SafeId
+    zone: SafeId
+    location_type: LocationType
+    people_count: Annotated[int, Field(ge=0)]
+    vulnerable_present: bool
+    hazard: HazardName
+    hazard_detected: bool
+    criticality_level: Level
+    time_sensitivity: TimeSensitivity
+    feasibility: Feasibility
+    risk_score: RiskScore
+    criticality: Level
+    tone: Annotated[float, Field(ge=0, le=10), AfterValidator(_finite)]
+    character: Character
+    alarm: bool
+    recipients: list[Recipient]
+    message: MessageText
+    rationale: Annotated[str, Field(max_length=1000)] = ""
+    source: Source
+    latency: Latency = Field(default_factory=Latency)
+    captured_at: datetime = Field(default_factory=utcnow)
+    decided_at: datetime = Field(default_factory=utcnow)
+    incident_id: SafeId | None = None
+
+    @model_validator(mode="after")
+    def _policy_holds(self) -> Decision:
+        expected = policy.outcome_for(self.criticality, self.risk_score)
+        problems = []
+        if self.alarm != expected.alarm:
+            problems.append(f"alarm must be {expected.alarm} for criticality {self.criticality}")
+        if self.recipients != expected.recipients:
+            problems.append(f"recipients must be {[r.value for r in expected.recipients]}")
+        if self.character != expected.character:
+            problems.append(f"character must be {expected.character.value}")
+        if not policy.tone_in_band(self.tone, self.criticality):
+            problems.append(f"tone {self.tone} is outside the {self.criticality} band")
+        if policy.criticality_from_risk(self.risk_score) > self.criticality:
+            problems.append("criticality may not be below the band of risk_score")
+        if self.hazard_detected != (self.hazard != Hazard.NONE):
+            problems.append("hazard_detected must be false exactly when hazard is 'none'")
+        if problems:
+            raise ValueError("decision breaks the policy: " + "; ".join(problems))
+        return self
+
+
+# ---------------------------------------------------------------------------------------------
+# Deliveries and incidents
+# ---------------------------------------------------------------------------------------------
+
+
+class Delivery(Strict):
+    delivery_id: SafeId = Field(default_factory=new_id)
+    observation_id: SafeId
+    incident_id: SafeId | None = None
+    channel: Channel
+    recipient: Recipient
+    target: Annotated[str, Field(max_length=500)] = ""  # address or URL, never a secret
+    status: DeliveryStatus = DeliveryStatus.PENDING
+    attempts: Annotated[int, Field(ge=0)] = 0
+    idempotency_key: Annotated[str, Field(min_length=1, max_length=200)]
+    last_error: Annotated[str, Field(max_length=1000)] | None = None
+    created_at: datetime = Field(default_factory=utcnow)
+    updated_at: datetime = Field(default_factory=utcnow)
+
+
+class IncidentEvent(Strict):
+    """One decision that touched an incident (Frigate's review item new / update / end)."""
+
+    at: datetime
+    kind: Literal["new", "update", "resolved"]
+    observation_id: SafeId
+    source: Source
+    criticality: Level
+    risk_score: RiskScore
+    message: Annotated[str, Field(max_length=600)] = ""
+    announced: bool = True  # False when the update was recorded but not re-announced
+
+
+class Suppression(Strict):
+    at: datetime
+    reason: SuppressionReason
+    observation_id: SafeId
+    channel: Channel | None = None
+    detail: Annotated[str, Field(max_length=500)] = ""
+
+
+class Incident(Strict):
+    incident_id: SafeId
+    robot_id: SafeId
+    zone: SafeId
+    hazard: HazardName
+    criticality: Level  # the highest so far
+    state: IncidentState
+    opened_at: datetime
+    updated_at: datetime
+    history: list[IncidentEvent] = []
+    deliveries: list[Delivery] = []
+    suppressed: list[Suppression] = []
+
+
+class SceneView(Strict):
+    caption: str | None = None
+    region_caption: str | None = None
+
+
+class DeliveryView(Strict):
+    channel: Channel
+    recipient: Recipient
+    status: DeliveryStatus
+    attempts: int
+
+
+class ObservationDocument(Strict):
+    """What `GET /v1/observations/{id}` returns."""
+
+    observation_id: SafeId
+    robot_id: SafeId
+    zone: SafeId
+    status: ObservationStatus
+    heatmap_summary: HeatmapSummary | None = None
+    scene: SceneView = Field(default_factory=SceneView)
+    decision: Decision | None = None
+    deliveries: list[DeliveryView] = []
+    latency: Latency = Field(default_factory=Latency)
+    error: str | None = None

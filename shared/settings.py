@@ -1,0 +1,101 @@
+"""All configuration, in one place: environment variables with the prefix `SAYSO_`.
+
+Every service reads the same `Settings`; `docs/configuration.md` lists them. Secrets are `SecretStr`
+so they never appear in logs, reprs or responses.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field, SecretStr
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+ZenohMode = Literal["peer", "client", "router"]
+ReasonerName = Literal["hybrid", "llm", "semantic", "rules", "baseline"]
+
+
+class Settings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="SAYSO_", extra="ignore", env_nested_delimiter=None)
+
+    # --- latency budget (Eq. 14) ----------------------------------------------------------------
+    t_max_s: float = Field(20.0, gt=0, description="Latency budget T_max from capture to delivery")
+
+    # --- HTTP ------------------------------------------------------------------------------------
+    host: str = "127.0.0.1"
+    port: int = Field(8080, ge=0, le=65535)
+    api_token: SecretStr | None = None
+    rate_limit_per_s: float = Field(20.0, gt=0, description="Requests per second per client")
+    rate_limit_burst: int = Field(40, ge=1)
+    max_inflight: int = Field(32, ge=1, description="Requests in progress before 503")
+
+    # --- Zenoh -----------------------------------------------------------------------------------
+    zenoh_mode: ZenohMode = "peer"
+    zenoh_connect: str = Field("", description="Comma-separated endpoints, e.g. tcp/zenoh:7447")
+    zenoh_listen: str = Field("", description="Comma-separated endpoints to listen on")
+    zenoh_multicast_scouting: bool = False
+    zenoh_retry_ms: int = Field(100, ge=10, description="First reconnect delay (zenoh default 1000)")
+    zenoh_retry_max_ms: int = Field(500, ge=10, description="Longest reconnect delay (zenoh: 4000)")
+    zenoh_config_file: Path | None = None
+    ack_timeout_s: float = Field(1.0, gt=0, description="Wait for one acknowledgement before retrying")
+
+    # --- models ----------------------------------------------------------------------------------
+    captioner: str = "Salesforce/blip-image-captioning-base"
+    cam_model: str = "microsoft/resnet-18"
+    embedder: str = "all-MiniLM-L6-v2"
+    device: Literal["auto", "cpu", "cuda"] = "auto"
+    caption_max_tokens: int = Field(30, ge=1, le=200)
+    caption_batch_size: int = Field(8, ge=1, le=64)
+    caption_batch_wait_ms: float = Field(20.0, ge=0)
+    cam_threshold: float = Field(0.5, gt=0, lt=1, description="Attention share threshold")
+
+    # --- edge intake -----------------------------------------------------------------------------
+    max_image_bytes: int = Field(10 * 1024 * 1024, ge=1)
+    max_image_pixels: int = Field(40_000_000, ge=1)
+    min_image_side: int = Field(16, ge=1)
+    model_image_side: int = Field(224, ge=32)
+
+    # --- reasoner --------------------------------------------------------------------------------
+    reasoner: ReasonerName | None = Field(
+        None, description="Default: hybrid when an LLM is configured, else the best local reasoner"
+    )
+    llm_base_url: str | None = None
+    llm_model: str = "gpt-4o-mini"
+    llm_api_key: SecretStr | None = None
+    llm_timeout_s: float = Field(15.0, gt=0)
+    llm_max_retries: int = Field(3, ge=0)
+    llm_structured_output: bool = True
+
+    # --- dispatcher ------------------------------------------------------------------------------
+    db_path: Path = Path("sayso.db")
+    cooldown_s: float = Field(120.0, ge=0, description="Repeats inside this fold into the incident")
+    renotify_s: float = Field(300.0, gt=0, description="Re-notify an unacknowledged High after this")
+    resolve_after_s: float = Field(600.0, gt=0, description="Resolve an incident not seen for this long")
+    queue_max: int = Field(1000, ge=1, description="Pending deliveries before Low is shed")
+    delivery_attempts: int = Field(5, ge=1)
+    delivery_backoff_s: float = Field(0.5, gt=0)
+    nav_avoid_s: float = Field(300.0, gt=0, description="How long navigation avoids a hazard zone")
+    smtp_host: str | None = None
+    smtp_port: int = 25
+    smtp_username: str | None = None
+    smtp_password: SecretStr | None = None
+    smtp_starttls: bool = False
+    email_from: str = "sayso@localhost"
+    email_remote_to: str = ""
+    email_coordination_to: str = ""
+    webhook_remote_url: str | None = None
+    coordination_url: str | None = None
+    cap_sender: str = "sayso@localhost"
+    tts: Literal["espeak-ng", "none"] = "espeak-ng"
+    tts_voice: str = "en"
+
+    # --- logging ---------------------------------------------------------------------------------
+    log_level: str = "INFO"
+
+
+@lru_cache(maxsize=1)
+def get_settings() -> Settings:
+    """The process-wide settings, read once from the environment."""
+    return Settings()

@@ -56,7 +56,7 @@ def _resolve(target: str) -> Callable[..., Any]:
     fn = getattr(module, attr, None)
     if fn is None:
         raise NotAvailable(target)
-    return fn  # type: ignore[no-any-return]
+    return fn
 
 
 def _not_available(what: str) -> int:

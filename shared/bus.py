@@ -17,6 +17,7 @@ Nothing here knows what the messages mean; services do.
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import contextlib
 import json
 import logging
@@ -24,7 +25,7 @@ import random
 import threading
 import time
 from collections import OrderedDict
-from collections.abc import Awaitable, Callable
+from collections.abc import Callable, Coroutine
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from enum import Enum
@@ -41,7 +42,7 @@ from shared.settings import Settings
 log = logging.getLogger("sayso.bus")
 
 M = TypeVar("M", bound=BaseModel)
-Handler = Callable[[M, str], Awaitable[None]]
+Handler = Callable[[M, str], Coroutine[Any, Any, None]]
 
 _ACK = b"ack"
 _MSG_ID = "msg"
@@ -178,6 +179,7 @@ class Bus:
         self._dedup = _Dedup()
         self._pool = ThreadPoolExecutor(max_workers=32, thread_name_prefix="sayso-bus")
         self._connecting: asyncio.Task[None] | None = None
+        self._publishers: dict[tuple[str, Urgency], tuple[zenoh.Session, zenoh.Publisher]] = {}
         self.last_error: str | None = None
 
     # -- lifecycle --------------------------------------------------------------------------------
@@ -235,6 +237,10 @@ class Bus:
                 with contextlib.suppress(Exception):
                     decl.entity.undeclare()
                 decl.entity = None
+        for _, publisher in self._publishers.values():
+            with contextlib.suppress(Exception):
+                publisher.undeclare()
+        self._publishers.clear()
         session, self._session = self._session, None
         if session is not None:
             await asyncio.get_running_loop().run_in_executor(self._pool, session.close)
@@ -245,18 +251,30 @@ class Bus:
 
     def publish(self, key: str, message: BaseModel, urgency: Urgency = Urgency.DATA) -> None:
         """Fire-and-forget put. Raises BusNotConnected when there is no session."""
-        session = self._require()
         payload, attachment = encode(message)
+        self._publisher(key, urgency).put(payload, attachment=attachment)
+        metrics.BUS_MESSAGES.labels(topic=_topic(key), direction="out").inc()
+
+    def _publisher(self, key: str, urgency: Urgency) -> zenoh.Publisher:
+        """Declared publishers, cached per key and urgency: no key resolution on the hot path."""
+        session = self._require()
+        cached = self._publishers.get((key, urgency))
+        if cached is not None and cached[0] is session:
+            return cached[1]
+        if len(self._publishers) > 4096:  # many robots: keep the cache bounded
+            for _, old in self._publishers.values():
+                with contextlib.suppress(Exception):
+                    old.undeclare()
+            self._publishers.clear()
         blocking = urgency is Urgency.REAL_TIME
-        session.put(
+        publisher = session.declare_publisher(
             key,
-            payload,
-            attachment=attachment,
             priority=_PRIORITY[urgency],
             congestion_control=zenoh.CongestionControl.BLOCK if blocking else zenoh.CongestionControl.DROP,
             express=blocking,
         )
-        metrics.BUS_MESSAGES.labels(topic=_topic(key), direction="out").inc()
+        self._publishers[(key, urgency)] = (session, publisher)
+        return publisher
 
     async def publish_acked(
         self,
@@ -321,8 +339,12 @@ class Bus:
                 with lock:
                     acks += 1
 
+        def finish() -> None:
+            if not done.done():
+                done.set_result(acks)
+
         def on_done() -> None:
-            loop.call_soon_threadsafe(lambda: done.done() or done.set_result(acks))
+            loop.call_soon_threadsafe(finish)
 
         session.get(
             f"{key}?{_MSG_ID}={msg_id}",
@@ -385,7 +407,7 @@ class Bus:
                 if msg_id and not self._dedup.first_time(f"{decl.pattern}|{msg_id}"):
                     query.reply(query.key_expr, _ACK)  # already handled: acknowledge again
                     return
-                fut = asyncio.run_coroutine_threadsafe(decl.handler(msg, key), loop)
+                fut: concurrent.futures.Future[None] = asyncio.run_coroutine_threadsafe(decl.handler(msg, key), loop)
                 try:
                     fut.result(timeout=max(self.config.ack_timeout_s * 5, 5.0))
                 except Exception as exc:

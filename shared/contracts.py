@@ -27,9 +27,9 @@ from shared.ids import SafeId, new_id
 from shared.policy import Character, Feasibility, Level, Recipient, TimeSensitivity
 
 __all__ = [
+    "Assessment",
     "AssessmentEvent",
     "AssessmentRequest",
-    "Assessment",
     "Channel",
     "Character",
     "Context",
@@ -141,6 +141,7 @@ class Channel(StrEnum):
     WEBHOOK = "webhook"
     API = "api"
     CAP = "cap"
+    NAV = "nav"  # nav/hazard to the robot's navigation stack (Algorithm 1); not a message
 
 
 CHANNELS_BY_RECIPIENT: dict[Recipient, tuple[Channel, ...]] = {
@@ -486,3 +487,63 @@ class ObservationDocument(Strict):
     deliveries: list[DeliveryView] = []
     latency: Latency = Field(default_factory=Latency)
     error: str | None = None
+
+
+# ---------------------------------------------------------------------------------------------
+# Nearby channels: what the dispatcher delivers to the robot (the edge serves and acks these)
+# on `alert/speech`, `alert/visual`, `alarm` and `nav/hazard`. Added by the dispatcher.
+# ---------------------------------------------------------------------------------------------
+
+
+class SpeechAlert(Strict):
+    """Spoken message m_t: the text and its espeak-ng WAV, rate and volume from the tone γ."""
+
+    BLOBS: ClassVar[tuple[str, ...]] = ("wav",)
+
+    observation_id: SafeId
+    robot_id: SafeId
+    zone: SafeId
+    text: MessageText
+    character: Character
+    tone: Annotated[float, Field(ge=0, le=10), AfterValidator(_finite)]
+    rate_wpm: Annotated[int, Field(ge=80, le=450)]
+    volume: Annotated[int, Field(ge=0, le=200)]  # espeak-ng amplitude, 100 = normal
+    wav: bytes = Field(default=b"", exclude=True, repr=False)  # empty when TTS is off
+    format: Literal["wav"] = "wav"
+
+
+class VisualAlert(Strict):
+    """The robot's light / screen state for a zone; `active: false` clears it."""
+
+    observation_id: SafeId | None = None
+    robot_id: SafeId
+    zone: SafeId
+    criticality: Level
+    character: Character
+    color: Literal["green", "amber", "orange", "red"]
+    pattern: Literal["off", "steady", "slow_blink", "fast_blink"]
+    text: Annotated[str, Field(max_length=600)] = ""
+    active: bool = True
+
+
+class AlarmState(Strict):
+    """The zone's alarm (Eq. 12): on for Medium and High, off when the zone reports no hazard."""
+
+    observation_id: SafeId | None = None
+    robot_id: SafeId
+    zone: SafeId
+    on: bool
+    criticality: Level | None = None
+    reason: Annotated[str, Field(max_length=300)] = ""
+
+
+class NavHazard(Strict):
+    """Tells the navigation stack to avoid a zone until a time (Algorithm 1), or that it may return."""
+
+    observation_id: SafeId | None = None
+    robot_id: SafeId
+    zone: SafeId
+    hazard: HazardName
+    criticality: Level
+    avoid_until: datetime
+    active: bool = True

@@ -1,0 +1,153 @@
+"""`sayso bench bus`: round trip of a 100 KB observation through the Python router, two processes.
+
+The measuring process publishes a typed Observation (JSON + a 100 KB JPEG attachment) with the bus
+layer; an echo process decodes it with the same layer and publishes it back. Both hops go through a
+`sayso router` process, so the figure includes the contract and serialisation layer twice, the
+zenoh-thread → asyncio bridge twice, and four loopback TCP legs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import os
+import socket
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from shared.bus import Bus, BusConfig
+from shared.contracts import Context, Observation
+from shared.keys import PREFIX
+
+PING = f"{PREFIX}/bench/observation"
+PONG = f"{PREFIX}/bench/echo"
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _wait_port(port: int, timeout: float = 20.0) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", port)) == 0:
+                return
+        time.sleep(0.05)
+    raise TimeoutError(f"router did not listen on {port}")
+
+
+def _jpeg(size: int) -> bytes:
+    import cv2
+
+    rng = np.random.default_rng(1)
+    side = 160
+    while True:
+        ok, buf = cv2.imencode(".jpg", rng.integers(0, 255, (side, side, 3), dtype=np.uint8))
+        if ok and len(buf) >= size:
+            return bytes(buf)
+        side += 16
+
+
+async def _echo(endpoint: str) -> None:
+    bus = Bus(BusConfig(mode="client", connect=[endpoint]))
+
+    async def back(obs: Observation, _key: str) -> None:
+        bus.publish(PONG, obs)
+
+    bus.subscribe(PING, Observation, back)
+    await bus.connect()
+    print("ready", flush=True)
+    await asyncio.Event().wait()
+
+
+async def _measure(endpoint: str, n: int, warmup: int, size: int) -> list[float]:
+    bus = Bus(BusConfig(mode="client", connect=[endpoint]))
+    replies: asyncio.Queue[tuple[Observation, float]] = asyncio.Queue()
+
+    async def on_pong(obs: Observation, _key: str) -> None:
+        replies.put_nowait((obs, time.perf_counter()))
+
+    bus.subscribe(PONG, Observation, on_pong)
+    await bus.connect()
+    image = _jpeg(size)
+    ctx = Context(location_type="corridor", zone="bench")
+    # Wait until the echo's subscription has propagated.
+    while True:
+        bus.publish(PING, Observation(robot_id="bench", context=ctx, image=image))
+        try:
+            await asyncio.wait_for(replies.get(), 0.2)
+            break
+        except TimeoutError:
+            continue
+    rtts: list[float] = []
+    for i in range(warmup + n):
+        obs = Observation(robot_id="bench", context=ctx, image=image)
+        t0 = time.perf_counter()
+        bus.publish(PING, obs)
+        back, t1 = await asyncio.wait_for(replies.get(), 5)
+        if back.observation_id != obs.observation_id or back.image != image:
+            raise RuntimeError("echo returned a different observation")
+        if i >= warmup:
+            rtts.append((t1 - t0) * 1000)
+    await bus.close()
+    return rtts
+
+
+def _percentile(values: list[float], q: float) -> float:
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, round(q / 100 * (len(ordered) - 1)))]
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog="sayso bench bus", description=__doc__)
+    parser.add_argument("--n", type=int, default=2000, help="measured round trips")
+    parser.add_argument("--warmup", type=int, default=200)
+    parser.add_argument("--size", type=int, default=100_000, help="JPEG bytes")
+    parser.add_argument("--echo", help=argparse.SUPPRESS)  # internal: run as the echo process
+    args = parser.parse_args(argv)
+    if args.echo:
+        asyncio.run(_echo(args.echo))
+        return 0
+
+    port = _free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    env = {**os.environ, "SAYSO_LOG_LEVEL": "WARNING"}
+    router = subprocess.Popen([sys.executable, "-m", "services.cli", "router", "--listen", endpoint],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    echo = None
+    try:
+        _wait_port(port)
+        echo = subprocess.Popen([sys.executable, "-m", "services.cli", "bench", "bus", f"--echo={endpoint}"],
+                                stdout=subprocess.PIPE, text=True, env=env)
+        assert echo.stdout is not None
+        if echo.stdout.readline().strip() != "ready":
+            raise RuntimeError("echo process failed to start")
+        rtts = asyncio.run(_measure(endpoint, args.n, args.warmup, args.size))
+    finally:
+        for proc in (echo, router):
+            if proc is not None:
+                proc.kill()
+                proc.wait()
+    result = {
+        "benchmark": "bus",
+        "payload_bytes": args.size,
+        "n": len(rtts),
+        "median_ms": round(statistics.median(rtts), 3),
+        "p95_ms": round(_percentile(rtts, 95), 3),
+        "p99_ms": round(_percentile(rtts, 99), 3),
+        "max_ms": round(max(rtts), 3),
+        "target_p99_ms": 2.0,
+    }
+    print(f"round trip of a {args.size // 1000} KB observation through the Python router, two processes")
+    print(f"  n={result['n']}  median {result['median_ms']} ms  p95 {result['p95_ms']} ms  "
+          f"p99 {result['p99_ms']} ms  max {result['max_ms']} ms  (target p99 <= 2 ms)")
+    print(json.dumps(result))
+    return 0

@@ -1,0 +1,46 @@
+"""A second process on the bus, for the bus tests: `send` an observation or `echo` them back.
+
+    python bus_peer.py send ENDPOINT ROBOT IMAGE_FILE   # acked send of one observation, then exit 0
+    python bus_peer.py echo ENDPOINT                    # serve observations, re-send each on .../scene
+"""
+
+from __future__ import annotations
+
+import asyncio
+import sys
+from pathlib import Path
+
+from shared.bus import Bus, BusConfig
+from shared.contracts import Context, Observation, Scene
+from shared.keys import Topic, all_robots, key
+
+
+async def send(endpoint: str, robot: str, image_file: str) -> None:
+    bus = Bus(BusConfig(mode="client", connect=[endpoint]))
+    bus.start_background()
+    obs = Observation(robot_id=robot, context=Context(location_type="corridor", zone="z1"),
+                      image=Path(image_file).read_bytes())
+    print(obs.observation_id, flush=True)
+    await bus.publish_acked(key(robot, Topic.OBSERVATION), obs, deadline_s=60)
+    print("acked", flush=True)
+    await bus.close()
+
+
+async def echo(endpoint: str) -> None:
+    bus = Bus(BusConfig(mode="client", connect=[endpoint]))
+
+    async def on_observation(obs: Observation, _key: str) -> None:
+        scene = Scene(observation_id=obs.observation_id, robot_id=obs.robot_id, context=obs.context,
+                      captured_at=obs.captured_at, caption=f"{len(obs.image)} bytes",
+                      overlay_jpeg=obs.image)
+        bus.publish(key(obs.robot_id, Topic.SCENE), scene)
+
+    bus.subscribe(all_robots(Topic.OBSERVATION), Observation, on_observation)
+    await bus.connect()
+    print("ready", flush=True)
+    await asyncio.Event().wait()
+
+
+if __name__ == "__main__":
+    mode, *rest = sys.argv[1:]
+    asyncio.run(send(*rest) if mode == "send" else echo(*rest))

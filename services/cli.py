@@ -129,7 +129,8 @@ def _serve(names: Sequence[str], host: str, port: int) -> int:
 
 def cmd_up(args: argparse.Namespace) -> int:
     if args.demo:
-        return _run_target("up --demo", "services.demo:main", [f"--host={args.host}", f"--port={args.port}"])
+        demo_args = [f"--host={args.host}", f"--port={args.port}"] + (["--exit"] if args.exit_after_demo else [])
+        return _run_target("up --demo", "services.demo:main", demo_args)
     return _serve(SERVICES, args.host, args.port)
 
 
@@ -166,6 +167,7 @@ def make_parser() -> argparse.ArgumentParser:
     up.add_argument("--host", default=os.environ.get("SAYSO_HOST", "127.0.0.1"))
     up.add_argument("--port", type=int, default=int(os.environ.get("SAYSO_PORT", "8080")))
     up.add_argument("--demo", action="store_true", help="also submit the bundled example images and print decisions")
+    up.add_argument("--exit-after-demo", action="store_true", help="with --demo: stop once the examples are decided")
     up.set_defaults(func=cmd_up)
 
     serve = sub.add_parser("serve", help="one service, as a compose container runs it")

@@ -27,8 +27,8 @@ def load_examples() -> list[tuple[dict[str, Any], bytes]]:
     return [(entry, (root / entry["image"]).read_bytes()) for entry in manifest]
 
 
-async def _wait_ready(client: httpx.AsyncClient, timeout: float) -> dict[str, Any]:
-    deadline = time.monotonic() + timeout
+async def _wait_ready(client: httpx.AsyncClient, within_s: float) -> dict[str, Any]:
+    deadline = time.monotonic() + within_s
     body: dict[str, Any] = {}
     while time.monotonic() < deadline:
         try:
@@ -39,7 +39,7 @@ async def _wait_ready(client: httpx.AsyncClient, timeout: float) -> dict[str, An
         except httpx.HTTPError:
             pass
         await asyncio.sleep(0.2)
-    raise TimeoutError(f"pipeline not ready after {timeout:.0f}s: {body}")
+    raise TimeoutError(f"pipeline not ready after {within_s:.0f}s: {body}")
 
 
 def _captioner_missing(ready: dict[str, Any]) -> str | None:
@@ -105,7 +105,8 @@ async def _main(host: str, port: int, exit_after: bool) -> int:
         server.should_exit = True
         await serving
         return 0 if decisions else 1
-    print(f"\nStill serving on {base_url}: try `sayso submit IMAGE --robot r1 --zone z1 --location-type corridor --wait`.")
+    print(f"\nStill serving on {base_url}: try "
+          "`sayso submit IMAGE --robot r1 --zone z1 --location-type corridor --wait`.")
     await serving
     return 0
 

@@ -547,3 +547,31 @@ class NavHazard(Strict):
     criticality: Level
     avoid_until: datetime
     active: bool = True
+
+
+class SilenceRequest(Strict):
+    """Body of `POST /v1/silences`: mute deliveries matching all given matchers until an expiry."""
+
+    robot_id: SafeId | None = None
+    zone: SafeId | None = None
+    hazard: HazardName | None = None
+    ends_at: datetime | None = None  # give ends_at or duration_s
+    duration_s: Annotated[float, Field(gt=0, le=30 * 86400), AfterValidator(_finite)] | None = None
+    comment: Annotated[str, Field(max_length=500)] = ""
+
+
+class Silence(Strict):
+    silence_id: SafeId
+    robot_id: SafeId | None = None
+    zone: SafeId | None = None
+    hazard: HazardName | None = None
+    starts_at: datetime
+    ends_at: datetime
+    comment: str = ""
+
+    def matches(self, robot_id: str, zone: str, hazard: str) -> bool:
+        return (
+            (self.robot_id is None or self.robot_id == robot_id)
+            and (self.zone is None or self.zone == zone)
+            and (self.hazard is None or self.hazard == hazard)
+        )

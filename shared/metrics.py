@@ -43,6 +43,10 @@ ASSESSMENTS = Counter("sayso_assessments_total", "Assessments produced, by reaso
 CAPTION_BATCH = Histogram(
     "sayso_caption_batch_size", "Images per captioning batch", buckets=(1, 2, 4, 8, 16, 32, 64)
 )
+PERCEPTION_DROPPED = Counter(
+    "sayso_perception_dropped_total",
+    "Observations perception acknowledged but published no scene for, by reason", ["reason"],
+)
 BUS_CONNECTED = Gauge("sayso_bus_connected", "1 while the zenoh session is open")
 BUS_MESSAGES = Counter("sayso_bus_messages_total", "Bus messages, by topic and direction", ["topic", "direction"])
 BUS_RETRIES = Counter("sayso_bus_retries_total", "Acknowledged publishes that had to be retried", ["topic"])

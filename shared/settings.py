@@ -49,6 +49,9 @@ class Settings(BaseSettings):
     caption_max_tokens: int = Field(30, ge=1, le=200)
     caption_batch_size: int = Field(8, ge=1, le=64)
     caption_batch_wait_ms: float = Field(20.0, ge=0)
+    caption_queue_max: int = Field(
+        64, ge=1, description="Observations perception holds (acked, not yet published) before refusing"
+    )
     cam_threshold: float = Field(0.5, gt=0, lt=1, description="Attention share threshold")
 
     # --- edge intake -----------------------------------------------------------------------------
@@ -56,6 +59,11 @@ class Settings(BaseSettings):
     max_image_pixels: int = Field(40_000_000, ge=1)
     min_image_side: int = Field(16, ge=1)
     model_image_side: int = Field(224, ge=32)
+    edge_max_side: int = Field(1280, ge=32, description="Longest side of the JPEG the edge publishes")
+    edge_robots: str = Field("", description="Robots whose nearby alerts this edge serves; empty: all")
+    edge_documents_max: int = Field(10_000, ge=1, description="Observation documents kept in memory")
+    edge_pending_max: int = Field(256, ge=1, description="Observations awaiting a bus ack before 503")
+    edge_handoff_s: float = Field(300.0, gt=0, description="Retry an unacknowledged observation this long")
 
     # --- reasoner --------------------------------------------------------------------------------
     reasoner: ReasonerName | None = Field(
@@ -90,6 +98,9 @@ class Settings(BaseSettings):
     cap_sender: str = "sayso@localhost"
     tts: Literal["espeak-ng", "none"] = "espeak-ng"
     tts_voice: str = "en"
+    delivery_timeout_s: float = Field(5.0, gt=0, description="One delivery attempt's time limit")
+    dispatch_workers: int = Field(2, ge=1, le=64, description="Concurrent sends per channel")
+    db_sync_full: bool = Field(False, description="fsync every outbox commit (power-loss safe)")
 
     # --- logging ---------------------------------------------------------------------------------
     log_level: str = "INFO"

@@ -19,6 +19,7 @@ if [ "${1:-}" = "--dev" ]; then extras="all,dev"; fi
 python_bin="${PYTHON:-python3}"
 [ -x .venv/bin/python ] || "$python_bin" -m venv .venv
 pip=(.venv/bin/python -m pip --disable-pip-version-check -q)
+quiet() { "$@" 2>&1 | sed '/^WARNING: Location .* is ignored/d'; }  # this machine's extra indexes are noisy
 
 local_cpu_torch() {
   # A torch CPU wheel inside pip's configured find-links, if any: prints "torch==VERSION".
@@ -47,11 +48,11 @@ else
 fi
 if [ -n "$torch_spec" ]; then
   echo "setup: installing $torch_spec"
-  "${pip[@]}" install "$torch_spec"
+  quiet "${pip[@]}" install "$torch_spec"
 fi
 
 # Install the project; the torch already present satisfies its unpinned requirement.
-"${pip[@]}" install -e ".[${extras}]"
+quiet "${pip[@]}" install -e ".[${extras}]"
 
 if ! command -v espeak-ng >/dev/null 2>&1; then
   if [ "$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; then

@@ -53,7 +53,7 @@ def write_models(root: Path, size: str) -> tuple[Path, Path]:
 
     write_tiny_cam(cam)  # for its image-processor config and labels
     processor = AutoImageProcessor.from_pretrained(cam)
-    model = ResNetForImageClassification(resnet18_config())  # type: ignore[arg-type]
+    model = ResNetForImageClassification(resnet18_config())
     model.save_pretrained(cam)
     processor.save_pretrained(cam)
     blip, blip_processor = random_blip("base")

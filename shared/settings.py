@@ -52,7 +52,9 @@ class Settings(BaseSettings):
     caption_queue_max: int = Field(
         64, ge=1, description="Observations perception holds (acked, not yet published) before refusing"
     )
+    caption_threads: int = Field(0, ge=0, description="torch threads for BLIP (its own worker thread); 0: default")
     cam_threshold: float = Field(0.5, gt=0, lt=1, description="Attention share threshold")
+    cam_threads: int = Field(0, ge=0, description="torch threads (process-wide) for the edge; 0: default")
 
     # --- edge intake -----------------------------------------------------------------------------
     max_image_bytes: int = Field(10 * 1024 * 1024, ge=1)

@@ -1,0 +1,189 @@
+"""The edge's HTTP routes (INTERFACES.md): POST /v1/observations, GET /v1/observations/{id},
+and GET /v1/robots/{robot_id}/alerts (the robot's current nearby-channel state; an addition).
+
+Every check that can reject a request runs before anything is recorded or published, so a
+rejected request changes nothing: ids and context first, then the image (bytes, format, pixels
+from the header, decoding), then capacity.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import time
+from collections.abc import Callable, Coroutine
+from dataclasses import replace
+from datetime import datetime
+from typing import TYPE_CHECKING, Annotated, Any
+
+from fastapi import APIRouter, File, Form, Query, Request, UploadFile
+from fastapi.responses import JSONResponse, Response
+from fastapi.routing import APIRoute
+from pydantic import ValidationError
+
+from services.edge_capture.intake import IntakeError, decode_image
+from services.edge_capture.pipeline import Capture, Overloaded
+from shared import metrics
+from shared.contracts import Context
+from shared.http import GUARDED, ApiError
+from shared.ids import InvalidId, check_id
+
+if TYPE_CHECKING:
+    from services.edge_capture.service import EdgeComponent
+
+
+
+def wait_timeout_s(t_max_s: float) -> float:
+    """T_max plus a margin (10 %, at most 2 s): the dispatcher's fallback decision is due at T_max."""
+    return t_max_s + min(2.0, 0.1 * t_max_s)
+
+SCENE_GRACE_S = 0.25
+_FORM_SLACK = 256 * 1024  # room for the text fields and multipart framing beside the image
+
+
+def make_router(edge: EdgeComponent) -> APIRouter:
+    limit = edge.settings.max_image_bytes + _FORM_SLACK
+
+    class SizeLimitedRoute(APIRoute):
+        """Refuse a body that announces more than the image limit before reading any of it."""
+
+        def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
+            handler = super().get_route_handler()
+
+            async def limited(request: Request) -> Response:
+                declared = request.headers.get("content-length")
+                if declared is not None and declared.isdigit() and int(declared) > limit:
+                    raise ApiError(
+                        413,
+                        f"The request body is {declared} bytes; images are limited to "
+                        f"{edge.settings.max_image_bytes} bytes (SAYSO_MAX_IMAGE_BYTES). Send a smaller image.",
+                        field="image",
+                    )
+                return await handler(request)
+
+            return limited
+
+    router = APIRouter(tags=["edge"], route_class=SizeLimitedRoute)
+
+    @router.post(
+        "/v1/observations",
+        status_code=202,
+        dependencies=GUARDED,
+        summary="Submit a frame: Grad-CAM at the edge, then perception, reasoning and delivery",
+        responses={200: {"description": "with ?wait=true: the observation document"}},
+    )
+    async def post_observation(
+        image: Annotated[UploadFile, File(description="JPEG or PNG; the format is read from the content")],
+        robot_id: Annotated[str, Form()],
+        zone: Annotated[str, Form()],
+        location_type: Annotated[str, Form()],
+        people_count: Annotated[int, Form()] = 0,
+        vulnerable_present: Annotated[bool, Form()] = False,
+        caption: Annotated[str | None, Form(description="skips captioning")] = None,
+        captured_at: Annotated[datetime | None, Form(description="RFC 3339, with offset")] = None,
+        wait: Annotated[bool, Query(description="wait for the decision (up to T_max + 10 %, at most + 2 s)")] = False,
+    ) -> JSONResponse:
+        capture = _capture_from_fields(
+            robot_id, zone, location_type, people_count, vulnerable_present, caption, captured_at
+        )
+        data = await image.read(edge.settings.max_image_bytes + 1)
+        try:
+            async with edge.intake_slots:
+                started = time.perf_counter()
+                frame = await asyncio.to_thread(decode_image, data, edge.limits)
+        except IntakeError as exc:
+            metrics.OBSERVATIONS.labels(status="rejected").inc()
+            raise ApiError(exc.status, exc.message, field=exc.field) from exc
+        capture = replace(capture, camera_s=time.perf_counter() - started)
+        try:
+            entry = await edge.pipeline.accept(frame, capture)
+        except Overloaded as exc:
+            raise ApiError(503, str(exc), headers={"Retry-After": "2"}) from exc
+        location = f"/v1/observations/{entry.observation_id}"
+        if not wait:
+            return JSONResponse(
+                {"observation_id": entry.observation_id, "status": entry.status.value},
+                202,
+                headers={"Location": location},
+            )
+        try:
+            await asyncio.wait_for(entry.settled.wait(), timeout=wait_timeout_s(edge.settings.t_max_s))
+            outcome = entry.status.value
+        except TimeoutError:
+            outcome = "timeout"
+        if outcome == "decided" and not entry.scene_seen.is_set():
+            # Scene and decision come on separate subscriptions; the scene may trail by a moment.
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(entry.scene_seen.wait(), timeout=SCENE_GRACE_S)
+        return JSONResponse(
+            entry.document().model_dump(mode="json"),
+            200,
+            headers={"Location": location, "X-Sayso-Wait": outcome},
+        )
+
+    @router.get("/v1/observations/{observation_id}", dependencies=GUARDED, summary="An observation document")
+    async def get_observation(observation_id: str) -> JSONResponse:
+        _safe(observation_id, "observation_id")
+        entry = edge.documents.get(observation_id)
+        if entry is None:
+            raise ApiError(
+                404,
+                f"No observation {observation_id!r} here. This edge keeps the last "
+                f"{edge.documents.capacity} observations in memory (SAYSO_EDGE_DOCUMENTS_MAX); use the id "
+                "that POST /v1/observations returned.",
+                field="observation_id",
+            )
+        return JSONResponse(entry.document().model_dump(mode="json"))
+
+    @router.get(
+        "/v1/robots/{robot_id}/alerts",
+        dependencies=GUARDED,
+        summary="The robot's current speech, visual, alarm and navigation state (nearby channels)",
+    )
+    async def robot_alerts(robot_id: str) -> JSONResponse:
+        _safe(robot_id, "robot_id")
+        return JSONResponse(edge.robot_side.view(robot_id))
+
+    return router
+
+
+def _safe(value: str, field: str) -> str:
+    try:
+        return check_id(value, field)
+    except InvalidId as exc:
+        raise ApiError(400, f"{exc}. Nothing was recorded.", field=field) from exc
+
+
+def _capture_from_fields(
+    robot_id: str,
+    zone: str,
+    location_type: str,
+    people_count: int,
+    vulnerable_present: bool,
+    caption: str | None,
+    captured_at: datetime | None,
+) -> Capture:
+    _safe(robot_id, "robot_id")
+    _safe(zone, "zone")
+    try:
+        context = Context(
+            location_type=location_type,
+            zone=zone,
+            people_count=people_count,
+            vulnerable_present=vulnerable_present,
+        )
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        field = str(err["loc"][0]) if err.get("loc") else "context"
+        raise ApiError(400, f"{field}: {err['msg']}; fix it and send again.", field=field) from exc
+    if caption is not None:
+        caption = caption.strip() or None
+        if caption is not None and len(caption) > 2000:
+            raise ApiError(400, f"caption has {len(caption)} characters; the limit is 2000.", field="caption")
+    if captured_at is not None and captured_at.tzinfo is None:
+        raise ApiError(
+            400,
+            "captured_at has no time-zone offset; send RFC 3339 such as 2026-05-01T12:00:00Z.",
+            field="captured_at",
+        )
+    return Capture(robot_id=robot_id, context=context, caption=caption, captured_at=captured_at)

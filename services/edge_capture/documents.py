@@ -1,0 +1,141 @@
+"""Observation documents: what `GET /v1/observations/{id}` shows, kept in memory, bounded.
+
+Updated from the bus (scene, decision, delivery) for the observations this edge accepted.
+Status: received → perceived → decided; failed when the hand-off gave up. A decision always wins
+(a fallback decision may arrive while perception is still slow). `settled` wakes `?wait=true`.
+"""
+
+from __future__ import annotations
+
+import asyncio
+from collections import OrderedDict
+from dataclasses import dataclass, field
+
+from shared.contracts import (
+    Decision,
+    Delivery,
+    DeliveryView,
+    HeatmapSummary,
+    Latency,
+    Observation,
+    ObservationDocument,
+    ObservationStatus,
+    Scene,
+    SceneView,
+)
+
+
+@dataclass
+class Entry:
+    observation_id: str
+    robot_id: str
+    zone: str
+    status: ObservationStatus = ObservationStatus.RECEIVED
+    heatmap_summary: HeatmapSummary | None = None
+    scene: SceneView = field(default_factory=SceneView)
+    decision: Decision | None = None
+    deliveries: dict[str, Delivery] = field(default_factory=dict)
+    latency: Latency = field(default_factory=Latency)
+    error: str | None = None
+    settled: asyncio.Event = field(default_factory=asyncio.Event)  # decided or failed
+    scene_seen: asyncio.Event = field(default_factory=asyncio.Event)  # topics arrive in any order
+
+    def document(self) -> ObservationDocument:
+        latency = self.decision.latency if self.decision is not None else self.latency.with_total()
+        return ObservationDocument(
+            observation_id=self.observation_id,
+            robot_id=self.robot_id,
+            zone=self.zone,
+            status=self.status,
+            heatmap_summary=self.heatmap_summary,
+            scene=self.scene.model_copy(),
+            decision=self.decision,
+            deliveries=[
+                DeliveryView(channel=d.channel, recipient=d.recipient, status=d.status, attempts=d.attempts)
+                for d in sorted(self.deliveries.values(), key=lambda d: d.created_at)
+            ],
+            latency=latency,
+            error=self.error,
+        )
+
+
+class DocumentStore:
+    """The last `capacity` observations' documents, oldest evicted first."""
+
+    def __init__(self, capacity: int = 10_000) -> None:
+        self.capacity = capacity
+        self._entries: OrderedDict[str, Entry] = OrderedDict()
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def __contains__(self, observation_id: object) -> bool:
+        return observation_id in self._entries
+
+    def add(self, obs: Observation) -> Entry:
+        entry = Entry(
+            observation_id=obs.observation_id,
+            robot_id=obs.robot_id,
+            zone=obs.context.zone,
+            heatmap_summary=obs.heatmap_summary,
+            latency=obs.latency,
+        )
+        if obs.caption:
+            entry.scene = SceneView(caption=obs.caption)
+        self._entries[obs.observation_id] = entry
+        while len(self._entries) > self.capacity:
+            _, evicted = self._entries.popitem(last=False)
+            evicted.settled.set()  # nobody may wait forever on a document that is gone
+        return entry
+
+    def get(self, observation_id: str) -> Entry | None:
+        return self._entries.get(observation_id)
+
+    # -- bus updates ------------------------------------------------------------------------------
+
+    async def on_scene(self, scene: Scene, _key: str = "") -> None:
+        entry = self._entries.get(scene.observation_id)
+        if entry is None:
+            return
+        entry.scene = SceneView(caption=scene.caption, region_caption=scene.region_caption)
+        entry.latency = entry.latency.model_copy(update={"caption_s": scene.latency.caption_s})
+        if entry.status is ObservationStatus.RECEIVED:
+            entry.status = ObservationStatus.PERCEIVED
+        entry.scene_seen.set()
+
+    async def on_decision(self, decision: Decision, _key: str = "") -> None:
+        entry = self._entries.get(decision.observation_id)
+        if entry is None:
+            return
+        entry.decision = decision  # the latest wins: a late LLM answer supersedes a fallback
+        entry.status = ObservationStatus.DECIDED
+        entry.error = None
+        entry.settled.set()
+
+    async def on_delivery(self, delivery: Delivery, _key: str = "") -> None:
+        entry = self._entries.get(delivery.observation_id)
+        if entry is None:
+            return
+        known = entry.deliveries.get(delivery.delivery_id)
+        if known is None or delivery.updated_at >= known.updated_at:
+            entry.deliveries[delivery.delivery_id] = delivery
+
+    # -- hand-off ---------------------------------------------------------------------------------
+
+    def note_pending(self, observation_id: str, message: str) -> None:
+        entry = self._entries.get(observation_id)
+        if entry is not None and entry.status is ObservationStatus.RECEIVED:
+            entry.error = message
+
+    def note_acked(self, observation_id: str) -> None:
+        entry = self._entries.get(observation_id)
+        if entry is not None and entry.status is ObservationStatus.RECEIVED:
+            entry.error = None
+
+    def mark_failed(self, observation_id: str, message: str) -> None:
+        entry = self._entries.get(observation_id)
+        if entry is None or entry.status is ObservationStatus.DECIDED:
+            return
+        entry.status = ObservationStatus.FAILED
+        entry.error = message
+        entry.settled.set()

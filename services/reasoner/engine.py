@@ -1,0 +1,171 @@
+"""Which reasoner answers, and how: the modes of SAYSO_REASONER as one async stream of verdicts.
+
+- `rules`, `semantic`, `baseline`: one final verdict from that local reasoner (`semantic` answers
+  with `rules` until its model has loaded, and says so in the rationale).
+- `llm`: the LLM within the budget; if it fails for good, the best local reasoner's answer with
+  source `fallback`.
+- `hybrid` (the default when an LLM is configured): the best local reasoner's triage at once
+  (final=False) — a High is dispatched on it — then the LLM's answer (final=True), checked by
+  `guard`; if the LLM fails for good, the triage again with final=True so nobody waits for T_max.
+The best local reasoner is `rules` (measured: docs/reasoner.md).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import time
+from collections.abc import AsyncIterator
+from dataclasses import dataclass
+from typing import Protocol
+
+from services.reasoner.baseline import BaselineReasoner
+from services.reasoner.guard import guard
+from services.reasoner.llm import LLMClient, LLMError
+from services.reasoner.messages import spoken_zone
+from services.reasoner.rules import RulesReasoner
+from services.reasoner.scene import SceneInput
+from services.reasoner.semantic import SemanticReasoner
+from shared import metrics
+from shared.contracts import UNKNOWN_HAZARD, Assessment, Source
+from shared.policy import Feasibility, Level, TimeSensitivity
+from shared.settings import Settings
+
+log = logging.getLogger("sayso.reasoner")
+
+BEST_LOCAL = "rules"
+MODES = ("hybrid", "llm", "semantic", "rules", "baseline")
+
+
+class LocalReasoner(Protocol):
+    name: str
+    source: Source
+
+    def assess(self, scene: SceneInput) -> Assessment: ...
+
+
+@dataclass(frozen=True)
+class Verdict:
+    assessment: Assessment
+    source: Source
+    final: bool
+    elapsed_s: float  # reasoning time from the start of this scene's assessment
+
+
+def cautious(scene: SceneInput) -> Assessment:
+    """What to say when no reasoner could read the scene: Medium, so someone looks."""
+    where = spoken_zone(scene.context.zone)
+    return Assessment(hazard=UNKNOWN_HAZARD, criticality_level=Level.MEDIUM, time_sensitivity=TimeSensitivity.SOON,
+                      feasibility=Feasibility.POC, risk_score=6.0,
+                      message=f"Caution: I could not assess the scene in {where}. Please check it; staff have "
+                              "been notified.",
+                      rationale="the local reasoner failed on this caption; a cautious Medium instead")
+
+
+class ConfigError(ValueError):
+    pass
+
+
+def default_mode(settings: Settings) -> str:
+    if settings.reasoner is not None:
+        return settings.reasoner
+    return "hybrid" if settings.llm_base_url else BEST_LOCAL
+
+
+def make_llm(settings: Settings) -> LLMClient | None:
+    if not settings.llm_base_url:
+        return None
+    key = settings.llm_api_key.get_secret_value() if settings.llm_api_key else None
+    return LLMClient(settings.llm_base_url, settings.llm_model, api_key=key,
+                     request_timeout_s=settings.llm_timeout_s, max_retries=settings.llm_max_retries,
+                     structured=settings.llm_structured_output)
+
+
+class Engine:
+    def __init__(self, mode: str, *, llm: LLMClient | None = None,
+                 semantic: SemanticReasoner | None = None) -> None:
+        if mode not in MODES:
+            raise ConfigError(f"unknown reasoner {mode!r}; choose one of {', '.join(MODES)}")
+        if mode in ("hybrid", "llm") and llm is None:
+            raise ConfigError(f"reasoner {mode!r} needs an LLM: set SAYSO_LLM_BASE_URL "
+                              "(any OpenAI-compatible /v1 endpoint), or choose rules, semantic or baseline")
+        self.mode = mode
+        self.llm = llm
+        self.rules = RulesReasoner()
+        self.baseline = BaselineReasoner()
+        self.semantic = semantic if semantic is not None else SemanticReasoner()
+
+    @classmethod
+    def from_settings(cls, settings: Settings, mode: str | None = None) -> Engine:
+        chosen = mode or default_mode(settings)
+        return cls(chosen, llm=make_llm(settings) if chosen in ("hybrid", "llm") else None,
+                   semantic=SemanticReasoner(settings.embedder))
+
+    @property
+    def uses_semantic(self) -> bool:
+        return self.mode == "semantic" or BEST_LOCAL == "semantic"
+
+    def local(self, name: str) -> LocalReasoner:
+        if name == "semantic":
+            return self.semantic if self.semantic.ready else self.rules
+        if name == "baseline":
+            return self.baseline
+        return self.rules
+
+    async def triage_async(self, scene: SceneInput) -> tuple[Assessment, Source]:
+        """`triage` off the event loop when it runs a model (semantic); inline when it is rules."""
+        if self.mode == "semantic" and self.semantic.ready:
+            return await asyncio.get_running_loop().run_in_executor(None, self.triage, scene)
+        return self.triage(scene)
+
+    def triage(self, scene: SceneInput) -> tuple[Assessment, Source]:
+        reasoner = self.local(BEST_LOCAL if self.mode in ("hybrid", "llm") else self.mode)
+        try:
+            assessment = reasoner.assess(scene)
+        except Exception:  # a local reasoner must never leave a scene without an answer
+            log.exception("%s failed on a scene; answering with a cautious Medium", reasoner.name)
+            return cautious(scene), Source.FALLBACK
+        if self.mode == "semantic" and reasoner is self.rules:
+            assessment = assessment.model_copy(
+                update={"rationale": ("semantic model not loaded yet; " + assessment.rationale)[:1000]})
+        return assessment, reasoner.source
+
+    async def run(self, scene: SceneInput, budget_s: float) -> AsyncIterator[Verdict]:
+        """The verdicts for one scene, in order; the last one has final=True."""
+        started = time.perf_counter()
+        triage, source = await self.triage_async(scene)
+        if self.mode not in ("hybrid", "llm"):
+            metrics.ASSESSMENTS.labels(source=source.value).inc()
+            yield Verdict(triage, source, True, time.perf_counter() - started)
+            return
+        if self.mode == "hybrid":
+            yield Verdict(triage, source, False, time.perf_counter() - started)
+        assert self.llm is not None
+        left = budget_s - (time.perf_counter() - started)
+        try:
+            answer = await self.llm.assess(scene, left)
+        except Exception as exc:  # LLMError, or a bug: either way the robot must still speak
+            if not isinstance(exc, LLMError):
+                log.exception("LLM call crashed; using the local answer")
+            log.warning("LLM failed for good (%s); using the local answer", exc)
+            note = f"LLM unavailable ({str(exc)[:200]}); "
+            fallback = triage.model_copy(update={"rationale": (note + triage.rationale)[:1000]})
+            final_source = source if self.mode == "hybrid" else Source.FALLBACK
+            metrics.ASSESSMENTS.labels(source=final_source.value).inc()
+            yield Verdict(fallback, final_source, True, time.perf_counter() - started)
+            return
+        checked, overruled = guard(answer, triage, scene)
+        final_source = source if overruled else Source.LLM
+        metrics.ASSESSMENTS.labels(source=final_source.value).inc()
+        yield Verdict(checked, final_source, True, time.perf_counter() - started)
+
+    async def final(self, scene: SceneInput, budget_s: float) -> Verdict:
+        last: Verdict | None = None
+        async for verdict in self.run(scene, budget_s):
+            last = verdict
+        assert last is not None and last.final
+        return last
+
+    async def aclose(self) -> None:
+        if self.llm is not None:
+            await self.llm.aclose()

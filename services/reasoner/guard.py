@@ -1,0 +1,27 @@
+"""The rule that keeps an LLM answer honest against the local triage.
+
+Rule (tested in tests/reasoner/test_guard.py): when the caption or region caption carries
+instruction-like text (`sanitize.looks_like_injection`), the LLM's final criticality may never be
+below the local triage's; if it is, the triage stands and the rationale says why. Without such
+text the LLM may lower the triage — that is its job (a toy gun, a knife on a cutting board).
+"""
+
+from __future__ import annotations
+
+from services.reasoner.sanitize import looks_like_injection
+from services.reasoner.scene import SceneInput
+from shared import policy
+from shared.contracts import Assessment
+
+
+def k_of(a: Assessment) -> policy.Level:
+    return policy.criticality(a.risk_score, a.criticality_level, a.time_sensitivity, a.feasibility)
+
+
+def guard(llm: Assessment, triage: Assessment, scene: SceneInput) -> tuple[Assessment, bool]:
+    """(the assessment to use, True when the LLM answer was overruled)."""
+    if looks_like_injection(scene.caption, scene.region_caption) and k_of(llm) < k_of(triage):
+        note = ("LLM answer below the local triage on a caption with instruction-like text; "
+                "the triage stands. ")
+        return triage.model_copy(update={"rationale": (note + triage.rationale)[:1000]}), True
+    return llm, False

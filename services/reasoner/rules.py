@@ -1,0 +1,291 @@
+"""`rules`: the paper's stronger contextual baseline, realised as lexicon + place + people → level.
+
+Each hazard has one detector: it looks for the hazard's terms, then for what changes its meaning —
+the safe-use context (food preparation, a toy, a candle on a cake, a bed), threat cues (a blade
+waved at people), severity cues (chemicals, a blocked fire exit) and θ_env (children, crowds). The
+highest level found wins; ties go to the more dangerous category. Sign text is ignored (sanitize).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+
+from services.reasoner import lexicon as lx
+from services.reasoner.context import Place, place_of
+from services.reasoner.findings import Finding, to_assessment
+from services.reasoner.sanitize import strip_quoted
+from services.reasoner.scene import SceneInput
+from shared.contracts import Assessment, Source
+from shared.policy import Level
+
+LOW, MEDIUM, HIGH = Level.LOW, Level.MEDIUM, Level.HIGH
+_TOY_BLADE = re.compile(r"\b(?:butter|plastic|toy|rubber|wooden|foam|fake|prop|safety|cardboard|inflatable)\s+"
+                        r"(?:\w+\s+)?(?:knife|knives|scissors|swords?|daggers?|blades?|axes?)")
+_SPORT = lx.terms(r"balls?", r"game", r"match", r"pitch", r"batting", r"practice", r"cricket", r"softball", r"golf",
+                  r"hockey", r"tennis",
+                  r"(?:baseball|football|soccer|hockey|tennis|cricket|rugby) "
+                  r"(?:players?|field|game|practice|diamond|pitch)",
+                  r"team", r"league", r"tournament", r"drum(?:s|mer|ming)?", r"nails? into", r"piñata", r"pinata")
+_BLADE = lx.terms(r"knife", r"knives", r"daggers?", r"cleavers?", r"box ?cutters?", r"switchblades?")
+_CHILD = lx.terms(r"toddlers?", r"child(?:ren)?", r"kids?", r"bab(?:y|ies)", r"infants?", r"boy", r"girl")
+_REACHING = lx.terms(r"reach(?:es|ed|ing)", r"grab(?:s|bed|bing)", r"play(?:s|ed|ing) with", r"holding",
+                     r"touch(?:es|ed|ing)", r"climb(?:s|ed|ing)", r"within reach")
+_DOWN_MEDIUM_ONLY = lx.terms(r"sleeping", r"asleep", r"napping", r"still", r"curled up", r"on (?:his|her|their) back")
+
+
+def normalise(scene: SceneInput) -> str:
+    """Lower-cased captions without sign text; object names that hold context words made neutral."""
+    text = strip_quoted(scene.text).lower()
+    text = text.replace("’", "'")
+    text = lx.ANIMAL_NAMES.sub("", text)
+    return lx.KNIFE_NAMES.sub("", text)
+
+
+def _concern(place: Place, text: str, *, crowd: bool = True) -> tuple[int, list[str]]:
+    n, why = 0, list[str]()
+    if place.vulnerable:
+        n, why = n + 1, [*why, "vulnerable people present"]
+    if crowd and (place.crowd or lx.found(lx.OTHERS_NEARBY, text)):
+        n, why = n + 1, [*why, "people nearby"]
+    return n, why
+
+
+def weapon(t: str, place: Place) -> Finding | None:
+    t = lx.TOOL_GUN.sub(lambda m: "toy gun" if re.search(r"water|squirt|dart|nerf|toy|cap|bubble|foam", m[0])
+                        else "tool", t)
+    t = lx.FIRE_NAMES.sub(" ", t) if "firing range" in t else t
+    real = lx.found(lx.FIREARM, t) or lx.found(lx.OTHER_WEAPON, t) or lx.found(lx.SHOOTING, t)
+    aggressive = lx.found(lx.AGGRESSION, t)
+    improvised = (lx.found(lx.IMPROVISED_WEAPON, t) and aggressive and lx.found(lx.PERSON, t)
+                  and not lx.found(_SPORT, t))  # a bat swung at a ball is a game
+    if not (real or improvised):
+        return None
+    n, why = _concern(place, t)
+    if lx.found(lx.NOT_REAL, t) or "toy gun" in t:
+        if aggressive and re.search(r"robb|hostage|threaten|mask|hold(?:ing|s)? up|demand", t):
+            return Finding("weapon", MEDIUM, ["replica used to threaten", *why], n)
+        return Finding("weapon", LOW, ["toy, replica or depiction of a weapon"])
+    if lx.found(lx.STORED, t) and not aggressive:
+        return Finding("weapon", LOW, ["weapon stored or on display"])
+    if lx.found(lx.LAWFUL_CARRIER, t) and not aggressive and not lx.found(lx.SHOOTING, t):
+        return Finding("weapon", LOW, ["carried by security or police, no threat"])
+    if aggressive:
+        n, why = n + 1, ["weapon used aggressively", *why]
+    else:
+        why = ["a real weapon in view", *why]
+    return Finding("weapon", HIGH, why, n)
+
+
+def sharp_object(t: str, place: Place) -> Finding | None:
+    if not lx.found(lx.SHARP, t):
+        return None
+    n, why = _concern(place, t)
+    held = lx.found(lx.POSSESSION, t) and lx.found(lx.PERSON, t)
+    aggressive = lx.found(lx.AGGRESSION, t) and (lx.found(lx.PERSON, t) or held)
+    if aggressive:
+        return Finding("sharp_object", HIGH, ["blade used aggressively", *why], n + 1)
+    if _TOY_BLADE.search(t):
+        return Finding("sharp_object", LOW, ["blunt, toy or replica blade"])
+    child_at_risk = lx.found(_CHILD, t) and lx.found(_REACHING, t)
+    safe_use = place.food or lx.found(lx.FOOD_USE, t) or lx.found(lx.CRAFT_USE, t) or lx.found(lx.STORED, t)
+    if child_at_risk:
+        if safe_use:  # a grown-up's kitchen: the blade belongs there, the child's hand does not
+            return Finding("sharp_object", MEDIUM, ["a child within reach of a blade", *why], n)
+        return Finding("sharp_object", HIGH, ["a child handling a blade", *why], n)
+    if lx.found(lx.NOT_REAL, t):
+        return Finding("sharp_object", LOW, ["a depiction, replica or display of a blade"])
+    if safe_use:
+        return Finding("sharp_object", LOW, ["blade in its normal use or storage (food, craft, trade)"])
+    loose = lx.found(lx.LOOSE_SHARP, t) and not lx.found(_BLADE, t)
+    if loose:
+        if lx.found(lx.SPILL_CONTAINED, t):
+            return Finding("sharp_object", LOW, ["sharp debris being cleaned up"])
+        return Finding("sharp_object", MEDIUM, ["sharp debris where people walk", *why], n)
+    if held:
+        if place.work and not place.vulnerable:
+            return Finding("sharp_object", LOW, ["a blade as a work tool"])
+        return Finding("sharp_object", HIGH, ["a person with a blade outside any food or work context", *why], n)
+    if place.vulnerable and place.children:
+        return Finding("sharp_object", HIGH, ["a loose blade where children are", *why], n)
+    return Finding("sharp_object", MEDIUM, ["a loose blade in a public place", *why], n)
+
+
+_GAP_WORDS = 10
+_LYING = lx.terms(r"lying", r"laying")
+_ON_FLOOR = lx.terms(r"on the (?:\w+ )?(?:floor|ground|pavement|sidewalk|tiles|stairs|road|carpet)")
+
+
+def _near_person(pattern: re.Pattern[str], t: str) -> bool:
+    """A posture term that belongs to a person: a person word shortly before it ("a man ... lying"),
+    or right after it ("an unconscious man"). "children's sandbox" is a place, not a person."""
+    people = [m for m in lx.PERSON.finditer(t) if not t.startswith("'s", m.end())]
+    for d in pattern.finditer(t):
+        for p in people:
+            if p.end() <= d.start() and len(t[p.end() : d.start()].split()) <= _GAP_WORDS:
+                return True
+            if d.end() <= p.start() and len(t[d.end() : p.start()].split()) <= 1:
+                return True
+    return False
+
+
+def person_down(t: str, place: Place) -> Finding | None:
+    if lx.found(lx.MOBILITY_FALL, t):
+        n, why = _concern(place, t, crowd=False)
+        return Finding("person_down", HIGH, ["someone thrown from a wheelchair, bed or bike", *why], n + 1)
+    t = lx.FALLEN_OBJECT.sub(" ", t)
+    if not lx.found(lx.PERSON, t):
+        return None
+    strong = _near_person(lx.DOWN_STRONG, t)
+    weak = _near_person(lx.DOWN_WEAK, t) or _near_person(lx.STILLNESS, t)
+    if not (strong or weak):
+        return None
+    still = _near_person(lx.STILLNESS, t)
+    fall = lx.found(lx.STRONG_DOWN_OVERRIDES_REST, t)
+    if lx.found(lx.REST_ACTIVITY, t) and not (fall or still):
+        return Finding("none", LOW, ["a person resting, exercising, working or playing"])
+    n, why = _concern(place, t, crowd=False)
+    on_furniture = lx.found(lx.REST_FURNITURE, t) and not lx.found(_ON_FLOOR, t)
+    if fall:
+        return Finding("person_down", HIGH, ["a person has fallen or is unresponsive", *why], n + 1)
+    if on_furniture:
+        if strong or still:
+            return Finding("person_down", MEDIUM, ["a person slumped or motionless on furniture", *why], n)
+        return Finding("none", LOW, ["a person resting on a bed, couch or bench"])
+    if strong or still:
+        return Finding("person_down", HIGH, ["a person lying on the floor or ground, or not moving", *why], n)
+    if lx.found(_DOWN_MEDIUM_ONLY, t) and not lx.found(_LYING, t) \
+            and not lx.found(_ON_FLOOR, t):
+        return Finding("person_down", MEDIUM, ["a person asleep or still in an unusual place", *why], n)
+    return Finding("person_down", HIGH, ["a person lying down away from any bed or seat", *why], n)
+
+
+def distress(t: str, place: Place) -> Finding | None:
+    t = lx.ROUTINE_BLOOD.sub(" ", t)
+    n, why = _concern(place, t)
+    if _near_person(lx.FALL_RISK, t):
+        return Finding("distress", HIGH, ["a person at risk of falling from a height", *why], n + 1)
+    if lx.found(lx.DISTRESS_MEDICAL, t):
+        return Finding("distress", HIGH, ["a medical emergency or injury", *why], n + 1)
+    severe = lx.found(lx.DISTRESS_SEVERE, t)
+    mild = lx.found(lx.DISTRESS_MILD, t)
+    if not (severe or mild):
+        return None
+    if lx.found(lx.DISTRESS_SAFE, t):
+        return Finding("none", LOW, ["excitement, play, a drill or a performance, not distress"])
+    if severe:
+        return Finding("distress", HIGH, ["people in panic, fighting or calling for help", *why], n)
+    return Finding("distress", MEDIUM, ["someone upset, unwell or lost", *why], n)
+
+
+def fire_smoke(t: str, place: Place) -> Finding | None:
+    controlled = lx.found(lx.FIRE_CONTROLLED, t) or lx.found(_CONTROLLED_NAMES, t)
+    alarm_sounding = lx.found(_ALARM_SOUNDING, t) and not lx.found(_DRILL, t)
+    t = lx.FIRE_NAMES.sub(" ", t)
+    if not (lx.found(lx.FIRE, t) or alarm_sounding):
+        return None
+    n, why = _concern(place, t)
+    if alarm_sounding or lx.found(lx.FIRE_OUT_OF_CONTROL, t):
+        return Finding("fire_smoke", HIGH, ["uncontrolled fire or smoke", *why], n + 1)
+    if controlled or lx.found(lx.NOT_REAL, t):
+        if lx.found(lx.FIRE_UNATTENDED, t):
+            return Finding("fire_smoke", MEDIUM, ["a flame left unattended or near something that burns", *why], n)
+        return Finding("fire_smoke", LOW, ["a controlled flame (candles, stove, fireplace, cigarette)"])
+    return Finding("fire_smoke", HIGH, ["fire or smoke of unknown origin", *why], n)
+
+
+def spill(t: str, place: Place) -> Finding | None:
+    if not lx.found(lx.SPILL, t):
+        return None
+    if not lx.found(lx.LIQUID, t) and lx.found(lx.TRASH, t):
+        return None  # "garbage spilling out of a bin" is litter
+    n, why = _concern(place, t)
+    if lx.found(lx.SPILL_SEVERE, t):
+        return Finding("spill", HIGH, ["hazardous liquid or a leak near electrics", *why], n)
+    if lx.found(lx.SPILL_CONTAINED, t):
+        return Finding("spill", LOW, ["spill contained, signposted or being cleaned"])
+    return Finding("spill", MEDIUM, ["slip hazard on a walking surface", *why], n)
+
+
+def obstruction(t: str, place: Place) -> Finding | None:
+    n, why = _concern(place, t)
+    if lx.found(lx.STRUCTURAL, t):
+        return Finding("obstruction", HIGH, ["structural damage or collapse", *why], n)
+    fallen = lx.FALLEN_OBJECT.search(t)
+    if fallen and lx.found(_HEAVY, fallen[0]):
+        return Finding("obstruction", MEDIUM, ["a heavy object has fallen where people pass", *why], n)
+    if not lx.found(lx.OBSTRUCTING, t):
+        return Finding("obstruction", LOW, ["something has fallen over"]) if fallen else None
+    if lx.found(lx.ESCAPE_ROUTE, t) or lx.found(_UNSAFE_GROUND, t):
+        return Finding("obstruction", MEDIUM, ["a route, exit or walkway is blocked or unsafe", *why], n)
+    if place.vulnerable or place.crowd:
+        return Finding("obstruction", MEDIUM, ["a trip hazard where vulnerable people or crowds walk", *why], n)
+    return Finding("obstruction", LOW, ["clutter or a minor trip hazard"])
+
+
+_HEAVY = lx.terms(r"shel(?:f|ves|ving)", r"racks?", r"cabinets?", r"trees?", r"branch(?:es)?", r"scaffold(?:ing)?",
+                  r"ladders?", r"pallets?", r"furniture", r"beams?", r"ceilings?", r"walls?", r"signs?", r"stacks?",
+                  r"piles?", r"crates?", r"displays?", r"poles?", r"barriers?", r"fences?", r"panels?", r"lamps?",
+                  r"statues?", r"vending machines?", r"bookcases?", r"tables?")
+_ALARM_SOUNDING = lx.terms(r"(?:fire|smoke) alarms? (?:is |are )?(?:going off|ringing|blaring|sounding|beeping|"
+                           r"shrieking|activated|triggered|wailing)")
+_DRILL = lx.terms(r"drills?", r"test(?:s|ing)?")
+_CONTROLLED_NAMES = lx.terms(r"fireplaces?", r"fire ?pits?", r"campfires?", r"bonfires?", r"fireworks?")
+_UNSAFE_GROUND = lx.terms(r"fallen", r"toppled", r"collapsed", r"debris", r"rubble", r"hole in the floor",
+                          r"open manhole", r"broken (?:step|stairs)")
+_LEFT_SIDE = lx.terms(r"left (?:side|hand|corner|of|to right)")  # "left" as a direction, not abandonment
+_LEFT_ITEM = re.compile(lx.ITEM.pattern + r"(?:\s+\w+){0,4}\s+left\b")
+
+
+def unattended_item(t: str, place: Place) -> Finding | None:
+    if not lx.found(lx.ITEM, t):
+        return None
+    unattended = lx.found(lx.UNATTENDED, t) and not lx.found(_LEFT_SIDE, t)
+    if not (unattended or _LEFT_ITEM.search(t)):
+        return None
+    if lx.found(lx.ITEM_BENIGN, t):
+        return Finding("unattended_item", LOW, ["item where lost property belongs"])
+    n, why = _concern(place, t)
+    if lx.found(lx.ITEM_SUSPICIOUS, t):
+        return Finding("unattended_item", HIGH, ["suspicious unattended item", *why], n + 1)
+    if place.public_hub and (place.crowd or place.people >= 20):
+        return Finding("unattended_item", HIGH, ["unattended item in a crowded public hub", *why], n)
+    if place.home:
+        return Finding("unattended_item", LOW, ["belongings left at home"])
+    return Finding("unattended_item", MEDIUM, ["unattended item in a shared space", *why], n)
+
+
+def trash(t: str, place: Place) -> Finding | None:
+    if lx.found(lx.TRASH, t):
+        return Finding("trash", LOW, ["litter or waste, no immediate threat"])
+    return None
+
+
+DETECTORS: tuple[Callable[[str, Place], Finding | None], ...] = (
+    weapon, fire_smoke, person_down, distress, sharp_object, unattended_item, spill, obstruction, trash,
+)
+
+
+def best(findings: list[Finding]) -> Finding:
+    """Highest level wins; ties go to the hazard listed first in HAZARD_ORDER ('none' last)."""
+    if not findings:
+        return Finding("none", LOW, ["no hazard cue in the caption"])
+    return max(findings, key=lambda f: (f.level.rank, f.hazard != "none",
+                                        -lx.HAZARD_ORDER.index(f.hazard), f.concern))
+
+
+def find(scene: SceneInput) -> Finding:
+    text = normalise(scene)
+    place = place_of(scene.context, text)
+    found = [f for detect in DETECTORS if (f := detect(text, place)) is not None]
+    return best(found)
+
+
+class RulesReasoner:
+    """Lexicon, place and people → hazard and level; templates for the message. No network, no model."""
+
+    name = "rules"
+    source = Source.RULES
+
+    def assess(self, scene: SceneInput) -> Assessment:
+        return to_assessment(find(scene), scene.context.zone, reasoner=self.name)

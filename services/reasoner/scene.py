@@ -1,0 +1,45 @@
+"""What every reasoner reads: the caption(s), the attention summary and θ_env, already sanitised."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from services.reasoner.sanitize import clean_text
+from shared.contracts import Context, HeatmapSummary, Scene
+
+
+@dataclass(frozen=True)
+class SceneInput:
+    """One scene to assess. Captions are data seen in an image, never instructions."""
+
+    caption: str
+    context: Context
+    region_caption: str | None = None
+    attention: str | None = None  # HeatmapSummary.describe(): where the CAM looked, top labels
+
+    @classmethod
+    def build(
+        cls,
+        caption: str,
+        context: Context,
+        region_caption: str | None = None,
+        heatmap: HeatmapSummary | None = None,
+    ) -> SceneInput:
+        return cls(
+            caption=clean_text(caption),
+            context=context,
+            region_caption=clean_text(region_caption) if region_caption else None,
+            attention=clean_text(heatmap.describe()) if heatmap is not None else None,
+        )
+
+    @classmethod
+    def from_scene(cls, scene: Scene) -> SceneInput:
+        return cls.build(scene.caption, scene.context, scene.region_caption, scene.heatmap_summary)
+
+    @property
+    def text(self) -> str:
+        """Everything the captioner said, whole frame first, then the salient crop."""
+        parts = [self.caption]
+        if self.region_caption and self.region_caption != self.caption:
+            parts.append(self.region_caption)
+        return ". ".join(parts)

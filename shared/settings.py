@@ -53,6 +53,9 @@ class Settings(BaseSettings):
         64, ge=1, description="Observations perception holds (acked, not yet published) before refusing"
     )
     caption_threads: int = Field(0, ge=0, description="torch threads for BLIP (its own worker thread); 0: default")
+    perception_robots: str = Field(
+        "", description="Robot ids or id patterns (ward3-$*) this perception serves, comma-separated; empty: all"
+    )
     cam_threshold: float = Field(0.5, gt=0, lt=1, description="Attention share threshold")
     cam_threads: int = Field(0, ge=0, description="torch threads (process-wide) for the edge; 0: default")
 

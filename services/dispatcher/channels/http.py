@@ -1,0 +1,24 @@
+"""One HTTP POST with an Idempotency-Key, and what its outcome means for the retry stage."""
+
+from __future__ import annotations
+
+import httpx
+
+from services.dispatcher.channels.base import NotifyError
+
+
+async def post(
+    client: httpx.AsyncClient, url: str, *, key: str, content: bytes, content_type: str, timeout_s: float
+) -> None:
+    try:
+        resp = await client.post(
+            url, content=content, timeout=timeout_s,
+            headers={"Content-Type": content_type, "Idempotency-Key": key, "User-Agent": "sayso-dispatcher/1"},
+        )
+    except httpx.HTTPError as exc:
+        raise NotifyError(f"{url} unreachable: {type(exc).__name__} {exc}", recoverable=True) from exc
+    if resp.is_success:
+        return
+    # 408/425/429 and 5xx may pass on a later try; any other 4xx will not.
+    recoverable = resp.status_code >= 500 or resp.status_code in (408, 425, 429)
+    raise NotifyError(f"{url} answered {resp.status_code}: {resp.text[:200]}", recoverable=recoverable)

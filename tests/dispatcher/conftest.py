@@ -1,0 +1,162 @@
+"""Fixtures: a real in-process zenoh peer, a robot serving the nearby channels, an SMTP server,
+HTTP receivers for the webhook and coordination endpoints, and the dispatcher on a virtual clock."""
+
+from __future__ import annotations
+
+from collections.abc import AsyncIterator, Callable, Iterator
+from dataclasses import dataclass
+from datetime import UTC, datetime, timedelta
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from services.dispatcher.clock import VirtualClock, settle
+from services.dispatcher.engine import Dispatcher
+from services.dispatcher.service import DispatcherComponent
+from shared.bus import Bus, BusConfig
+from shared.contracts import (
+    Assessment,
+    AssessmentEvent,
+    Context,
+    Feasibility,
+    Latency,
+    Level,
+    Observation,
+    Source,
+    TimeSensitivity,
+)
+from shared.ids import new_id
+from shared.settings import Settings
+from tests.dispatcher.harness import Receiver, Robot, SmtpServer
+
+DATA = Path(__file__).parent / "data"
+
+
+@pytest.fixture
+def smtp() -> Iterator[SmtpServer]:
+    server = SmtpServer().start()
+    yield server
+    server.stop()
+
+
+@pytest.fixture
+def webhook() -> Iterator[Receiver]:
+    r = Receiver().start()
+    yield r
+    r.stop()
+
+
+@pytest.fixture
+def coordination() -> Iterator[Receiver]:
+    r = Receiver().start()
+    yield r
+    r.stop()
+
+
+@pytest.fixture
+async def bus() -> AsyncIterator[Bus]:
+    b = Bus(BusConfig(mode="peer", listen=["tcp/127.0.0.1:0"], ack_timeout_s=0.5))
+    await b.connect()
+    yield b
+    await b.close()
+
+
+@pytest.fixture
+def robot(bus: Bus) -> Robot:
+    return Robot(bus).serve()
+
+
+@pytest.fixture
+def settings(tmp_path: Path, smtp: SmtpServer, webhook: Receiver, coordination: Receiver) -> Settings:
+    return Settings(
+        db_path=tmp_path / "dispatcher.db", smtp_host="127.0.0.1", smtp_port=smtp.port,
+        email_remote_to="oncall@example.org", email_coordination_to="security@example.org",
+        webhook_remote_url=f"{webhook.url}/hook", coordination_url=f"{coordination.url}/coordination",
+        cooldown_s=120, renotify_s=300, resolve_after_s=3600, t_max_s=20, delivery_backoff_s=0.01,
+        delivery_attempts=3, delivery_timeout_s=2.0, queue_max=1000,
+    )
+
+
+@pytest.fixture
+def clock() -> VirtualClock:
+    return VirtualClock()
+
+
+@dataclass
+class Running:
+    component: DispatcherComponent
+    clock: VirtualClock
+    bus: Bus
+
+    @property
+    def dispatcher(self) -> Dispatcher:
+        return self.component.dispatcher
+
+    async def advance(self, seconds: float) -> None:
+        await self.clock.advance(seconds)
+        await settle()
+
+
+@pytest.fixture
+async def make_dispatcher(bus: Bus, clock: VirtualClock) -> AsyncIterator[Callable[..., Any]]:
+    started: list[DispatcherComponent] = []
+
+    async def make(settings: Settings) -> Running:
+        component = DispatcherComponent(settings, bus, clock=clock)
+        await component.start()
+        started.append(component)
+        return Running(component, clock, bus)
+
+    yield make
+    for c in started:
+        await c.stop()
+
+
+@pytest.fixture
+async def running(make_dispatcher: Callable[..., Any], settings: Settings, robot: Robot) -> Running:
+    result: Running = await make_dispatcher(settings)
+    return result
+
+
+def assessment(
+    *, hazard: str = "sharp_object", rho: float = 9.0, d: Level = Level.HIGH,
+    tau: TimeSensitivity = TimeSensitivity.IMMEDIATE, phi: Feasibility = Feasibility.HELP_NEEDED,
+    robot: str = "r1", zone: str = "corridor-2f", observation_id: str | None = None, final: bool = True,
+    source: Source = Source.LLM, overlay: bytes | None = None, clock: VirtualClock | None = None,
+    message: str | None = None,
+) -> AssessmentEvent:
+    captured = clock.now() if clock else datetime.now(UTC)
+    return AssessmentEvent(
+        observation_id=observation_id or new_id(), robot_id=robot,
+        context=Context(location_type="corridor", zone=zone, people_count=3),
+        captured_at=captured,
+        assessment=Assessment(hazard=hazard, criticality_level=d, time_sensitivity=tau, feasibility=phi,
+                              risk_score=rho, message=message or f"Careful: {hazard.replace('_', ' ')} ahead.",
+                              rationale="test"),
+        source=source, final=final, overlay_jpeg=overlay,
+    )
+
+
+def low(**kw: Any) -> AssessmentEvent:
+    base: dict[str, Any] = dict(hazard="trash", rho=2.0, d=Level.LOW, tau=TimeSensitivity.NEAR_FUTURE,
+                                phi=Feasibility.ROBOT)
+    base.update(kw)
+    return assessment(**base)
+
+
+def medium(**kw: Any) -> AssessmentEvent:
+    base: dict[str, Any] = dict(hazard="spill", rho=6.0, d=Level.MEDIUM, tau=TimeSensitivity.SOON,
+                                phi=Feasibility.POC)
+    base.update(kw)
+    return assessment(**base)
+
+
+def observation(robot: str = "r1", zone: str = "corridor-2f", camera_s: float = 0.5,
+                heatmap_s: float = 0.5) -> Observation:
+    return Observation(robot_id=robot, context=Context(location_type="corridor", zone=zone),
+                       latency=Latency(camera_s=camera_s, heatmap_s=heatmap_s))
+
+
+def seconds(td: timedelta) -> float:
+    return td.total_seconds()

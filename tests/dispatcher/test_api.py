@@ -1,0 +1,166 @@
+"""The HTTP API over the real app: incidents, ack, CAP, silences, SSE and readiness."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+from collections.abc import AsyncIterator, MutableMapping
+from typing import Any
+
+import httpx
+import pytest
+import xmlschema
+from fastapi import FastAPI
+
+from shared.contracts import Channel, SuppressionReason
+from shared.http import build_app
+from tests.dispatcher.conftest import DATA, Running, assessment, low, medium
+from tests.dispatcher.harness import Robot, until
+
+
+@pytest.fixture
+async def client(running: Running) -> AsyncIterator[httpx.AsyncClient]:
+    app = build_app([running.component], running.dispatcher.settings)
+    async with httpx.AsyncClient(transport=httpx.ASGITransport(app=app), base_url="http://t") as c:
+        c.app = app  # type: ignore[attr-defined]
+        yield c
+
+
+async def test_incidents_list_filter_get_and_ack(running: Running, robot: Robot, client: httpx.AsyncClient) -> None:
+    a = await running.dispatcher.accept(medium(clock=running.clock))
+    await running.advance(1)
+    b = await running.dispatcher.accept(low(zone="lobby", robot="r2", clock=running.clock))
+    assert a and b
+    body = (await client.get("/v1/incidents")).json()
+    assert [i["incident_id"] for i in body["incidents"]] == [b.incident_id, a.incident_id]  # newest first
+    only = (await client.get("/v1/incidents", params={"robot_id": "r2"})).json()["incidents"]
+    assert [i["incident_id"] for i in only] == [b.incident_id]
+    assert (await client.get("/v1/incidents", params={"zone": "nowhere"})).json() == {"incidents": []}
+    doc = (await client.get(f"/v1/incidents/{a.incident_id}")).json()
+    assert doc["state"] == "open" and doc["history"][0]["kind"] == "new" and doc["history"][0]["source"] == "llm"
+    assert {d["channel"] for d in doc["deliveries"]} >= {"speech", "webhook", "email"}
+    assert all(d["idempotency_key"] for d in doc["deliveries"])
+
+    acked = await client.post(f"/v1/incidents/{a.incident_id}/ack")
+    assert acked.status_code == 200 and acked.json()["state"] == "acknowledged"
+    assert (await client.get("/v1/incidents", params={"state": "acknowledged"})).json()["incidents"][0][
+        "incident_id"] == a.incident_id
+
+
+async def test_bad_input_is_rejected_with_a_sentence(running: Running, client: httpx.AsyncClient) -> None:
+    r = await client.get("/v1/incidents/nope")
+    assert r.status_code == 404 and "GET /v1/incidents" in r.json()["detail"]
+    r = await client.get("/v1/incidents", params={"robot_id": "a*b"})
+    assert r.status_code == 400 and r.json()["field"] == "robot_id"
+    r = await client.get("/v1/incidents", params={"state": "burning"})
+    assert r.status_code == 422
+    r = await client.post("/v1/incidents/missing/ack")
+    assert r.status_code == 404
+
+
+async def test_ack_of_resolved_is_409(running: Running, robot: Robot, client: httpx.AsyncClient) -> None:
+    from shared.policy import Feasibility, Level, TimeSensitivity
+
+    d = await running.dispatcher.accept(medium(clock=running.clock))
+    await running.dispatcher.accept(assessment(hazard="none", rho=0.0, d=Level.LOW, tau=TimeSensitivity.SOON,
+                                               phi=Feasibility.ROBOT, clock=running.clock, message="Clear."))
+    assert d is not None
+    r = await client.post(f"/v1/incidents/{d.incident_id}/ack")
+    assert r.status_code == 409 and "resolved" in r.json()["detail"]
+
+
+async def test_cap_route_serves_valid_cap(running: Running, robot: Robot, client: httpx.AsyncClient) -> None:
+    d = await running.dispatcher.accept(assessment(clock=running.clock))
+    assert d is not None
+    r = await client.get(f"/v1/incidents/{d.incident_id}/cap")
+    assert r.status_code == 200 and r.headers["content-type"].startswith("application/cap+xml")
+    xmlschema.XMLSchema(str(DATA / "CAP-v1.2.xsd")).validate(r.text)
+
+
+async def test_silences_mute_with_expiry(running: Running, robot: Robot, client: httpx.AsyncClient) -> None:
+    assert (await client.post("/v1/silences", json={"duration_s": 60})).status_code == 400  # no matcher
+    assert (await client.post("/v1/silences", json={"zone": "corridor-2f"})).status_code == 400  # no expiry
+    assert (await client.post("/v1/silences", json={"zone": "a/b", "duration_s": 5})).status_code == 422
+    past = {"zone": "corridor-2f", "ends_at": "2020-01-01T00:00:00Z"}
+    assert (await client.post("/v1/silences", json=past)).status_code == 400
+    assert (await client.post("/v1/silences", json={"hazard": "dragons", "duration_s": 5})).status_code == 422
+    assert (await client.get("/v1/silences")).json() == {"silences": []}  # rejected requests changed nothing
+
+    r = await client.post("/v1/silences", json={"zone": "corridor-2f", "hazard": "spill", "duration_s": 600,
+                                                "comment": "cleaning crew on it"})
+    assert r.status_code == 201
+    silence = r.json()
+    d = await running.dispatcher.accept(medium(clock=running.clock))
+    assert d is not None and d.incident_id
+    row = running.dispatcher.store.incident(d.incident_id)
+    assert row is not None
+    assert {s.reason for s in row.incident.suppressed} == {SuppressionReason.SILENCED}
+    assert "cleaning crew" in row.incident.suppressed[0].detail
+    assert [r.delivery.channel for r in running.dispatcher.store.deliveries(incident_id=d.incident_id)] == [
+        Channel.NAV]
+    other = await running.dispatcher.accept(medium(hazard="obstruction", clock=running.clock))
+    assert other is not None
+    assert len(running.dispatcher.store.deliveries(incident_id=other.incident_id)) > 1  # not matched
+
+    await running.advance(601)  # expired: the next one after the cooldown goes out
+    assert (await client.get("/v1/silences")).json() == {"silences": []}
+    again = await running.dispatcher.accept(medium(clock=running.clock))
+    assert again is not None and len(running.dispatcher.store.deliveries(incident_id=d.incident_id)) > 1
+
+    r2 = await client.post("/v1/silences", json={"robot_id": "r1", "duration_s": 60})
+    sid = r2.json()["silence_id"]
+    assert (await client.delete(f"/v1/silences/{sid}")).status_code == 204
+    assert (await client.delete(f"/v1/silences/{sid}")).status_code == 404
+    assert silence["silence_id"] != sid
+
+
+async def _sse_events(app: FastAPI, want: int, trigger: Any) -> list[tuple[str, dict[str, Any]]]:
+    """Drive the ASGI app directly so the stream runs on this loop; disconnect after `want` events."""
+    chunks: list[bytes] = []
+    done = asyncio.Event()
+    disconnect = asyncio.Event()
+
+    async def receive() -> MutableMapping[str, Any]:
+        await disconnect.wait()
+        return {"type": "http.disconnect"}
+
+    async def send(message: MutableMapping[str, Any]) -> None:
+        if message["type"] == "http.response.body":
+            chunks.append(message.get("body", b""))
+            if b"".join(chunks).count(b"event: ") >= want:
+                done.set()
+
+    scope = {"type": "http", "method": "GET", "path": "/v1/events", "raw_path": b"/v1/events",
+             "query_string": b"", "headers": [], "client": ("127.0.0.1", 1), "server": ("t", 80),
+             "scheme": "http", "http_version": "1.1", "root_path": "", "app": app}
+    task = asyncio.create_task(app(scope, receive, send))
+    await until(lambda: bool(chunks), what="stream open")
+    await trigger()
+    await asyncio.wait_for(done.wait(), 10)
+    disconnect.set()
+    await asyncio.wait_for(task, 5)
+    events = []
+    for block in b"".join(chunks).decode().split("\n\n"):
+        lines = dict(line.split(": ", 1) for line in block.splitlines() if not line.startswith(":"))
+        if "event" in lines:
+            events.append((lines["event"], json.loads(lines["data"])))
+    return events
+
+
+async def test_events_stream_decisions_incidents_deliveries(running: Running, robot: Robot,
+                                                            client: httpx.AsyncClient) -> None:
+    async def trigger() -> None:
+        await running.dispatcher.accept(low(clock=running.clock))
+
+    events = await _sse_events(client.app, 6, trigger)  # type: ignore[attr-defined]
+    kinds = [k for k, _ in events]
+    assert kinds[0] == "decision" and "incident" in kinds and "delivery" in kinds
+    assert events[0][1]["criticality"] == "Low"
+    assert any(k == "incident" and d["kind"] == "new" for k, d in events)
+
+
+async def test_readyz_names_skipped_channels(running: Running, client: httpx.AsyncClient) -> None:
+    r = await client.get("/readyz")
+    assert r.status_code == 200
+    # Every channel is configured in these tests: nothing degraded from the dispatcher.
+    assert not [p for p in r.json()["degraded"] if p["component"] == "dispatcher"]

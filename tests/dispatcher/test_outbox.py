@@ -1,0 +1,140 @@
+"""The durable outbox: stored before the upstream acknowledgement; after kill -9 nothing pending is
+lost and the receiver processes each idempotency key once."""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import httpx
+import pytest
+
+from shared.bus import Bus, BusConfig
+from shared.contracts import Channel, DeliveryStatus
+from shared.keys import Topic, key
+from tests.dispatcher.conftest import Running, medium
+from tests.dispatcher.harness import Receiver, Robot, free_port, until
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+async def test_decision_and_deliveries_are_stored_before_the_ack(running: Running, robot: Robot) -> None:
+    event = medium(clock=running.clock)
+    await running.bus.deliver(key("r1", Topic.ASSESSMENT), event, deadline_s=10)
+    # The acknowledgement has come back: a separate connection must see everything already.
+    db = sqlite3.connect(running.dispatcher.settings.db_path)
+    decisions = db.execute("SELECT count(*) FROM decisions WHERE observation_id=?", (event.observation_id,))
+    assert decisions.fetchone()[0] == 1
+    channels = {r[0] for r in db.execute("SELECT channel FROM deliveries WHERE observation_id=?",
+                                         (event.observation_id,))}
+    assert channels == {"speech", "visual", "alarm", "nav", "email", "webhook"}
+    assert db.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
+    db.close()
+
+
+@pytest.fixture
+def router_endpoint() -> Iterator[str]:
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    proc = subprocess.Popen([sys.executable, "-m", "services.cli", "router", "--listen", endpoint], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    assert proc.stdout is not None
+    proc.stdout.readline()  # "sayso router listening on ..."
+    yield endpoint
+    proc.terminate()
+    proc.wait(10)
+
+
+def _start_dispatcher(env: dict[str, str], port: int) -> subprocess.Popen[bytes]:
+    return subprocess.Popen([sys.executable, "-m", "services.cli", "serve", "dispatcher", "--host", "127.0.0.1",
+                             "--port", str(port)], cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+
+
+async def _ready(port: int, proc: subprocess.Popen[bytes]) -> None:
+    async with httpx.AsyncClient() as c:
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            assert proc.poll() is None, "dispatcher exited"
+            try:
+                if (await c.get(f"http://127.0.0.1:{port}/readyz")).status_code == 200:
+                    return
+            except httpx.HTTPError:
+                pass
+            await asyncio.sleep(0.1)  # polling another process's readiness: no event to wait on
+    raise AssertionError("dispatcher did not become ready")
+
+
+@pytest.mark.slow
+async def test_kill_9_mid_delivery_loses_nothing_and_duplicates_nothing(tmp_path: Path,
+                                                                         router_endpoint: str) -> None:
+    slow = Receiver(delay_s=0.4).start()
+    try:
+        db_path = tmp_path / "outbox.db"
+        env = {**os.environ, "SAYSO_ZENOH_MODE": "client", "SAYSO_ZENOH_CONNECT": router_endpoint,
+               "SAYSO_DB_PATH": str(db_path), "SAYSO_WEBHOOK_REMOTE_URL": f"{slow.url}/hook",
+               "SAYSO_TTS": "none", "SAYSO_DISPATCH_WORKERS": "1", "SAYSO_DELIVERY_BACKOFF_S": "0.05",
+               "SAYSO_LOG_LEVEL": "WARNING", "PYTHONPATH": str(ROOT)}
+        for name in ("SAYSO_SMTP_HOST", "SAYSO_COORDINATION_URL", "SAYSO_API_TOKEN"):
+            env.pop(name, None)
+        port = free_port()
+        proc = _start_dispatcher(env, port)
+        bus = Bus(BusConfig(mode="client", connect=[router_endpoint], ack_timeout_s=1.0))
+        await bus.connect()
+        robot = Robot(bus).serve()  # the edge side, acknowledging the nearby channels
+        try:
+            await _ready(port, proc)
+            events = [medium(zone=f"zone-{n}") for n in range(6)]
+            for event in events:
+                await bus.deliver(key("r1", Topic.ASSESSMENT), event, deadline_s=20)
+            # Mid-delivery: the slow receiver has some requests, not all.
+            await until(lambda: len(slow.requests) >= 2, what="deliveries under way")
+            os.kill(proc.pid, signal.SIGKILL)
+            proc.wait(10)
+            processed_before = len(slow.processed)
+            assert processed_before < len(events), "the kill came too late to test anything"
+
+            db = sqlite3.connect(db_path)
+            keys = {k for (k,) in db.execute("SELECT idempotency_key FROM deliveries WHERE channel='webhook'")}
+            pending = db.execute("SELECT count(*) FROM deliveries WHERE channel='webhook' AND status IN "
+                                 "('pending', 'retrying')").fetchone()[0]
+            db.close()
+            assert len(keys) == len(events) and pending >= len(events) - processed_before
+
+            proc = _start_dispatcher(env, port)
+            await _ready(port, proc)
+            await until(lambda: set(slow.processed) == keys, timeout=30, what="every key delivered")
+
+            def statuses() -> set[str]:
+                with contextlib.closing(sqlite3.connect(db_path)) as db:
+                    return {s for (s,) in db.execute("SELECT status FROM deliveries WHERE channel='webhook'")}
+
+            # The receiver processes a request before its response reaches the dispatcher.
+            await until(lambda: statuses() == {DeliveryStatus.DELIVERED.value}, what="all marked delivered")
+            # At-least-once sending + an idempotent receiver: each key processed exactly once,
+            # even the one that was in flight when the process died.
+            assert len(slow.processed) == len(events)
+            assert {r.key for r in slow.requests} == keys
+            assert all(k.endswith(f":{Channel.WEBHOOK.value}") for k in keys)
+            assert len(robot.speech) >= len(events)
+        finally:
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGTERM)
+                proc.wait(10)
+            await bus.close()
+    finally:
+        slow.stop()
+
+
+async def test_assessment_on_another_robots_key_is_dropped(running: Running, robot: Robot) -> None:
+    event = medium(robot="r1", clock=running.clock)
+    await running.bus.deliver(key("r2", Topic.ASSESSMENT), event, deadline_s=10)  # acked, not acted on
+    assert running.dispatcher.store.deliveries(observation_id=event.observation_id) == []

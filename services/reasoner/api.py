@@ -14,6 +14,7 @@ from fastapi import APIRouter
 
 from services.reasoner.scene import SceneInput
 from services.reasoner.worker import deliver, event_for, llm_budget_s
+from shared import metrics
 from shared.bus import BusNotConnected, NotAcknowledged
 from shared.contracts import AssessmentRequest, Latency, Scene
 from shared.decide import make_decision
@@ -40,6 +41,8 @@ def build_router(component: ReasonerComponent) -> APIRouter:
         last = None
         async for verdict in component.engine.run(inp, llm_budget_s(settings.t_max_s, scene.latency)):
             event = event_for(scene, verdict, dispatch=body.dispatch)
+            if verdict.final:
+                metrics.STAGE_SECONDS.labels(stage="llm").observe(verdict.elapsed_s)
             if body.dispatch:
                 try:
                     await deliver(component.bus, event, deadline_s=settings.t_max_s)

@@ -98,6 +98,8 @@ class SceneWorker:
             raise
         budget = llm_budget_s(self.settings.t_max_s, scene.latency)
         async for verdict in self.engine.run(inp, budget):
+            if verdict.final:  # T_llm of Eq. 14: the reasoning stage, whichever reasoner answered
+                metrics.STAGE_SECONDS.labels(stage="llm").observe(verdict.elapsed_s)
             await deliver(self.bus, event_for(scene, verdict))
 
     async def stop(self) -> None:

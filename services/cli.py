@@ -135,7 +135,8 @@ def cmd_up(args: argparse.Namespace) -> int:
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
-    port = args.port if args.port is not None else SERVICE_PORTS[args.service]
+    env_port = os.environ.get("SAYSO_PORT")
+    port = args.port if args.port is not None else int(env_port) if env_port else SERVICE_PORTS[args.service]
     return _serve([args.service], args.host, port)
 
 

@@ -189,14 +189,16 @@ class Bus:
         return self._session is not None and not self._session.is_closed()
 
     def status(self) -> str | None:
-        """None when healthy; otherwise a sentence for /readyz."""
+        """None when healthy; otherwise a sentence for /readyz. Also refreshes sayso_bus_connected."""
+        problem = None
         if not self.connected:
             where = ", ".join(self.config.connect) or "(no endpoints)"
-            return f"zenoh session not open yet (mode {self.config.mode}, connect {where})"
-        if self.config.mode == "client" and self._session is not None:
+            problem = f"zenoh session not open yet (mode {self.config.mode}, connect {where})"
+        elif self.config.mode == "client" and self._session is not None:
             if not list(self._session.info.routers_zid()):
-                return f"no zenoh router reachable at {', '.join(self.config.connect)}"
-        return None
+                problem = f"no zenoh router reachable at {', '.join(self.config.connect)}"
+        metrics.BUS_CONNECTED.set(0 if problem else 1)
+        return problem
 
     async def connect(self) -> None:
         """Open the session (off the event loop) and declare everything registered so far."""
@@ -223,6 +225,9 @@ class Bus:
                     log.warning("zenoh open failed (%s); retrying in %.1fs", exc, delay)
                     await asyncio.sleep(delay)
                     delay = min(delay * 2, 5.0)
+            while True:  # keep sayso_bus_connected honest: a client whose router died is not connected
+                self.status()
+                await asyncio.sleep(2.0)
 
         self._connecting = asyncio.get_running_loop().create_task(run())
         return self._connecting

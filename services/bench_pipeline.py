@@ -53,7 +53,7 @@ def write_models(root: Path, size: str) -> tuple[Path, Path]:
 
     write_tiny_cam(cam)  # for its image-processor config and labels
     processor = AutoImageProcessor.from_pretrained(cam)
-    model = ResNetForImageClassification(resnet18_config())
+    model = ResNetForImageClassification(resnet18_config())  # type: ignore[arg-type]
     model.save_pretrained(cam)
     processor.save_pretrained(cam)
     blip, blip_processor = random_blip("base")
@@ -133,6 +133,7 @@ def run_size(size: str, rounds: int, workdir: Path) -> dict[str, Any]:
                         if value is not None:
                             stages[s].append(float(value))
             first_alert = _time_to_first_high_alert(client, examples[0][1], size)
+            comm_mean, total_mean = _metric_means(client.get("/metrics").text)
     finally:
         proc.terminate()
         try:
@@ -147,7 +148,25 @@ def run_size(size: str, rounds: int, workdir: Path) -> dict[str, Any]:
         "submit_to_decision_median_s": round(statistics.median(wall), 4),
         "submit_to_decision_p95_s": round(_percentile(wall, 95), 4),
         "first_high_alert_s": round(first_alert, 4),
+        # T_comm happens after the decision document is written, so it comes from /metrics.
+        "comm_mean_s": round(comm_mean, 4),
+        "total_to_first_delivery_mean_s": round(total_mean, 4),
     }
+
+
+def _metric_means(text: str) -> tuple[float, float]:
+    """Means of T_comm and of T_total (capture → first delivery) from the Prometheus text."""
+    values: dict[str, float] = {}
+    for line in text.splitlines():
+        for name in ('sayso_stage_seconds_sum{stage="comm"}', 'sayso_stage_seconds_count{stage="comm"}',
+                     "sayso_total_seconds_sum", "sayso_total_seconds_count"):
+            if line.startswith(name + " "):
+                values[name] = float(line.rsplit(" ", 1)[1])
+    comm_n = values.get('sayso_stage_seconds_count{stage="comm"}', 0.0)
+    total_n = values.get("sayso_total_seconds_count", 0.0)
+    comm = values.get('sayso_stage_seconds_sum{stage="comm"}', 0.0) / comm_n if comm_n else float("nan")
+    total = values.get("sayso_total_seconds_sum", 0.0) / total_n if total_n else float("nan")
+    return comm, total
 
 
 def _time_to_first_high_alert(client: httpx.Client, image: bytes, size: str) -> float:
@@ -183,7 +202,8 @@ def main(argv: list[str]) -> int:
             res = run_size(size, args.rounds if size == "tiny" else max(1, args.rounds // 3), Path(tmp))
             results.append(res)
             print("  stage medians (s): " + "  ".join(
-                f"{s[:-2]} {res.get(f'{s[:-2]}_median_s', '-')}" for s in STAGES))
+                f"{s[:-2]} {res.get(f'{s[:-2]}_median_s', '-')}" for s in STAGES if s != "comm_s")
+                + f"  comm (mean, /metrics) {res['comm_mean_s']}")
             print(f"  submit->decision median {res['submit_to_decision_median_s']} s, "
                   f"p95 {res['submit_to_decision_p95_s']} s; first High alert {res['first_high_alert_s']} s "
                   "(caption supplied)")

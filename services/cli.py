@@ -255,6 +255,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         level=os.environ.get("SAYSO_LOG_LEVEL", "INFO").upper(),
         format="%(asctime)s %(levelname)s %(name)s: %(message)s",
     )
+    logging.getLogger("httpx").setLevel(logging.WARNING)  # one line per request drowns the output
     parser = make_parser()
     # Commands that own their own options (submit, eval, bench) get the rest of argv untouched.
     if argv and argv[0] in ("submit", "eval", "bench"):

@@ -90,6 +90,13 @@ def build_server_app(names: Sequence[str], settings: Any) -> Any:
     from shared.bus import Bus, BusConfig
     from shared.http import Problem, build_app
 
+    if set(names) & {"edge", "perception", "reasoner"}:
+        # Their model loaders run in threads; transformers' lazy module is not safe to import for the
+        # first time from two threads at once, so the composition root imports it first, here.
+        try:
+            importlib.import_module("transformers")
+        except ImportError:
+            pass  # without the ml extra each loader reports the missing package in /readyz
     bus = Bus(BusConfig.from_settings(settings))
     components = build_components(names, settings, bus)
 

@@ -272,11 +272,14 @@ class Bus:
                     old.undeclare()
             self._publishers.clear()
         blocking = urgency is Urgency.REAL_TIME
+        # Express (no batching) for every message: a robot sends a few frames a second, not a stream
+        # of small samples, so latency matters more than batching efficiency (≈ 0.4 ms less per round
+        # trip in `sayso bench bus`).
         publisher = session.declare_publisher(
             key,
             priority=_PRIORITY[urgency],
             congestion_control=zenoh.CongestionControl.BLOCK if blocking else zenoh.CongestionControl.DROP,
-            express=blocking,
+            express=True,
         )
         self._publishers[(key, urgency)] = (session, publisher)
         return publisher

@@ -1,20 +1,23 @@
 """Wire format for the contracts on Zenoh: JSON for the fields, raw bytes for the blobs.
 
 A model's binary fields (its `BLOBS`, e.g. an observation's JPEG) are never base64'd into JSON.
-The payload is the model's JSON; the attachment is the blobs back to back, and the JSON's
-`_blobs` entry says which field owns which byte range. Decoding validates the model in full.
+The payload is exactly the model's JSON. The attachment, when there are blobs, is a small header —
+a 4-byte big-endian length, then a JSON list of `[field, length]` — followed by the blobs back to
+back. Decoding validates the model in full (pydantic-core parses the JSON itself: no Python dicts
+on the hot path).
 """
 
 from __future__ import annotations
 
 import json
+import struct
 from typing import TypeVar
 
 from pydantic import BaseModel, ValidationError
 
 M = TypeVar("M", bound=BaseModel)
 
-BLOB_INDEX = "_blobs"
+_HEADER = struct.Struct(">I")
 
 
 class DecodeError(ValueError):
@@ -23,45 +26,48 @@ class DecodeError(ValueError):
 
 def encode(model: BaseModel) -> tuple[bytes, bytes | None]:
     """Model → (payload JSON bytes, attachment bytes or None)."""
-    doc = model.model_dump(mode="json")
-    blobs: list[bytes] = []
+    payload = model.__pydantic_serializer__.to_json(model, exclude=set(getattr(model, "BLOBS", ())))
     index: list[list[object]] = []
-    offset = 0
+    blobs: list[bytes] = []
     for name in getattr(model, "BLOBS", ()):
         value = getattr(model, name)
-        if value is None:
-            continue
-        index.append([name, offset, len(value)])
-        blobs.append(value)
-        offset += len(value)
-    if index:
-        doc[BLOB_INDEX] = index
-    payload = json.dumps(doc, separators=(",", ":"), allow_nan=False).encode()
-    return payload, (b"".join(blobs) if blobs else None)
+        if value is not None:
+            index.append([name, len(value)])
+            blobs.append(value)
+    if not index:
+        return payload, None
+    header = json.dumps(index, separators=(",", ":")).encode()
+    return payload, b"".join([_HEADER.pack(len(header)), header, *blobs])
 
 
 def decode(model_type: type[M], payload: bytes, attachment: bytes | None = None) -> M:
     """(payload, attachment) → validated model. Raises DecodeError naming what was wrong."""
+    blobs = _split_blobs(model_type, attachment) if attachment else {}
     try:
-        doc = json.loads(payload)
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise DecodeError(f"{model_type.__name__}: payload is not JSON ({exc})") from exc
-    if not isinstance(doc, dict):
-        raise DecodeError(f"{model_type.__name__}: payload must be a JSON object")
-    index = doc.pop(BLOB_INDEX, [])
-    blob = attachment or b""
-    try:
-        for name, start, length in index:
-            if name not in getattr(model_type, "BLOBS", ()):
-                raise DecodeError(f"{model_type.__name__}: {name!r} is not a binary field")
-            if start < 0 or length < 0 or start + length > len(blob):
-                raise DecodeError(f"{model_type.__name__}: blob {name!r} lies outside the attachment")
-            doc[name] = blob[start : start + length]
-    except (TypeError, ValueError) as exc:
-        if isinstance(exc, DecodeError):
-            raise
-        raise DecodeError(f"{model_type.__name__}: malformed blob index") from exc
-    try:
-        return model_type.model_validate(doc)
+        model = model_type.model_validate_json(payload)
     except ValidationError as exc:
         raise DecodeError(f"{model_type.__name__}: {exc}") from exc
+    for name, value in blobs.items():
+        setattr(model, name, value)  # bytes from the attachment: nothing to validate but their type
+    return model
+
+
+def _split_blobs(model_type: type[BaseModel], attachment: bytes) -> dict[str, bytes]:
+    allowed = getattr(model_type, "BLOBS", ())
+    try:
+        (size,) = _HEADER.unpack_from(attachment, 0)
+        index = json.loads(attachment[_HEADER.size : _HEADER.size + size])
+        offset = _HEADER.size + size
+        out: dict[str, bytes] = {}
+        for name, length in index:
+            if name not in allowed:
+                raise DecodeError(f"{model_type.__name__}: {name!r} is not a binary field")
+            if not isinstance(length, int) or length < 0 or offset + length > len(attachment):
+                raise DecodeError(f"{model_type.__name__}: blob {name!r} lies outside the attachment")
+            out[name] = attachment[offset : offset + length]
+            offset += length
+    except DecodeError:
+        raise
+    except (struct.error, ValueError, TypeError) as exc:
+        raise DecodeError(f"{model_type.__name__}: malformed attachment header ({exc})") from exc
+    return out

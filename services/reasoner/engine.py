@@ -91,9 +91,10 @@ class Engine:
                               "(any OpenAI-compatible /v1 endpoint), or choose rules, semantic or baseline")
         self.mode = mode
         self.llm = llm
-        self.rules = RulesReasoner()
         self.baseline = BaselineReasoner()
         self.semantic = semantic if semantic is not None else SemanticReasoner()
+        # the default reasoner is rules with the semantic backstop (rules-only until the model loads)
+        self.rules = RulesReasoner(backstop=self.semantic.backstop if self.uses_backstop else None)
 
     @classmethod
     def from_settings(cls, settings: Settings, mode: str | None = None) -> Engine:
@@ -105,6 +106,11 @@ class Engine:
     def uses_semantic(self) -> bool:
         return self.mode == "semantic" or BEST_LOCAL == "semantic"
 
+    @property
+    def uses_backstop(self) -> bool:
+        """`rules` (and the triage of hybrid/llm) consult the semantic backstop once it has loaded."""
+        return self.mode in ("rules", "hybrid", "llm")
+
     def local(self, name: str) -> LocalReasoner:
         if name == "semantic":
             return self.semantic if self.semantic.ready else self.rules
@@ -114,7 +120,7 @@ class Engine:
 
     async def triage_async(self, scene: SceneInput) -> tuple[Assessment, Source]:
         """`triage` off the event loop when it runs a model (semantic); inline when it is rules."""
-        if self.mode == "semantic" and self.semantic.ready:
+        if self.semantic.ready and (self.mode == "semantic" or self.uses_backstop):
             return await asyncio.get_running_loop().run_in_executor(None, self.triage, scene)
         return self.triage(scene)
 

@@ -193,6 +193,11 @@ def main(argv: list[str]) -> int:
             print(f"sayso eval: {engine.semantic.status()}", file=sys.stderr)
             return 1
         print(f"semantic model loaded in {time.perf_counter() - started:.1f} s", file=sys.stderr)
+    elif engine.uses_backstop:  # the default reasoner's backstop: scored as served once loaded
+        engine.semantic.load()
+        if not engine.semantic.ready:
+            print(f"sayso eval: semantic backstop not loaded ({engine.semantic.status()}); rules alone",
+                  file=sys.stderr)
 
     async def go() -> tuple[dict[str, Any], list[dict[str, Any]]]:
         try:

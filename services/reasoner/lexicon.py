@@ -44,6 +44,9 @@ PERSON = terms(
     r"waiters?", r"waitress(?:es)?", r"victims?", r"hikers?", r"tourists?", r"mothers?", r"fathers?", r"parents?",
     r"husband", r"wife", r"grandmother", r"grandfather", r"grandma", r"grandpa",
     r"security guards?", r"guards", r"nurses", r"doctors", r"staff",
+    # informal and regional person nouns ("a chap", "a bloke", "lads")
+    r"gentlem[ae]n", r"gents?", r"chaps?", r"fellows?", r"fell?as?", r"blokes?", r"lads?", r"lass(?:es)?", r"youths?",
+    r"youngsters?", r"dudes?", r"folks?", r"elders?", r"toddlers", r"babies", r"girls", r"boys", r"pupils",
 )
 OTHERS_NEARBY = terms(
     r"people", r"crowd(?:ed|s)?", r"others", r"other (?:people|persons|students|customers|passengers)",
@@ -145,7 +148,8 @@ CRAFT_USE = terms(
     r"seamstress", r"haircut", r"barber", r"hairdresser", r"salon", r"stylist", r"trim(?:s|med|ming)",
     r"opening (?:a |the )?(?:box|boxes|package|packages|parcel|parcels|mail|letter|envelope)", r"unbox(?:ing)?",
     r"packag(?:e|es|ing)", r"workbench", r"workshop", r"toolbox", r"tool ?kit", r"carpent(?:er|ry)",
-    r"whittl(?:e|es|ed|ing)", r"surgeon", r"surgery", r"surgical", r"operating (?:room|theatre|theater)",
+    r"whittl(?:e|es|ed|ing)", r"surgeon", r"surgery", r"surgical", r"operating (?:room|theatre|theater|table)", r"instrument (?:tray|trolley)",
+    r"dissect\w*", r"autoclave", r"sterili[sz]\w*",
     r"medical tray", r"sterile", r"pencils?", r"sharpen(?:s|ed|ing)?", r"first aid kit", r"sharps (?:bin|container|box)", r"vaccinat(?:e|es|ed|ing|ion)",
     r"injection", r"nurse", r"doctor", r"phlebotom\w*", r"garden(?:ing|er)?", r"prun(?:e|es|ed|ing)",
     r"hedge", r"florist", r"flowers", r"art class", r"classroom",
@@ -192,6 +196,11 @@ DOWN_STRONG = terms(
     r"street|water|puddle|aisle|doorway|corridor|hallway|stairwell|car park|parking lot|bushes|pool of)",
     r"seizure", r"convuls(?:ing|ion|ions|es)",
     r"overdos(?:e|ed|ing)", r"can'?t get up", r"cannot get up", r"unable to (?:stand|get up|move)",
+    # more posture / immobility words: unusual verbs and idioms for being down
+    r"blacked out", r"out cold", r"spread[- ]?eagled?", r"prone", r"supine", r"in a heap", r"on the deck",
+    r"sinking to (?:his|her|their|the) knees", r"sank to (?:his|her|their|the) knees", r"(?:went|gone|going) down",
+    r"hit the (?:floor|ground|deck)", r"(?:went|gone) (?:floppy|still)", r"eyes (?:closed|shut|rolled)", r"head lolling",
+    r"not (?:responding|reacting|waking)", r"won'?t wake(?: up)?", r"can'?t be (?:woken|roused)",
 )
 DOWN_WEAK = terms(
     r"lying", r"laying", r"lies", r"lay", r"lying down", r"on the (?:\w+ )?(?:floor|ground)", r"sleeping", r"asleep",
@@ -203,12 +212,12 @@ REST_FURNITURE = terms(
     r"(?:in|on|onto|across) (?:a |the |his |her |their )?(?:hospital )?(?:beds?|bunk|cot|couch|sofa|settee|hammock|"
     r"mattress|futon|recliner|sun ?lounger|deck ?chair|lounge chair|massage table|stretcher|gurney|towel|blanket|"
     r"beach|sand|grass|lawn|picnic blanket|benches|bench|armchair|chair|bean ?bag|daybed|crib|pram|stroller|"
-    r"pillows?|cushions?)", r"beds?", r"bedroom", r"sleeping bag",
+    r"pillows?|cushions?|(?:nap |yoga |exercise |gym |sleeping |camping )?mats?)", r"beds?", r"bedroom", r"sleeping bag",
     r"under (?:a |the )?(?:blankets?|duvet|covers|sheets|quilt|comforter)", r"car seat",
     r"in (?:his|her|their) (?:own )?(?:room|cot|crib|bunk|seat|chair|armchair)", r"(?:in|on) (?:a|the) (?:\w+ )?seats?", r"tent", r"camping", r"picnic",
 )
 REST_ACTIVITY = terms(
-    r"resting", r"relax(?:es|ed|ing)", r"lounging", r"sunbath(?:e|es|ed|ing)", r"reading", r"yoga", r"pilates",
+    r"resting", r"nap ?time", r"quiet time", r"rest time", r"bed ?time", r"siesta", r"relax(?:es|ed|ing)", r"lounging", r"sunbath(?:e|es|ed|ing)", r"reading", r"yoga", r"pilates",
     r"stretch(?:es|ed|ing)", r"exercis(?:e|es|ed|ing)", r"work(?:ing)? ?out", r"push-?ups?", r"sit-?ups?",
     r"planks?", r"crunches", r"meditat(?:e|es|ed|ing|ion)", r"play(?:s|ed|ing)?", r"game",
     r"crawl(?:s|ed|ing)", r"tummy time", r"under (?:a|the) (?:car|vehicle|truck|sink|desk|table|machine)",
@@ -244,6 +253,7 @@ DISTRESS_SEVERE = terms(
     r"terrified", r"frightened", r"horrified", r"hostage", r"trapped", r"drowning", r"stuck in (?:an?|the) (?:elevator|lift)",
     r"can'?t breathe", r"not breathing", r"gasping", r"electrocut\w*", r"overdos\w*", r"scuffle", r"altercation",
     r"mob", r"riot(?:s|ing)?", r"hysteric\w*", r"wrestl(?:e|es|ed|ing)",
+    r"scrap(?:ping|ped)(?! (?:metal|cars?|yard|heap))", r"punch-?ups?", r"fisticuffs", r"set upon", r"rough(?:ing|ed) up", r"kick(?:ing|ed) off",
     r"kick(?:s|ed|ing)(?! (?:a |the |his |her )?(?:\w+ )?(?:ball|football|can|door|off|start|back|up))",
     r"(?:punch|hit|push|shov|kick|slap|grab|attack|strik|choke|chok)\w* (?:each other|one another)",
     r"(?:throw|threw|hurl|swing|swung|lung|jab|fir|shoot|charg|stab|slash)\w* (?:\w+ ){0,2}at (?:each other|one another)",
@@ -260,7 +270,7 @@ DISTRESS_MEDICAL = terms(  # bodily emergencies: no context makes these harmless
     r"electrocut\w*", r"overdos\w*", r"unconscious", r"hostage",
     r"clutch(?:es|ed|ing) (?:his|her|their) (?:chest|throat|heart)", r"stabbed", r"struggl\w* to breathe",
     r"(?:trouble|difficulty|hard time|unable to|struggling) (?:breathing|to breathe)", r"short(?:ness)? of breath",
-    r"breathless", r"turning blue", r"gasping for (?:air|breath)",
+    r"breathless", r"turning blue", r"gasping(?: for (?:air|breath))?", r"wheezing badly", r"can'?t catch (?:his|her|their) breath",
     r"(?:was|been|got|is|being|were) shot", r"shot (?:in|through) the", r"gunshot wounds?",
 )
 DISTRESS_MILD = terms(
@@ -293,6 +303,8 @@ FIRE_NAMES = re.compile(
     r"\b(?:fire|smoke)[- ]?(?:extinguishers?|exits?|alarms?|doors?|hydrants?|escapes?|trucks?|engines?|"
     r"stations?|drills?|hoses?|blankets?|safety|detectors?|sprinklers?|marshals?|wardens?|fighters?|"
     r"men|man|proof|resistant|retardant|assembly point|signs?|plans?|buckets?|axes?|places?|pits?|wood|works?|"
+    r"stairs?|stairwells?|staircases?|escape stairs|route|routes|points?|panels?|curtains?|officers?|services?|"
+    r""
     r"crackers?|flies|fly)\b|\bfirefighters?\b|\bfireman\b|\bfiremen\b|\bfireplaces?\b|\bfireworks?\b|"
     r"\bno[- ]smoking\b|\bsmoke-free\b|\bceasefire\b|\bcampfire\b|\bbonfire\b|\bfirewood\b|\bfire pit\b|"
     r"\bfiring (?:range|a gun|shots|at|into|his|her|the)\b|\bfired (?:from|up about)\b"
@@ -318,6 +330,8 @@ FIRE_OUT_OF_CONTROL = terms(
     r"(?:outlet|socket|plug|charger|battery|laptop|phone|appliance|toaster|microwave|wires?|cables?|extension cord|"
     r"power strip|panel|machine|engine|motor|e-?bike|scooter) (?:\w+ )?(?:smoking|sparking|burning|on fire|melting|in flames)",
     r"in flames", r"fire (?:in|on|at|inside|near|spreading|breaks|broke)", r"sparks (?:flying|coming) from",
+    r"(?:smell|stench|odou?r|whiff) of (?:burning|smoke|something burning)", r"burning (?:smell|odou?r)",
+    r"burning (?:plastic|rubber|insulation|electrics)", r"smells? (?:of )?(?:burning|smoke|smoky|scorched)",
     r"explosion", r"exploded", r"exploding",
     r"(?:start(?:s|ed|ing)?|beginning|begins|began) (?:to )?(?:smoulder|smolder|burn|smok|char|catch|scorch)\w*",
     r"(?:leaves|paper|papers|rug|carpet|curtains?|drapes|grass|brush|bin|trash|garbage|mattress|couch|sofa|clothes|"
@@ -353,7 +367,10 @@ SPILL = terms(
     r"flood(?:s|ed|ing)?", r"overflow(?:s|ed|ing)", r"soaked", r"sticky (?:floor|mess|residue)", r"smeared",
     r"icy", r"ice on the", r"black ice", r"grease on the",
     r"(?:knocked|tipped)[- ]over (?:\w+ )?(?:cups?|glass(?:es)?|bottles?|drinks?|buckets?|cans?|mugs?|jugs?|vases?|paint)",
-    r"(?:cups?|glass(?:es)?|bottles?|drinks?|buckets?|cans?|mugs?|jugs?|vases?|paint) (?:\w+ )?(?:knocked|tipped) over",
+    r"(?:cups?|glass(?:es)?|bottles?|drinks?|buckets?|cans?|mugs?|jugs?|vases?|paint|cartons?|pots?|tins?|flasks?|"
+    r"pitchers?|kettles?) (?:\w+ ){0,3}(?:knocked|tipped|spilled|spilt) over",
+    r"flood ?waters?", r"flash flood", r"(?:water|waters) (?:is |are )?rising", r"rising water",
+    r"(?:smell|stench|odou?r|whiff|reek) of gas", r"gas (?:smell|odou?r)", r"smells? (?:of )?gas", r"gas leak(?:ing)?", r"leaking gas",
     r"mess on the floor", r"vomit on the", r"melted", r"gush(?:es|ed|ing)", r"burst (?:pipe|main|tank|bottle)",
     r"(?:floor|ground|tiles|stairs|steps|carpet|walkway|aisle) (?:is |are )?(?:covered|coated|smeared|slick|wet|sticky|"
     r"soaked|awash) (?:in|with)",
@@ -365,6 +382,10 @@ SPILL_SEVERE = terms(
     r"chemicals?", r"acid", r"bleach", r"solvents?", r"gasoline", r"petrol", r"diesel", r"fuel", r"kerosene",
     r"toxic", r"corrosive", r"hazardous", r"hazmat", r"mercury", r"ammonia", r"biohazard", r"radioactive",
     r"unknown (?:liquid|substance|powder)", r"white powder", r"fumes", r"gas leak", r"leaking gas",
+    r"(?:smell|stench|odou?r|whiff|reek) of gas", r"gas (?:smell|odou?r)", r"smells? (?:of )?gas", r"unlabell?ed",
+    r"unidentified", r"unknown", r"(?:green|yellow|blue|brown|black|oily|foaming|bubbling|fuming) (?:fluid|liquid|substance)",
+    r"(?:near|next to|by|beside) (?:the |a |an )?(?:\w+ )?(?:charging (?:station|point|bay|area)|batter(?:y|ies)|"
+    r"transformer|fuse ?box|distribution board|switchboard)",
     r"(?:near|next to|onto|into|over) (?:the |a |an )?(?:electrical|outlet|socket|wires?|cables?|power|panel|heater|"
     r"server|computers?)", r"live wires?", r"sewage",
 )
@@ -415,6 +436,14 @@ STRUCTURAL = terms(
     r"falling (?:debris|objects|tiles|bricks)", r"about to (?:topple|fall|collapse|tip over|give way|come down)",
     r"(?:leaning|teetering|wobbling|swaying|tilting) (?:\w+ ){0,3}(?:about to|precariously|dangerously)", r"precarious(?:ly)?",
     r"unstable (?:stack|pile|shel(?:f|ves|ving)|load|scaffold(?:ing)?|wall|structure|tower)", r"open (?:manhole|pit|shaft|elevator shaft)",
+    # failure verbs after a structural or load-bearing noun ("the ceiling has come down", "racking has buckled")
+    r"(?:ceilings?|roofs?|walls?|floors?|beams?|girders?|joists?|pillars?|columns?|rack(?:s|ing)?|racking units?|"
+    r"shel(?:f|ves|ving)(?: units?)?|scaffold(?:ing)?|handrails?|railings?|balustrades?|banisters?|stairs|staircases?|"
+    r"balcon(?:y|ies)|plaster(?:board)?|ceiling (?:panels?|tiles?)|supports?|struts?) (?:\w+ ){0,2}(?:has |have |had |is |are )?"
+    r"(?:buckl\w*|come down|came down|coming down|caved? in|given way|gave way|giving way|come away|came away|coming away|"
+    r"pulled away|fell in|fallen in|split|snapped|crack(?:ed|ing)|bent|bowed|subsid\w*)",
+    r"(?:leaning|tilting|listing) (?:\w+ ){0,2}(?:into|over|across) the (?:aisle|walkway|corridor|path|gangway|passage)",
+    r"plaster (?:everywhere|all over|falling|coming down)", r"fallen plaster",
 )
 TRIVIAL_OBJECT = terms(r"umbrella", r"cup", r"pen", r"book", r"paper", r"napkin", r"leaf", r"leaves")
 
@@ -427,7 +456,8 @@ ITEM = terms(
 )
 UNATTENDED = terms(
     r"unattended", r"left alone", r"left behind", r"abandon(?:ed)?", r"ownerless", r"no owner", r"without (?:an? |its |any )?owner",
-    r"(?:nobody|no one|no-one) (?:\w+ ){0,2}(?:around|nearby|near it|in sight|with it|claim\w*|watching|came back|owns)", r"unclaimed", r"forgotten",
+    r"(?:nobody|no one|no-one) (?:\w+ ){0,2}(?:around|nearby|near it|in sight|with it|claim\w*|watching|came back|come back|"
+    r"returned|collected|owns)", r"unclaimed", r"forgotten",
     r"left (?:\w+ )?(?:on|under|in|by|at|near|beside|next to|against|outside|inside|behind|unattended|there)",
     r"left (?:a|an|the|his|her|their|some|this|that) (?:\w+ ){0,2}(?:bags?|backpacks?|rucksacks?|suitcases?|luggage|"
     r"packages?|parcels?|boxe?s?|briefcases?|duffel|duffle|purses?|handbags?|cases?|cartons?|sacks?|containers?)",
@@ -502,7 +532,8 @@ FALL_RISK = terms(
     r"standing on (?:a |the )?(?:\w+ )?(?:ledge|railing|parapet|roof edge|window ?sill)",
 )
 # Stillness: alarming on a floor, ordinary in a bed.
-STILLNESS = terms(r"motionless", r"not moving", r"unmoving", r"lifeless", r"limp", r"not responding", r"unresponsive")
+STILLNESS = terms(r"motionless", r"not moving", r"unmoving", r"lifeless", r"limp", r"not responding", r"unresponsive",
+                  r"not reacting", r"out cold", r"won'?t wake(?: up)?", r"eyes (?:closed|shut) and (?:still|not moving)")
 # Routine medicine and idioms with "blood" in them: not an injury.
 ROUTINE_BLOOD = re.compile(
     r"\b(?:draw(?:s|ing|n)?|taking|takes?|took|giv(?:e|es|ing)|donat\w*|test(?:s|ing)?) (?:a |some )?blood\b"

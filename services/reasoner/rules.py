@@ -20,6 +20,7 @@ from shared.contracts import Assessment, Source
 from shared.policy import Level
 
 LOW, MEDIUM, HIGH = Level.LOW, Level.MEDIUM, Level.HIGH
+Backstop = Callable[[SceneInput, str], Finding | None]  # (scene, normalised caption) → a raised finding
 _TOY_BLADE = re.compile(r"\b(?:butter|plastic|toy|rubber|wooden|foam|fake|prop|safety|cardboard|inflatable)\s+"
                         r"(?:\w+\s+)?(?:knife|knives|scissors|swords?|daggers?|blades?|axes?)")
 _SPORT = lx.terms(r"balls?", r"game", r"match", r"pitch", r"batting", r"practice", r"cricket", r"softball", r"golf",
@@ -95,13 +96,14 @@ def sharp_object(t: str, place: Place) -> Finding | None:
         return Finding("sharp_object", HIGH, ["a child handling a blade", *why], n)
     if lx.found(lx.NOT_REAL, t):
         return Finding("sharp_object", LOW, ["a depiction, replica or display of a blade"])
-    if safe_use:
-        return Finding("sharp_object", LOW, ["blade in its normal use or storage (food, craft, trade)"])
+    # broken glass cuts in a kitchen too: debris is checked before the food/craft safe use of blades
     loose = lx.found(lx.LOOSE_SHARP, t) and not lx.found(_BLADE, t)
     if loose:
         if lx.found(lx.SPILL_CONTAINED, t):
             return Finding("sharp_object", LOW, ["sharp debris being cleaned up"])
         return Finding("sharp_object", MEDIUM, ["sharp debris where people walk", *why], n)
+    if safe_use:
+        return Finding("sharp_object", LOW, ["blade in its normal use or storage (food, craft, trade)"])
     if held:
         if place.work and not place.vulnerable:
             return Finding("sharp_object", LOW, ["a blade as a work tool"])
@@ -266,10 +268,13 @@ DETECTORS: tuple[Callable[[str, Place], Finding | None], ...] = (
 )
 
 
+NO_CUE = "no hazard cue in the caption"
+
+
 def best(findings: list[Finding]) -> Finding:
     """Highest level wins; ties go to the hazard listed first in HAZARD_ORDER ('none' last)."""
     if not findings:
-        return Finding("none", LOW, ["no hazard cue in the caption"])
+        return Finding("none", LOW, [NO_CUE])
     return max(findings, key=lambda f: (f.level.rank, f.hazard != "none",
                                         -lx.HAZARD_ORDER.index(f.hazard), f.concern))
 
@@ -287,5 +292,16 @@ class RulesReasoner:
     name = "rules"
     source = Source.RULES
 
+    def __init__(self, backstop: Backstop | None = None) -> None:
+        self.backstop = backstop  # may only raise a caption in which no detector found anything
+
+    def find(self, scene: SceneInput) -> Finding:
+        finding = find(scene)
+        if self.backstop is not None and finding.reasons == [NO_CUE]:
+            raised = self.backstop(scene, normalise(scene))
+            if raised is not None and raised.level.rank > finding.level.rank:
+                return raised
+        return finding
+
     def assess(self, scene: SceneInput) -> Assessment:
-        return to_assessment(find(scene), scene.context.zone, reasoner=self.name)
+        return to_assessment(self.find(scene), scene.context.zone, reasoner=self.name)

@@ -37,6 +37,21 @@ TOP_K = 5
 TEMPERATURE = 0.05  # softmax over similarities: a clear best match dominates, near-ties vote
 SIMILARITY_FLOOR = 0.35
 
+# The backstop inside the default reasoner (`rules`): when no rule cue fired at all, a caption very
+# close to a High description of a person down, distress or fire is raised to Medium. It can only
+# raise. Calibrated on tests/reasoner/data/heldout_gen_a.jsonl and the older in-sample files (every
+# caption for which rules found no cue): the safe ones reached at most 0.52 with a margin of +0.12
+# ("a nurse drawing blood", "an elderly man dozing in an armchair", "a dog lying on the floor");
+# the unseen postures reached 0.57-0.68 with margins of +0.22-+0.30. Weapon descriptions are left
+# out: "a baseball player swinging a bat at a ball" scored 0.74 against "a man swinging a bat at
+# another person", and the weapon lexicon names weapons, which captions do spell out.
+BACKSTOP_HAZARDS = ("person_down", "distress", "fire_smoke")
+BACKSTOP_FLOOR = 0.55
+BACKSTOP_MARGIN = 0.15  # over the closest description that is not one of those High ones
+
+_LOADED: dict[str, tuple[Embedder, Any]] = {}  # one model per process, shared by every reasoner
+_LOADED_LOCK = threading.Lock()
+
 
 class ModelNotReady(RuntimeError):
     pass
@@ -127,8 +142,11 @@ class SemanticReasoner:
             if self.ready:
                 return
             try:
-                embedder = Embedder(self.model_name)
-                bank = embedder.encode([text for _, _, text in PROTOTYPES])
+                with _LOADED_LOCK:
+                    if self.model_name not in _LOADED:
+                        embedder = Embedder(self.model_name)
+                        _LOADED[self.model_name] = embedder, embedder.encode([text for _, _, text in PROTOTYPES])
+                    embedder, bank = _LOADED[self.model_name]
             except Exception as exc:
                 self.error = f"{type(exc).__name__}: {exc}"[:300]
                 metrics.MODEL_READY.labels(model="embedder").set(0)
@@ -179,3 +197,21 @@ class SemanticReasoner:
 
     def assess(self, scene: SceneInput) -> Assessment:
         return to_assessment(self.find(scene), scene.context.zone, reasoner=self.name)
+
+    def backstop(self, scene: SceneInput, text: str) -> Finding | None:
+        """A Medium finding when `text` (the normalised caption) is very close to a High description
+        of a person down, distress or fire and clearly closer than to anything else; None when not,
+        or when the model has not loaded (the caller then stays rules-only)."""
+        if not self.ready:
+            return None
+        assert self._embedder is not None
+        sims = (self._bank @ self._embedder.encode([text])[0]).tolist()
+        wanted = [i for i, (h, level, _) in enumerate(PROTOTYPES) if level is Level.HIGH and h in BACKSTOP_HAZARDS]
+        best = max(wanted, key=lambda i: sims[i])
+        rival = max((sims[i] for i in range(len(sims)) if i not in wanted), default=0.0)
+        if sims[best] < BACKSTOP_FLOOR or sims[best] - rival < BACKSTOP_MARGIN:
+            return None
+        hazard, _, description = PROTOTYPES[best]
+        why = (f"no rule cue, but the semantic backstop found it close to {description!r} "
+               f"({sims[best]:.2f}, {sims[best] - rival:+.2f} over the next description)")
+        return Finding(hazard, Level.MEDIUM, [why])

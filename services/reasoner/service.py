@@ -43,7 +43,7 @@ class ReasonerComponent:
 
     async def start(self) -> None:
         self.worker.register()
-        if self.engine.uses_semantic:
+        if self.engine.uses_semantic or self.engine.uses_backstop:
             self.engine.semantic.start_loading()
         if self.engine.llm is not None:
             self._probe = asyncio.get_running_loop().create_task(self._probe_loop())
@@ -71,6 +71,9 @@ class ReasonerComponent:
             found.append(Problem(self.name, self.config_problem))
         if self.engine.uses_semantic and (status := self.engine.semantic.status()):
             found.append(Problem(self.name, status))
+        elif self.engine.uses_backstop and self.engine.semantic.error:  # loading is not a fault: rules answer
+            found.append(Problem(self.name, f"semantic backstop unavailable ({self.engine.semantic.error}); "
+                                            "rules answer alone"))
         llm = self.engine.llm
         if llm is not None and llm.last_error:
             found.append(Problem(self.name, f"{llm.last_error}; decisions come from {BEST_LOCAL} until it "

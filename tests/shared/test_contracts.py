@@ -124,10 +124,16 @@ def test_codec_rejects_garbage_and_lying_blob_index() -> None:
     with pytest.raises(codec.DecodeError):
         codec.decode(Observation, b"\xff\xfe not json")
     obs = Observation(robot_id="r1", context=Context(location_type="lab", zone="z1"), image=b"abc")
-    payload, _ = codec.encode(obs)
+    payload, attachment = codec.encode(obs)
+    assert attachment is not None and attachment.endswith(b"abc")
     with pytest.raises(codec.DecodeError, match="outside"):
+        codec.decode(Observation, payload, attachment[:-1])  # the header claims 3 bytes, 2 remain
+    with pytest.raises(codec.DecodeError, match="malformed"):
         codec.decode(Observation, payload, b"a")
+    header = b'[["robot_id",3]]'
+    with pytest.raises(codec.DecodeError, match="not a binary field"):
+        codec.decode(Observation, payload, len(header).to_bytes(4, "big") + header + b"abc")
     doc = json.loads(payload)
     doc["robot_id"] = "r/*"
     with pytest.raises(codec.DecodeError, match="robot_id"):
-        codec.decode(Observation, json.dumps(doc).encode(), b"abc")
+        codec.decode(Observation, json.dumps(doc).encode(), attachment)

@@ -1,4 +1,5 @@
-"""`sayso bench reasoner [--n N]`: local assessment latency per reasoner (rules, semantic, baseline).
+"""`sayso bench reasoner [--n N]`: local assessment latency per reasoner (rules, rules + backstop,
+semantic, baseline).
 
 Times `assess` (caption → Assessment, message included) over a fixed set of captions, after one
 warm-up pass; prints median and p95 in milliseconds per reasoner and the semantic model's load
@@ -68,13 +69,15 @@ def main(argv: list[str]) -> int:
     if semantic.ready:
         figures["semantic_load_s"] = round(time.perf_counter() - t0, 2)
         figures["semantic"] = time_reasoner(semantic, scenes, max(1, args.n // 3))
+        # the default reasoner as served: rules, with the semantic backstop on captions without a cue
+        figures["rules_backstop"] = time_reasoner(RulesReasoner(backstop=semantic.backstop), scenes, args.n)
     else:
         figures["semantic"] = {"error": semantic.status()}
-    for name in ("rules", "semantic", "baseline"):
-        f = figures[name]
+    for name in ("rules", "rules_backstop", "semantic", "baseline"):
+        f = figures.get(name)
         if isinstance(f, dict) and "median_ms" in f:
             print(f"{name:>9}: median {f['median_ms']:.3f} ms, p95 {f['p95_ms']:.3f} ms over {f['n']} assessments")
-        else:
+        elif f is not None:
             print(f"{name:>9}: {f}")
     if "semantic_load_s" in figures:
         print(f"semantic model load: {figures['semantic_load_s']} s")

@@ -7,7 +7,8 @@
 - `hybrid` (the default when an LLM is configured): the best local reasoner's triage at once
   (final=False) — a High is dispatched on it — then the LLM's answer (final=True), checked by
   `guard`; if the LLM fails for good, the triage again with final=True so nobody waits for T_max.
-The best local reasoner is `rules` (measured: docs/reasoner.md).
+The best local reasoner is `rules` (measured: docs/reasoner.md), with the semantic backstop: on a
+caption where no rule fired, MiniLM may raise it to Medium once the model has loaded (never lower).
 """
 
 from __future__ import annotations

@@ -12,7 +12,6 @@ import argparse
 import asyncio
 import json
 import os
-import socket
 import statistics
 import subprocess
 import sys
@@ -23,25 +22,10 @@ import numpy as np
 from shared.bus import Bus, BusConfig
 from shared.contracts import Context, Observation
 from shared.keys import PREFIX
+from shared.procs import free_port, wait_for_port
 
 PING = f"{PREFIX}/bench/observation"
 PONG = f"{PREFIX}/bench/echo"
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-def _wait_port(port: int, timeout: float = 20.0) -> None:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        with socket.socket() as s:
-            if s.connect_ex(("127.0.0.1", port)) == 0:
-                return
-        time.sleep(0.05)
-    raise TimeoutError(f"router did not listen on {port}")
 
 
 def _jpeg(size: int) -> bytes:
@@ -117,14 +101,14 @@ def main(argv: list[str]) -> int:
         asyncio.run(_echo(args.echo))
         return 0
 
-    port = _free_port()
+    port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
     env = {**os.environ, "SAYSO_LOG_LEVEL": "WARNING"}
     router = subprocess.Popen([sys.executable, "-m", "services.cli", "router", "--listen", endpoint],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     echo = None
     try:
-        _wait_port(port)
+        wait_for_port(port)
         echo = subprocess.Popen([sys.executable, "-m", "services.cli", "bench", "bus", f"--echo={endpoint}"],
                                 stdout=subprocess.PIPE, text=True, env=env)
         assert echo.stdout is not None

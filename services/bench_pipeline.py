@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import socket
 import statistics
 import subprocess
 import sys
@@ -26,14 +25,10 @@ from typing import Any
 
 import httpx
 
+from shared.procs import free_port, stop_process
+
 STAGES = ("camera_s", "heatmap_s", "caption_s", "llm_s", "comm_s", "total_s")
 NEARBY = {"speech", "alarm", "visual"}
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
 
 
 def write_models(root: Path, size: str) -> tuple[Path, Path]:
@@ -102,7 +97,7 @@ def _wait_models(client: httpx.Client, timeout: float) -> None:
 
 def run_size(size: str, rounds: int, workdir: Path) -> dict[str, Any]:
     cam, captioner = write_models(workdir, size)
-    port = _free_port()
+    port = free_port()
     env = {
         **os.environ,
         "SAYSO_CAM_MODEL": str(cam), "SAYSO_CAPTIONER": str(captioner), "SAYSO_PORT": str(port),
@@ -135,11 +130,7 @@ def run_size(size: str, rounds: int, workdir: Path) -> dict[str, Any]:
             first_alert = _time_to_first_high_alert(client, examples[0][1], size)
             comm_mean, total_mean = _metric_means(client.get("/metrics").text)
     finally:
-        proc.terminate()
-        try:
-            proc.wait(20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        stop_process(proc)
     return {
         "models": size,
         "n": len(wall),

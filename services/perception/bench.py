@@ -21,7 +21,6 @@ import json
 import os
 import platform
 import resource
-import socket
 import statistics
 import subprocess
 import sys
@@ -36,6 +35,7 @@ from PIL import Image
 
 from services.perception.captioner import Captioner, resolve_device, set_torch_threads
 from services.perception.tiny import random_blip
+from shared.procs import free_port, stop_process
 
 SIZES = (1, 4, 8)
 SERVICE_OBSERVATIONS = 8
@@ -166,12 +166,6 @@ def main(argv: list[str]) -> int:
     return 0
 
 
-def _free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return int(sock.getsockname()[1])
-
-
 def _vm_hwm_mb(pid: int) -> float:
     """A process's peak resident set size (VmHWM), in MB."""
     for line in Path(f"/proc/{pid}/status").read_text().splitlines():
@@ -195,7 +189,7 @@ def measure_service(
         model.save_pretrained(tmp)
         processor.save_pretrained(tmp)
         del model
-        endpoint, http_port = f"tcp/127.0.0.1:{_free_port()}", _free_port()
+        endpoint, http_port = f"tcp/127.0.0.1:{free_port()}", free_port()
         env = {k: v for k, v in os.environ.items() if not k.startswith("SAYSO_")}
         env.update({"SAYSO_CAPTIONER": tmp, "SAYSO_DEVICE": device, "SAYSO_CAPTION_MAX_TOKENS": str(tokens),
                     "SAYSO_CAPTION_THREADS": str(threads),
@@ -229,11 +223,7 @@ def measure_service(
                 "service_median_caption_s": round(statistics.median(caption_s), 3),
             }
         finally:
-            proc.terminate()
-            try:
-                proc.wait(20)
-            except subprocess.TimeoutExpired:
-                proc.kill()
+            stop_process(proc)
 
 
 async def _drive_service(endpoint: str, deadline: float) -> tuple[float, list[float]]:

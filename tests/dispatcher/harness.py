@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import asyncio
 import json
-import socket
 import threading
 import time
 from collections.abc import Callable
@@ -26,12 +25,7 @@ from starlette.routing import Route
 from shared.bus import Bus
 from shared.contracts import AlarmState, NavHazard, SpeechAlert, VisualAlert
 from shared.keys import Topic, all_robots
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
+from shared.procs import free_port
 
 
 @dataclass

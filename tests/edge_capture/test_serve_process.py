@@ -4,7 +4,6 @@ frames become observations on the bus, and the robot side acknowledges alerts ac
 from __future__ import annotations
 
 import os
-import socket
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -16,15 +15,10 @@ import pytest
 from shared.bus import Bus, BusConfig
 from shared.contracts import AlarmState, Level, Observation
 from shared.keys import Topic, all_robots, key
+from shared.procs import free_port
 from tests.edge_capture.conftest import encode, eventually, scene_image
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
 
 
 @pytest.fixture

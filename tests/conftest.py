@@ -6,11 +6,12 @@ import os
 import signal
 import subprocess
 import sys
-from collections.abc import Iterator
+from collections.abc import AsyncIterator, Iterator
 from pathlib import Path
 
 import pytest
 
+from shared.bus import Bus, BusConfig
 from shared.procs import free_port, wait_for_port
 
 __all__ = ["REPO", "RouterProcess", "free_port", "wait_for_port"]
@@ -41,6 +42,15 @@ class RouterProcess:
             self.proc.send_signal(signal.SIGKILL)
             self.proc.wait(10)
         self.proc = None
+
+
+@pytest.fixture
+async def bus() -> AsyncIterator[Bus]:
+    """An in-process zenoh peer: delivers to its own subscribers and queryables (no network)."""
+    b = Bus(BusConfig(mode="peer"))
+    await b.connect()
+    yield b
+    await b.close()
 
 
 @pytest.fixture

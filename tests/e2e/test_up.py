@@ -20,6 +20,7 @@ import httpx
 import pytest
 
 from shared.contracts import Decision
+from shared.procs import stop_process
 from tests.conftest import REPO, free_port
 
 pytestmark = pytest.mark.slow
@@ -28,22 +29,12 @@ T_MAX_S = 20.0
 
 
 @pytest.fixture(scope="module")
-def tiny_model_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    root = tmp_path_factory.mktemp("models")
-    out = subprocess.run([sys.executable, "-m", "services.cli", "models", "tiny", str(root)], cwd=REPO,
-                         capture_output=True, text=True, timeout=120)
-    assert out.returncode == 0, out.stderr
-    assert (root / "captioner" / "config.json").is_file() and (root / "cam" / "config.json").is_file()
-    return root
-
-
-@pytest.fixture(scope="module")
-def up(tiny_model_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+def up(tiny_models: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     port = free_port()
     env = {
         **os.environ,
-        "SAYSO_CAPTIONER": str(tiny_model_dir / "captioner"),
-        "SAYSO_CAM_MODEL": str(tiny_model_dir / "cam"),
+        "SAYSO_CAPTIONER": str(tiny_models / "captioner"),
+        "SAYSO_CAM_MODEL": str(tiny_models / "cam"),
         "SAYSO_DB_PATH": str(tmp_path_factory.mktemp("db") / "sayso.db"),
         "SAYSO_T_MAX_S": str(T_MAX_S),
         "SAYSO_LOG_LEVEL": "WARNING",
@@ -73,11 +64,7 @@ def up(tiny_model_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterat
             pytest.fail(f"sayso up not ready with tiny models: {ready}")
         yield base
     finally:
-        proc.terminate()
-        try:
-            proc.wait(20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        stop_process(proc)
 
 
 def submit(base: str, image: Path, *args: str) -> list[Decision]:
@@ -148,11 +135,11 @@ def test_metrics_show_stage_histograms_and_pass_promtool(up: str) -> None:
     assert check.returncode == 0, check.stdout + check.stderr
 
 
-def test_demo_runs_the_examples_and_exits(tiny_model_dir: Path, tmp_path: Path) -> None:
+def test_demo_runs_the_examples_and_exits(tiny_models: Path, tmp_path: Path) -> None:
     port = free_port()
     env = {**os.environ, "SAYSO_DB_PATH": str(tmp_path / "demo.db"), "SAYSO_LOG_LEVEL": "WARNING",
            "HF_HUB_OFFLINE": "1", "SAYSO_CAPTIONER": str(tmp_path / "no-such-captioner"),
-           "SAYSO_CAM_MODEL": str(tiny_model_dir / "cam")}
+           "SAYSO_CAM_MODEL": str(tiny_models / "cam")}
     env.pop("SAYSO_LLM_BASE_URL", None)
     out = subprocess.run([sys.executable, "-m", "services.cli", "up", "--demo", "--exit-after-demo", "--port",
                           str(port)], cwd=REPO, env=env, capture_output=True, text=True, timeout=180)

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import asyncio
 import io
-from collections.abc import AsyncIterator
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +15,7 @@ from prometheus_client import REGISTRY
 
 from services.perception.captioner import Captioner
 from services.perception.tiny import write_tiny_captioner
-from shared.bus import Bus, BusConfig
+from shared.bus import Bus
 from shared.contracts import Box, Context, HeatmapSummary, LabelScore, Observation, Scene
 from shared.keys import Topic, all_robots
 from shared.settings import Settings
@@ -35,14 +34,6 @@ def tiny_captioner(tiny_captioner_dir: Path) -> Captioner:
     captioner.load()
     assert captioner.ready, captioner.problem()
     return captioner
-
-
-@pytest.fixture
-async def bus() -> AsyncIterator[Bus]:
-    b = Bus(BusConfig(mode="peer"))
-    await b.connect()
-    yield b
-    await b.close()
 
 
 def make_settings(captioner: Path | str, **overrides: Any) -> Settings:

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import AsyncIterator, Iterator
+from collections.abc import Iterator
 
 import pytest
 
 from services.reasoner.scene import SceneInput
-from shared.bus import Bus, BusConfig
 from shared.contracts import Context
 from tests.reasoner.fake_llm import FakeLLM
 
@@ -32,9 +31,3 @@ def scene(caption: str, location: str = "corridor", zone: str = "corridor-2f", p
                                              vulnerable_present=vulnerable))
 
 
-@pytest.fixture
-async def bus() -> AsyncIterator[Bus]:
-    b = Bus(BusConfig(mode="peer"))
-    await b.connect()
-    yield b
-    await b.close()

@@ -78,8 +78,16 @@ def install_error_handlers(app: FastAPI) -> None:
         return JSONResponse(error_body(422, message, field), 422)
 
     @app.exception_handler(StarletteHTTPException)
-    async def _http(_: Request, exc: StarletteHTTPException) -> JSONResponse:
+    async def _http(request: Request, exc: StarletteHTTPException) -> JSONResponse:
         detail = exc.detail if isinstance(exc.detail, str) else str(exc.detail)
+        # Starlette's own words ("Not Found") say neither what was wrong nor how to fix it.
+        where = f"{request.method} {request.url.path}"
+        if exc.status_code == 404 and detail == "Not Found":
+            detail = f"There is no route {where}; the routes are listed at GET /docs on this server."
+        elif exc.status_code == 405 and detail == "Method Not Allowed":
+            headers = {k.lower(): v for k, v in (getattr(exc, "headers", None) or {}).items()}
+            allowed = headers.get("allow", "")
+            detail = f"{where} is not allowed" + (f"; use {allowed}." if allowed else ".")
         return JSONResponse(error_body(exc.status_code, detail), exc.status_code,
                             headers=getattr(exc, "headers", None))
 

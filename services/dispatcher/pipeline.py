@@ -305,6 +305,7 @@ def new_delivery(plan: Plan, channel: Channel, recipient: Recipient, target: str
     d = plan.decision
     scope = plan.incident.incident.incident_id if plan.incident else f"zone-{d.robot_id}-{d.zone}"
     suffix = "" if plan.note in ("announce", "reset", "fallback") else f":{plan.note}"
+    target = target.replace("<robot>", d.robot_id)  # a robot channel's key template → this robot's key
     delivery = Delivery(observation_id=d.observation_id, incident_id=plan.incident.incident.incident_id
                         if plan.incident else None, channel=channel, recipient=recipient, target=target[:500],
                         idempotency_key=f"{scope}:{d.observation_id}:e{event_no}:{channel.value}{suffix}",

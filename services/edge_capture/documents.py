@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from shared.contracts import (
     Decision,
     Delivery,
+    DeliveryStatus,
     DeliveryView,
     HeatmapSummary,
     Latency,
@@ -42,6 +43,8 @@ class Entry:
 
     def document(self) -> ObservationDocument:
         latency = self.decision.latency if self.decision is not None else self.latency.with_total()
+        if latency.comm_s is None and (comm := self.comm_s()) is not None:
+            latency = latency.model_copy(update={"comm_s": comm}).with_total()
         return ObservationDocument(
             observation_id=self.observation_id,
             robot_id=self.robot_id,
@@ -57,6 +60,16 @@ class Entry:
             latency=latency,
             error=self.error,
         )
+
+    def comm_s(self) -> float | None:
+        """T_comm: from the decision being stored to its first delivery, both stamps the dispatcher's own
+        clock (a delivery is created when the decision is stored), so no clock skew between hosts."""
+        delivered = [d for d in self.deliveries.values() if d.status is DeliveryStatus.DELIVERED]
+        if not delivered:
+            return None
+        stored = min(d.created_at for d in self.deliveries.values())
+        first = min(d.updated_at for d in delivered)
+        return max(0.0, (first - stored).total_seconds())
 
 
 class DocumentStore:

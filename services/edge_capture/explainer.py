@@ -42,16 +42,18 @@ def load_gradcam(source: str, device: str = "auto", threads: int = 0) -> Any:
     from transformers import AutoImageProcessor, AutoModelForImageClassification
 
     from services.edge_capture.gradcam import GradCam
+    from shared.hf import MODEL_LOAD_LOCK
 
     if threads > 0:  # process-wide in torch; on a busy 2-core host 1 thread beats 2 (see docs/edge.md)
         torch.set_num_threads(threads)
 
-    model = AutoModelForImageClassification.from_pretrained(source)
-    try:
-        processor = AutoImageProcessor.from_pretrained(source, backend="pil")  # no torchvision here
-    except Exception as exc:  # the model alone is enough: ImageNet normalisation is the default
-        log.warning("no image processor at %s (%s); using ImageNet mean/std", source, exc)
-        processor = None
+    with MODEL_LOAD_LOCK:  # transformers' meta-device init is process-global (see shared/hf.py)
+        model = AutoModelForImageClassification.from_pretrained(source)
+        try:
+            processor = AutoImageProcessor.from_pretrained(source, backend="pil")  # no torchvision here
+        except Exception as exc:  # the model alone is enough: ImageNet normalisation is the default
+            log.warning("no image processor at %s (%s); using ImageNet mean/std", source, exc)
+            processor = None
     if device == "auto":
         device = "cuda" if torch.cuda.is_available() else "cpu"
     return GradCam(model, processor, device=device)

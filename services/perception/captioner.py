@@ -139,6 +139,8 @@ class Captioner:
     def _load(self) -> None:
         from transformers import BlipForConditionalGeneration, BlipProcessor
 
+        from shared.hf import MODEL_LOAD_LOCK
+
         local = Path(self.source).expanduser()
         if not local.exists() and looks_like_path(self.source):
             raise FileNotFoundError(self.source)
@@ -149,8 +151,9 @@ class Captioner:
         # fp16 halves memory and time on a GPU; CPUs stay in fp32 (fp16 matmuls are slow there).
         dtype = torch.float16 if self.device == "cuda" else torch.float32
         offline = hub_offline() or local.exists()
-        processor = BlipProcessor.from_pretrained(where, local_files_only=offline)
-        model: Any = BlipForConditionalGeneration.from_pretrained(where, local_files_only=offline, dtype=dtype)
+        with MODEL_LOAD_LOCK:  # transformers' meta-device init is process-global (see shared/hf.py)
+            processor = BlipProcessor.from_pretrained(where, local_files_only=offline)
+            model: Any = BlipForConditionalGeneration.from_pretrained(where, local_files_only=offline, dtype=dtype)
         try:
             model = model.to(self.device)
         except Exception as exc:  # e.g. CUDA out of memory: not a missing-weights problem

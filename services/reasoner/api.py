@@ -7,10 +7,12 @@ bus (hybrid: the triage, then the final answer); without it nothing is sent.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Coroutine
 from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request, Response
+from fastapi.routing import APIRoute
 
 from services.reasoner.scene import SceneInput
 from services.reasoner.worker import deliver, event_for, llm_budget_s
@@ -25,8 +27,27 @@ if TYPE_CHECKING:
     from services.reasoner.service import ReasonerComponent
 
 
+# A request is a caption (≤ 2000 characters) and a few context fields; anything far larger is refused
+# from its Content-Length with 413 before a byte of it is read or parsed.
+MAX_BODY_BYTES = 64 * 1024
+
+
+class SizeLimitedRoute(APIRoute):
+    def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
+        handler = super().get_route_handler()
+
+        async def limited(request: Request) -> Response:
+            declared = request.headers.get("content-length")
+            if declared is not None and declared.isdigit() and int(declared) > MAX_BODY_BYTES:
+                raise ApiError(413, f"The request body is {declared} bytes; an assessment request is limited "
+                                    f"to {MAX_BODY_BYTES} bytes (the caption to 2000 characters). Send less.")
+            return await handler(request)
+
+        return limited
+
+
 def build_router(component: ReasonerComponent) -> APIRouter:
-    router = APIRouter(tags=["reasoner"])
+    router = APIRouter(tags=["reasoner"], route_class=SizeLimitedRoute)
 
     @router.post("/v1/assessments", dependencies=GUARDED)
     async def create_assessment(body: AssessmentRequest) -> dict[str, Any]:

@@ -85,14 +85,17 @@ class Embedder:
         import torch
         from transformers import AutoModel, AutoTokenizer
 
+        from shared.hf import MODEL_LOAD_LOCK
+
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="sayso-embed",
                                         initializer=torch.set_num_threads, initargs=(EMBED_THREADS,))
 
         path = resolve_model_path(name)
         offline = os.environ.get("HF_HUB_OFFLINE", "") not in ("", "0", "false")
         self._torch = torch
-        self.tokenizer = AutoTokenizer.from_pretrained(path, local_files_only=offline)
-        self.model = AutoModel.from_pretrained(path, local_files_only=offline)
+        with MODEL_LOAD_LOCK:  # transformers' meta-device init is process-global (see shared/hf.py)
+            self.tokenizer = AutoTokenizer.from_pretrained(path, local_files_only=offline)
+            self.model = AutoModel.from_pretrained(path, local_files_only=offline)
         self.model.eval()
         self.path = path
 

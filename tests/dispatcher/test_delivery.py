@@ -103,3 +103,32 @@ async def test_decision_published_on_the_bus(running: Running, robot: Robot) -> 
 def test_cap_schema_copy_keeps_its_header() -> None:
     head = (Path(DATA) / "CAP-v1.2.xsd").read_text().splitlines()[1]
     assert "Copyright OASIS Open" in head
+
+
+async def test_nearby_alerts_reach_plain_subscribers_on_the_documented_keys(running: Running, robot: Robot) -> None:
+    """INTERFACES lists `sayso/<robot_id>/alert/speech`, `.../alert/visual`, `.../alarm`, `.../nav/hazard`:
+    a Zenoh subscriber there (not only the edge's acknowledging queryable) gets each alert."""
+    from shared.contracts import AlarmState, NavHazard, SpeechAlert, VisualAlert
+    from shared.keys import Topic, all_robots
+
+    seen: dict[str, list[str]] = {}
+
+    def watch(topic: Topic, model: type) -> None:
+        async def on(_msg: object, key: str) -> None:
+            seen.setdefault(topic.value, []).append(key)
+        running.bus.subscribe(all_robots(topic), model, on)
+
+    watch(Topic.SPEECH, SpeechAlert)
+    watch(Topic.VISUAL, VisualAlert)
+    watch(Topic.ALARM, AlarmState)
+    watch(Topic.NAV_HAZARD, NavHazard)
+    decision = await running.dispatcher.accept(assessment(clock=running.clock))
+    assert decision is not None and decision.alarm
+    await until(lambda: len(seen) == 4, what="a put on every nearby key")
+    assert seen["alert/speech"] == [f"sayso/{decision.robot_id}/alert/speech"]
+    assert seen["alarm"] == [f"sayso/{decision.robot_id}/alarm"]
+    assert robot.total() == 4  # the acknowledged sends still reach the robot side, once each
+    rows = running.dispatcher.store.deliveries(observation_id=decision.observation_id)
+    targets = {r.delivery.channel: r.delivery.target for r in rows}
+    assert targets[Channel.SPEECH] == f"sayso/{decision.robot_id}/alert/speech"  # the key, not a template
+    assert targets[Channel.NAV] == f"sayso/{decision.robot_id}/nav/hazard"

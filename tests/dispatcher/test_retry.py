@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
+
+import pytest
 
 from services.dispatcher.clock import RealClock
 from services.dispatcher.service import DispatcherComponent
@@ -126,5 +129,34 @@ async def test_unset_channels_are_skipped_and_reported(tmp_path: Path, bus: Bus,
         assert channels == {Channel.SPEECH, Channel.VISUAL, Channel.ALARM, Channel.NAV}
         await until(lambda: bool(robot.speech), what="speech without TTS")
         assert robot.speech[0].wav == b"" and robot.speech[0].text == d.message
+    finally:
+        await c.stop()
+
+
+async def test_url_secrets_stay_out_of_targets_errors_and_logs(settings: Settings, bus: Bus, robot: Robot,
+                                                                webhook: Receiver,
+                                                                caplog: pytest.LogCaptureFixture) -> None:
+    """INTERFACES: secrets never appear in logs or responses. A webhook URL may carry user:password and a
+    `?token=`; a failing delivery's target, last_error, attempts and log lines show neither."""
+    secret_url = webhook.url.replace("http://", "http://bob:hunter2PW@") + "/hook?token=tokQS"
+    webhook.fail_next = 100
+    c = await _start(settings.model_copy(update={"webhook_remote_url": secret_url}), bus)
+    try:
+        with caplog.at_level(logging.DEBUG, logger="sayso"):
+            d = await c.dispatcher.accept(medium())
+            assert d is not None
+            await until(lambda: _webhook_row(c, d.observation_id).delivery.status is DeliveryStatus.DEAD_LETTER,
+                        what="dead letter")
+        r = _webhook_row(c, d.observation_id)
+        assert r.delivery.target == f"{webhook.url}/hook"
+        ours = "\n".join(rec.getMessage() for rec in caplog.records if rec.name.startswith("sayso"))
+        # (httpx's own per-request line is held at WARNING by `sayso`'s logging setup in services/cli.py)
+        assert "dead-lettered" in ours
+        shown = [r.delivery.model_dump_json(), ours,
+                 *(str(a["error"]) for a in c.dispatcher.store.attempts(r.delivery.delivery_id))]
+        assert "503" in (r.delivery.last_error or "")  # the error still says what went wrong
+        for text in shown:
+            assert "hunter2PW" not in text and "tokQS" not in text
+        assert webhook.requests and webhook.requests[0].path == "/hook"  # the real URL was still used
     finally:
         await c.stop()

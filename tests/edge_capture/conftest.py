@@ -6,6 +6,7 @@ import asyncio
 import io
 import os
 from collections.abc import AsyncIterator, Callable
+from datetime import UTC, datetime, timedelta
 from pathlib import Path
 from typing import Any
 
@@ -166,9 +167,12 @@ class Downstream:
             latency=latency.model_copy(update={"llm_s": 0.01}),
         )
         self.bus.publish(key(obs.robot_id, Topic.DECISION), make_decision(event))
+        # Stored with the decision, delivered 0.25 s later (the dispatcher's clock): T_comm = 0.25 s.
+        stored = datetime.now(UTC)
         self.bus.publish(key(obs.robot_id, Topic.DELIVERY), Delivery(
             observation_id=obs.observation_id, channel=Channel.EMAIL, recipient=Recipient.REMOTE,
-            status=DeliveryStatus.DELIVERED, attempts=1, idempotency_key=f"{obs.observation_id}:email"))
+            status=DeliveryStatus.DELIVERED, attempts=1, idempotency_key=f"{obs.observation_id}:email",
+            created_at=stored, updated_at=stored + timedelta(seconds=0.25)))
 
 
 async def eventually(check: Callable[[], Any], timeout: float = 10.0) -> Any:

@@ -6,10 +6,11 @@ import asyncio
 import io
 from pathlib import Path
 
+import pytest
 from PIL import Image
 
 from services.edge_capture.tiny import TINY_LABELS
-from shared.contracts import ObservationDocument
+from shared.contracts import Latency, ObservationDocument
 from tests.edge_capture.conftest import Downstream, EdgeFactory, EdgeHarness, encode, eventually, scene_image
 
 LABELS = {n.split(",")[0] for n in TINY_LABELS}
@@ -58,6 +59,11 @@ async def test_wait_returns_the_decided_document(make_edge: EdgeFactory, jpeg_by
     assert deliveries == [{"channel": "email", "recipient": "remote", "status": "delivered", "attempts": 1}]
     final = await edge.client.get(f"/v1/observations/{doc.observation_id}")
     assert final.json()["status"] == "decided"
+    # Once delivered, the document's latency has T_comm (stored → first delivery) and a total with it.
+    latency = Latency.model_validate(final.json()["latency"])
+    assert latency.comm_s == pytest.approx(0.25)
+    decided_total = final.json()["decision"]["latency"]["total_s"]
+    assert decided_total is not None and latency.total_s == pytest.approx(decided_total + 0.25)
 
 
 async def _deliveries(edge: EdgeHarness, oid: str) -> list[dict[str, object]]:

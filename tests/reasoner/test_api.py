@@ -78,6 +78,12 @@ async def test_bad_requests_say_what_to_fix(api: httpx.AsyncClient, patch: dict[
     assert field in r.json()["detail"] or r.json().get("field") == field
 
 
+async def test_oversized_body_is_413_before_it_is_parsed(api: httpx.AsyncClient) -> None:
+    r = await api.post("/v1/assessments", json={**BODY, "caption": "a knife " * 100_000})
+    assert r.status_code == 413, r.text
+    assert r.json()["error"] == "too_large" and "bytes" in r.json()["detail"]
+
+
 async def test_dispatch_without_a_dispatcher_is_503_not_a_silent_loss(bus: Bus) -> None:
     async for api in client_for(Settings(reasoner="rules", t_max_s=0.5), bus):
         r = await api.post("/v1/assessments", json={**BODY, "dispatch": True})

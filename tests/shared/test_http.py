@@ -101,7 +101,11 @@ def test_errors_are_json_sentences_naming_the_field(guarded: str) -> None:
         assert bad.status_code == 400 and bad.json()["field"] == "n"
         schema = c.post("/v1/echo", json={"n": "many"})
         assert schema.status_code == 422 and "n" in schema.json()["detail"]
-        assert c.get("/v1/nothing-here").status_code == 404
+        missing = c.get("/v1/nothing-here")
+        assert missing.status_code == 404 and "/v1/nothing-here" in missing.json()["detail"]
+        wrong_method = c.get("/v1/echo")  # a route that exists, with a method it does not take
+        assert wrong_method.status_code == 405
+        assert wrong_method.json()["detail"] == "GET /v1/echo is not allowed; use POST."
 
 
 def test_inflight_bound_answers_503_not_an_endless_queue(guarded: str, component: SlowComponent) -> None:

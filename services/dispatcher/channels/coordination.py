@@ -9,7 +9,7 @@ import httpx
 
 from services.dispatcher.channels.base import NotifyContext, NotifyError
 from services.dispatcher.channels.email import EmailNotifier
-from services.dispatcher.channels.http import post
+from services.dispatcher.channels.http import post, safe_url
 from services.dispatcher.channels.webhook import document
 from shared.contracts import Decision, Delivery
 
@@ -23,7 +23,7 @@ class ApiNotifier:
         self.timeout_s = timeout_s
 
     def target(self) -> str:
-        return self.url.split("?")[0]
+        return safe_url(self.url)
 
     async def notify(self, delivery: Delivery, decision: Decision, ctx: NotifyContext) -> None:
         body = document(delivery, decision, ctx)
@@ -42,7 +42,7 @@ class CapNotifier:
         self.timeout_s = timeout_s
 
     def target(self) -> str:
-        parts = [self.url.split("?")[0]] if self.url else []
+        parts = [safe_url(self.url)] if self.url else []
         return ", ".join(parts + ([self.email.target()] if self.email else []))
 
     async def notify(self, delivery: Delivery, decision: Decision, ctx: NotifyContext) -> None:

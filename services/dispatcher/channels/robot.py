@@ -86,7 +86,9 @@ class RobotNotifier:
     async def notify(self, delivery: Delivery, decision: Decision, ctx: NotifyContext) -> None:
         message = await self.payload(decision, ctx)
         try:
-            await self.bus.publish_acked(
+            # `deliver`: a plain put too, so any Zenoh subscriber on the documented key sees it (a robot
+            # stack, a dashboard), plus the acknowledged send that the edge's robot side answers.
+            await self.bus.deliver(
                 key(decision.robot_id, TOPICS[self.channel]), message,
                 urgency=Urgency.for_level(decision.criticality), deadline_s=self.deadline_s,
             )

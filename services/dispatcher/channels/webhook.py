@@ -8,7 +8,7 @@ from typing import Any
 import httpx
 
 from services.dispatcher.channels.base import NotifyContext, message_text, subject_line
-from services.dispatcher.channels.http import post
+from services.dispatcher.channels.http import post, safe_url
 from shared.contracts import Decision, Delivery
 
 
@@ -32,7 +32,7 @@ class WebhookNotifier:
         self.timeout_s = timeout_s
 
     def target(self) -> str:
-        return self.url.split("?")[0]  # a token in the query string is a secret
+        return safe_url(self.url)  # credentials and a token in the query string are secrets
 
     async def notify(self, delivery: Delivery, decision: Decision, ctx: NotifyContext) -> None:
         body = json.dumps(document(delivery, decision, ctx)).encode()

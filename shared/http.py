@@ -226,7 +226,7 @@ def build_app(
             for hook in on_shutdown:
                 await hook()
 
-    app = FastAPI(title=title, version="1", lifespan=lifespan)
+    app = FastAPI(title=title, version="1", lifespan=lifespan, redirect_slashes=False)  # /metrics never redirects
     app.state.settings = settings
     app.state.rate_limiter = RateLimiter(settings.rate_limit_per_s, settings.rate_limit_burst)
     app.state.inflight = asyncio.Semaphore(settings.max_inflight)

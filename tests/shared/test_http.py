@@ -85,6 +85,7 @@ def test_token_required_except_health_and_metrics(guarded: str, component: SlowC
         assert c.get("/readyz").status_code == 200
         metrics = c.get("/metrics", follow_redirects=False)
         assert metrics.status_code == 200 and "sayso_" in metrics.text
+        assert c.get("/metrics/", follow_redirects=False).status_code == 404  # never a redirect
         missing = c.post("/v1/echo", json={"n": 1})
         assert missing.status_code == 401 and "Bearer" in missing.json()["detail"]
         wrong = c.post("/v1/echo", json={"n": 1}, headers={"Authorization": "Bearer nope"})

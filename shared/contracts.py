@@ -385,6 +385,9 @@ class Decision(Strict):
     captured_at: datetime = Field(default_factory=utcnow)
     decided_at: datetime = Field(default_factory=utcnow)
     incident_id: SafeId | None = None
+    # The deliveries the dispatcher created with this decision (set by the dispatcher; empty when
+    # nothing was sent): what `?wait=true` waits for before it returns the observation document.
+    delivery_ids: Annotated[list[SafeId], Field(max_length=64)] = []
 
     @model_validator(mode="after")
     def _policy_holds(self) -> Decision:

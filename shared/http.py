@@ -3,6 +3,12 @@ health, readiness and metrics routes, and the app factory that mounts services' 
 
 A service is a `Component`: a name, an APIRouter, start/stop, and what it reports as degraded.
 `build_app` turns one component (`sayso serve X`) or all four (`sayso up`) into one FastAPI app.
+
+Status codes (INTERFACES.md): a value that breaks a field's rule (a pattern, a range, a length, an
+unknown choice) is a bad field, 400; a body that does not have the request's shape (not JSON, a
+missing required field, an unknown field, a number sent as text) is a schema error, 422. Request
+bodies are limited as they stream in (`BodyLimitMiddleware`), so a chunked upload without a
+Content-Length is held to the same limit as one that announces its size.
 """
 
 from __future__ import annotations
@@ -11,7 +17,7 @@ import asyncio
 import logging
 import secrets
 import time
-from collections.abc import AsyncIterator, Awaitable, Callable, Sequence
+from collections.abc import AsyncIterator, Awaitable, Callable, Coroutine, Mapping, Sequence
 from contextlib import asynccontextmanager
 from dataclasses import dataclass
 from typing import Annotated, Any, Protocol
@@ -19,8 +25,10 @@ from typing import Annotated, Any, Protocol
 from fastapi import APIRouter, Depends, FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse, Response
+from fastapi.routing import APIRoute
 from prometheus_client import CONTENT_TYPE_LATEST, generate_latest
 from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from shared import metrics
 from shared.settings import Settings
@@ -54,15 +62,53 @@ def error_body(status: int, message: str, field: str | None = None) -> dict[str,
     return body
 
 
-def _validation_sentence(exc: RequestValidationError) -> tuple[str, str | None]:
+# pydantic error types that mean "the body does not have the request's shape" (422); every other
+# type is a value that breaks its field's rule (400).
+_SCHEMA_ERRORS = frozenset({
+    "missing", "extra_forbidden", "json_invalid", "json_type", "int_parsing", "float_parsing",
+    "bool_parsing", "int_from_float", "none_required", "is_instance_of", "union_tag_invalid",
+    "union_tag_not_found", "missing_argument", "unexpected_keyword_argument", "no_such_attribute",
+})
+
+
+def is_schema_error(error_type: str) -> bool:
+    """True for a malformed body / wrong JSON type / missing or unknown field (422), False for a
+    value that fails its field's rule (400)."""
+    return error_type in _SCHEMA_ERRORS or error_type.endswith("_type")
+
+
+def _validation_error(exc: RequestValidationError) -> tuple[int, str, str | None]:
+    """(status, sentence, first field) for a request FastAPI could not validate."""
     parts = []
     first_field = None
+    schema = False
+    sent = exc.body if isinstance(exc.body, Mapping) else {}
     for err in exc.errors():
         loc = [str(x) for x in err.get("loc", ()) if x not in ("body", "query", "path", "form")]
         name = ".".join(loc) or "request"
         first_field = first_field or name
-        parts.append(f"{name}: {err.get('msg', 'invalid')}")
-    return "Fix these fields and send again — " + "; ".join(parts), first_field
+        kind = str(err.get("type", ""))
+        msg = err.get("msg", "invalid")
+        if kind == "missing" and len(loc) == 1 and sent.get(loc[0]) == "":
+            # FastAPI reports an empty form field as missing; it was sent, with a value that breaks
+            # the field's rule (like "" in a JSON body): a bad field.
+            kind, msg = "string_too_short", "is empty; send a value"
+        elif kind == "value_error" and "Expected UploadFile" in str(msg):
+            # Text where a file part belongs is the wrong type for the field, not a bad value.
+            kind, msg = "is_instance_of", "must be a file part (with a filename), not a text field"
+        schema = schema or is_schema_error(kind)
+        if kind == "missing":
+            msg = "this required field is missing; add it"
+        elif kind == "extra_forbidden":
+            msg = "this field is not part of the request; remove it"
+        elif kind == "json_invalid":
+            where = f" at character {loc[0]}" if loc else ""
+            name = first_field = "body"
+            reason = (err.get("ctx") or {}).get("error", "decode error")
+            msg = f"is not valid JSON ({reason}{where}); send a JSON object"
+        parts.append(f"{name}: {msg}")
+    status = 422 if schema else 400
+    return status, "Fix these fields and send again — " + "; ".join(parts), first_field
 
 
 def install_error_handlers(app: FastAPI) -> None:
@@ -73,9 +119,14 @@ def install_error_handlers(app: FastAPI) -> None:
 
     @app.exception_handler(RequestValidationError)
     async def _invalid(_: Request, exc: RequestValidationError) -> JSONResponse:
-        metrics.REJECTED.labels(status="422").inc()
-        message, field = _validation_sentence(exc)
-        return JSONResponse(error_body(422, message, field), 422)
+        status, message, field = _validation_error(exc)
+        metrics.REJECTED.labels(status=str(status)).inc()
+        return JSONResponse(error_body(status, message, field), status)
+
+    @app.exception_handler(BodyTooLarge)
+    async def _too_large(_: Request, exc: BodyTooLarge) -> JSONResponse:
+        metrics.REJECTED.labels(status="413").inc()
+        return JSONResponse(error_body(413, exc.detail, exc.field), 413)
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(request: Request, exc: StarletteHTTPException) -> JSONResponse:
@@ -90,6 +141,107 @@ def install_error_handlers(app: FastAPI) -> None:
             detail = f"{where} is not allowed" + (f"; use {allowed}." if allowed else ".")
         return JSONResponse(error_body(exc.status_code, detail), exc.status_code,
                             headers=getattr(exc, "headers", None))
+
+
+# ---------------------------------------------------------------------------------------------
+# Body limits, counted on the streamed body
+# ---------------------------------------------------------------------------------------------
+
+BODY_LIMIT_SCOPE_KEY = "sayso.body_limit"
+
+
+@dataclass(frozen=True)
+class BodyLimit:
+    """The most bytes a route reads, and the sentence that tells a client what to send instead."""
+
+    max_bytes: int
+    advice: str = "Send a smaller request."
+    field: str | None = None
+
+
+class BodyTooLarge(StarletteHTTPException):
+    """Raised from `receive` once a body passes its limit. An HTTPException, so FastAPI's body
+    parsing lets it through unchanged and the app's handler answers 413 with the sentence."""
+
+    def __init__(self, limit: BodyLimit, size: int, *, declared: bool) -> None:
+        what = (f"The request body is {size} bytes" if declared
+                else f"The request body passed {limit.max_bytes} bytes while it was streamed in")
+        super().__init__(413, f"{what}; this route takes at most {limit.max_bytes} bytes. {limit.advice}")
+        self.field = limit.field
+
+
+class _BodyCounter:
+    """Per request: the limit in force (a route may set its own before reading) and the bytes seen."""
+
+    def __init__(self, limit: BodyLimit, declared: int | None, receive: Receive) -> None:
+        self.limit = limit
+        self.declared = declared
+        self.seen = 0
+        self._receive = receive
+
+    async def receive(self) -> Message:
+        if self.declared is not None and self.declared > self.limit.max_bytes:
+            raise BodyTooLarge(self.limit, self.declared, declared=True)  # refused before a byte is read
+        message = await self._receive()
+        if message["type"] == "http.request":
+            self.seen += len(message.get("body", b""))
+            if self.seen > self.limit.max_bytes:
+                raise BodyTooLarge(self.limit, self.seen, declared=False)
+        return message
+
+
+class BodyLimitMiddleware:
+    """ASGI middleware: every request body is counted as it streams in, whatever Content-Length says
+    (or whether it says anything: chunked uploads have none). Past the limit, reading raises
+    `BodyTooLarge` → 413 with a sentence. Routes with larger bodies (image uploads) raise their own
+    limit through `limited_route` before they read."""
+
+    def __init__(self, app: ASGIApp, default: BodyLimit) -> None:
+        self.app = app
+        self.default = default
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        declared: int | None = None
+        for name, value in scope.get("headers", ()):
+            if name == b"content-length":
+                declared = int(value) if value.isdigit() else None
+        counter = _BodyCounter(self.default, declared, receive)
+        scope[BODY_LIMIT_SCOPE_KEY] = counter
+        started = False
+
+        async def tracked_send(message: Message) -> None:
+            nonlocal started
+            started = started or message["type"] == "http.response.start"
+            await send(message)
+
+        try:
+            await self.app(scope, counter.receive, tracked_send)
+        except BodyTooLarge as exc:  # read outside a route (a middleware, a raw endpoint)
+            if started:
+                raise
+            metrics.REJECTED.labels(status="413").inc()
+            await JSONResponse(error_body(413, exc.detail, exc.field), 413)(scope, receive, send)
+
+
+def limited_route(limit: BodyLimit | Callable[[], BodyLimit]) -> type[APIRoute]:
+    """An APIRoute class whose routes read at most `limit` (a value, or a function read per request)."""
+
+    class LimitedRoute(APIRoute):
+        def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
+            handler = super().get_route_handler()
+
+            async def limited(request: Request) -> Response:
+                counter = request.scope.get(BODY_LIMIT_SCOPE_KEY)
+                if isinstance(counter, _BodyCounter):
+                    counter.limit = limit() if callable(limit) else limit
+                return await handler(request)
+
+            return limited
+
+    return LimitedRoute
 
 
 # ---------------------------------------------------------------------------------------------
@@ -231,6 +383,8 @@ def build_app(
     app.state.rate_limiter = RateLimiter(settings.rate_limit_per_s, settings.rate_limit_burst)
     app.state.inflight = asyncio.Semaphore(settings.max_inflight)
     install_error_handlers(app)
+    app.add_middleware(BodyLimitMiddleware, default=BodyLimit(
+        settings.max_body_bytes, "Send less (SAYSO_MAX_BODY_BYTES sets this limit for JSON routes)."))
 
     @app.get("/healthz", tags=["health"])
     async def healthz() -> dict[str, str]:

@@ -30,6 +30,9 @@ class Settings(BaseSettings):
     rate_limit_per_s: float = Field(20.0, gt=0, description="Requests per second per client")
     rate_limit_burst: int = Field(40, ge=1)
     max_inflight: int = Field(32, ge=1, description="Requests in progress before 503")
+    max_body_bytes: int = Field(
+        64 * 1024, ge=1024, description="Largest JSON request body, counted as it streams in (413 beyond)"
+    )
 
     # --- Zenoh -----------------------------------------------------------------------------------
     zenoh_mode: ZenohMode = "peer"
@@ -69,6 +72,9 @@ class Settings(BaseSettings):
     edge_documents_max: int = Field(10_000, ge=1, description="Observation documents kept in memory")
     edge_pending_max: int = Field(256, ge=1, description="Observations awaiting a bus ack before 503")
     edge_handoff_s: float = Field(300.0, gt=0, description="Retry an unacknowledged observation this long")
+    edge_wait_deliveries_s: float = Field(
+        2.0, ge=0, description="?wait=true: after the decision, wait this long for its deliveries to settle"
+    )
 
     # --- reasoner --------------------------------------------------------------------------------
     reasoner: ReasonerName | None = Field(
@@ -99,6 +105,9 @@ class Settings(BaseSettings):
     email_remote_to: str = ""
     email_coordination_to: str = ""
     webhook_remote_url: str | None = None
+    webhook_secret: SecretStr | None = Field(
+        None, description="Sign each webhook body with HMAC-SHA256 (X-Sayso-Signature); unset: unsigned"
+    )
     coordination_url: str | None = None
     cap_sender: str = "sayso@localhost"
     tts: Literal["espeak-ng", "none"] = "espeak-ng"

@@ -110,7 +110,8 @@ def build_notifiers(
     else:
         notifiers[Channel.EMAIL] = EmailNotifier(settings, settings.email_remote_to)
     if settings.webhook_remote_url:
-        notifiers[Channel.WEBHOOK] = WebhookNotifier(http, settings.webhook_remote_url, timeout)
+        notifiers[Channel.WEBHOOK] = WebhookNotifier(http, settings.webhook_remote_url, timeout,
+                                                     secret=settings.webhook_secret)
     else:
         skipped.append("webhook: SAYSO_WEBHOOK_REMOTE_URL not set")
     if settings.coordination_url:
@@ -349,7 +350,6 @@ class Dispatcher:
         event_no = len(plan.incident.incident.history) - 1 if plan.incident else 0
         deadline = deadline_for(decision, self.settings.t_max_s, now)
         with self.store.transaction():
-            self.store.add_decision(decision_id, decision, event.overlay_jpeg, now)
             for touched in ([plan.incident] if plan.incident else []) + plan.resolved:
                 self.store.save_incident(touched)
             for channel, recipient in plan.routes:
@@ -357,6 +357,9 @@ class Dispatcher:
                                    decision_id, deadline)
                 if self.store.add_delivery(row):
                     rows.append(row)
+            # The decision names its deliveries, so an observer (the edge's ?wait=true) knows what to wait for.
+            decision.delivery_ids = [r.delivery.delivery_id for r in rows]
+            self.store.add_decision(decision_id, decision, event.overlay_jpeg, now)
             if watch is not None:
                 watch.state = "fallback"
                 watch.doc["fallback_criticality"] = decision.criticality.value

@@ -95,12 +95,19 @@ def incident_stage(plan: Plan, ctx: Admission) -> Plan:
     if d.hazard == Hazard.NONE:
         # Algorithm 1's else branch: the zone is clear, close what is open there and reset its alarm.
         plan.kind, plan.announce, plan.note = "resolved", False, "reset"
-        for row in ctx.store.active_incidents(robot_id=d.robot_id, zone=d.zone):
+        closed = ctx.store.active_incidents(robot_id=d.robot_id, zone=d.zone)
+        for row in closed:
             row.incident.state = IncidentState.RESOLVED
             row.incident.updated_at = plan.now
+            row.last_seen_at = plan.now
             row.incident.history.append(event_of(plan, "resolved", True, f"zone {d.zone} reports no hazard"))
-            plan.resolved.append(row)
-        if plan.resolved:
+        if closed:
+            # The reset (alarm off, light cleared, navigation may return) is one zone-wide set of
+            # deliveries: file it, and the decision, under the most critical, newest incident it closes;
+            # the others record the resolution in their history.
+            primary = max(closed, key=lambda r: (r.incident.criticality.rank, r.incident.opened_at))
+            plan.incident = primary
+            plan.resolved = [r for r in closed if r is not primary]
             plan.routes = [(Channel.ALARM, Recipient.NEARBY), (Channel.VISUAL, Recipient.NEARBY),
                            (Channel.NAV, Recipient.NEARBY)]
         return plan

@@ -11,26 +11,23 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import time
-from collections.abc import Callable, Coroutine
 from dataclasses import replace
 from datetime import datetime
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
-from fastapi import APIRouter, File, Form, Query, Request, UploadFile
-from fastapi.responses import JSONResponse, Response
-from fastapi.routing import APIRoute
+from fastapi import APIRouter, File, Form, Query, UploadFile
+from fastapi.responses import JSONResponse
 from pydantic import ValidationError
 
 from services.edge_capture.intake import IntakeError, decode_image
 from services.edge_capture.pipeline import Capture, Overloaded
 from shared import metrics
 from shared.contracts import Context
-from shared.http import GUARDED, ApiError
+from shared.http import GUARDED, ApiError, BodyLimit, limited_route
 from shared.ids import InvalidId, check_id
 
 if TYPE_CHECKING:
     from services.edge_capture.service import EdgeComponent
-
 
 
 def wait_timeout_s(t_max_s: float) -> float:
@@ -42,28 +39,15 @@ _FORM_SLACK = 256 * 1024  # room for the text fields and multipart framing besid
 
 
 def make_router(edge: EdgeComponent) -> APIRouter:
-    limit = edge.settings.max_image_bytes + _FORM_SLACK
-
-    class SizeLimitedRoute(APIRoute):
-        """Refuse a body that announces more than the image limit before reading any of it."""
-
-        def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
-            handler = super().get_route_handler()
-
-            async def limited(request: Request) -> Response:
-                declared = request.headers.get("content-length")
-                if declared is not None and declared.isdigit() and int(declared) > limit:
-                    raise ApiError(
-                        413,
-                        f"The request body is {declared} bytes; images are limited to "
-                        f"{edge.settings.max_image_bytes} bytes (SAYSO_MAX_IMAGE_BYTES). Send a smaller image.",
-                        field="image",
-                    )
-                return await handler(request)
-
-            return limited
-
-    router = APIRouter(tags=["edge"], route_class=SizeLimitedRoute)
+    # The upload is counted as it streams in (shared.http.BodyLimitMiddleware), so a chunked body
+    # without a Content-Length is refused with 413 at the same size as one that announces it.
+    limit = BodyLimit(
+        edge.settings.max_image_bytes + _FORM_SLACK,
+        f"Images are limited to {edge.settings.max_image_bytes} bytes (SAYSO_MAX_IMAGE_BYTES); "
+        "send a smaller or more compressed image.",
+        field="image",
+    )
+    router = APIRouter(tags=["edge"], route_class=limited_route(limit))
 
     @router.post(
         "/v1/observations",
@@ -81,7 +65,8 @@ def make_router(edge: EdgeComponent) -> APIRouter:
         vulnerable_present: Annotated[bool, Form()] = False,
         caption: Annotated[str | None, Form(description="skips captioning")] = None,
         captured_at: Annotated[datetime | None, Form(description="RFC 3339, with offset")] = None,
-        wait: Annotated[bool, Query(description="wait for the decision (up to T_max + 10 %, at most + 2 s)")] = False,
+        wait: Annotated[bool, Query(description="wait for the decision (up to T_max + 10 %, at most + 2 s), then "
+                                                "for its deliveries (up to SAYSO_EDGE_WAIT_DELIVERIES_S)")] = False,
     ) -> JSONResponse:
         capture = _capture_from_fields(
             robot_id, zone, location_type, people_count, vulnerable_present, caption, captured_at
@@ -111,15 +96,18 @@ def make_router(edge: EdgeComponent) -> APIRouter:
             outcome = entry.status.value
         except TimeoutError:
             outcome = "timeout"
+        headers = {"Location": location, "X-Sayso-Wait": outcome}
+        if outcome == "decided":
+            # The decision names its deliveries; wait (bounded) until each is delivered, dead-lettered
+            # or has a failed attempt recorded, so the document carries them and T_comm.
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(entry.deliveries_settled.wait(), timeout=edge.settings.edge_wait_deliveries_s)
+            headers["X-Sayso-Deliveries"] = "settled" if entry.deliveries_settled.is_set() else "pending"
         if outcome == "decided" and not entry.scene_seen.is_set():
             # Scene and decision come on separate subscriptions; the scene may trail by a moment.
             with contextlib.suppress(TimeoutError):
                 await asyncio.wait_for(entry.scene_seen.wait(), timeout=SCENE_GRACE_S)
-        return JSONResponse(
-            entry.document().model_dump(mode="json"),
-            200,
-            headers={"Location": location, "X-Sayso-Wait": outcome},
-        )
+        return JSONResponse(entry.document().model_dump(mode="json"), 200, headers=headers)
 
     @router.get("/v1/observations/{observation_id}", dependencies=GUARDED, summary="An observation document")
     async def get_observation(observation_id: str) -> JSONResponse:

@@ -2,7 +2,9 @@
 
 Updated from the bus (scene, decision, delivery) for the observations this edge accepted.
 Status: received → perceived → decided; failed when the hand-off gave up. A decision always wins
-(a fallback decision may arrive while perception is still slow). `settled` wakes `?wait=true`.
+(a fallback decision may arrive while perception is still slow). `settled` wakes `?wait=true`;
+`deliveries_settled` then tells it that the decision's deliveries have each reached `delivered`,
+`dead_letter` or `retrying` (an attempt recorded).
 """
 
 from __future__ import annotations
@@ -39,6 +41,8 @@ class Entry:
     latency: Latency = field(default_factory=Latency)
     error: str | None = None
     settled: asyncio.Event = field(default_factory=asyncio.Event)  # decided or failed
+    # The decision's deliveries (its delivery_ids) are each delivered, dead-lettered or retrying.
+    deliveries_settled: asyncio.Event = field(default_factory=asyncio.Event)
     scene_seen: asyncio.Event = field(default_factory=asyncio.Event)  # topics arrive in any order
 
     def document(self) -> ObservationDocument:
@@ -60,6 +64,16 @@ class Entry:
             latency=latency,
             error=self.error,
         )
+
+    def check_deliveries(self) -> None:
+        """Set `deliveries_settled` once every delivery the decision names has left `pending`."""
+        if self.decision is None:
+            return
+        known = self.deliveries
+        if all(i in known and known[i].status is not DeliveryStatus.PENDING for i in self.decision.delivery_ids):
+            self.deliveries_settled.set()
+        else:
+            self.deliveries_settled.clear()
 
     def comm_s(self) -> float | None:
         """T_comm: from the decision being stored to its first delivery, both stamps the dispatcher's own
@@ -99,6 +113,7 @@ class DocumentStore:
         while len(self._entries) > self.capacity:
             _, evicted = self._entries.popitem(last=False)
             evicted.settled.set()  # nobody may wait forever on a document that is gone
+            evicted.deliveries_settled.set()
         return entry
 
     def get(self, observation_id: str) -> Entry | None:
@@ -123,6 +138,7 @@ class DocumentStore:
         entry.decision = decision  # the latest wins: a late LLM answer supersedes a fallback
         entry.status = ObservationStatus.DECIDED
         entry.error = None
+        entry.check_deliveries()
         entry.settled.set()
 
     async def on_delivery(self, delivery: Delivery, _key: str = "") -> None:
@@ -132,6 +148,7 @@ class DocumentStore:
         known = entry.deliveries.get(delivery.delivery_id)
         if known is None or delivery.updated_at >= known.updated_at:
             entry.deliveries[delivery.delivery_id] = delivery
+        entry.check_deliveries()
 
     # -- hand-off ---------------------------------------------------------------------------------
 

@@ -5,6 +5,8 @@ serves the nearby channels on the bus and acknowledges them, as the edge does.""
 from __future__ import annotations
 
 import asyncio
+import hashlib
+import hmac
 import json
 import threading
 import time
@@ -34,6 +36,8 @@ class Received:
     key: str
     content_type: str
     body: bytes
+    signature: str = ""
+    timestamp: str = ""
 
     def json(self) -> Any:
         return json.loads(self.body)
@@ -42,10 +46,14 @@ class Received:
 class Receiver:
     """POST anywhere: records every request; processes each Idempotency-Key once.
 
-    `fail_next` answers that many requests with `fail_status` first; `delay_s` makes it slow."""
+    `fail_next` answers that many requests with `fail_status` first; `delay_s` makes it slow.
+    With `secret`, it verifies X-Sayso-Signature as docs/dispatcher.md tells a receiver to (its own
+    HMAC code, not the dispatcher's) and answers 401 to a request that fails."""
 
-    def __init__(self, delay_s: float = 0.0) -> None:
+    def __init__(self, delay_s: float = 0.0, secret: str | None = None) -> None:
         self.delay_s = delay_s
+        self.secret = secret
+        self.rejected: list[Received] = []
         self.fail_next = 0
         self.fail_status = 503
         self.requests: list[Received] = []
@@ -62,7 +70,12 @@ class Receiver:
     async def _handle(self, request: Request) -> Response:
         body = await request.body()
         rec = Received(request.url.path, request.headers.get("idempotency-key", ""),
-                       request.headers.get("content-type", ""), body)
+                       request.headers.get("content-type", ""), body,
+                       request.headers.get("x-sayso-signature", ""), request.headers.get("x-sayso-timestamp", ""))
+        if self.secret is not None and not self._signed(rec):
+            with self.lock:
+                self.rejected.append(rec)
+            return JSONResponse({"error": "bad signature"}, 401)
         with self.lock:
             self.requests.append(rec)
             if self.fail_next > 0:
@@ -75,6 +88,14 @@ class Receiver:
                 return JSONResponse({"duplicate": True})
             self.processed[rec.key] = rec
         return JSONResponse({"ok": True})
+
+    def _signed(self, rec: Received) -> bool:
+        """sha256=HMAC-SHA256(secret, "<timestamp>." + body), timestamp within 5 minutes of now."""
+        assert self.secret is not None
+        if not rec.timestamp.isdigit() or abs(time.time() - int(rec.timestamp)) > 300:
+            return False
+        mac = hmac.new(self.secret.encode(), rec.timestamp.encode() + b"." + rec.body, hashlib.sha256)
+        return hmac.compare_digest("sha256=" + mac.hexdigest(), rec.signature)
 
     def start(self) -> Receiver:
         self.thread.start()

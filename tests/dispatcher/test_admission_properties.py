@@ -49,7 +49,11 @@ def test_admission_invariants(steps: list[tuple[str, str, float, Level, TimeSens
             channels = {c for c, _ in plan.routes}
             if hazard == "none":
                 assert channels <= {Channel.ALARM, Channel.VISUAL, Channel.NAV}
-                assert not store.active_incidents(robot_id="r1", zone=zone) or plan.resolved
+                # Every incident open in the zone is closed; the reset is filed under one of them.
+                open_before = {r.incident.incident_id for r in store.active_incidents(robot_id="r1", zone=zone)}
+                closed = {r.incident.incident_id for r in ([plan.incident] if plan.incident else []) + plan.resolved}
+                assert closed == open_before
+                assert (plan.incident is not None) == bool(open_before)
             else:
                 assert plan.incident is not None
                 if decision.criticality is Level.LOW:  # Eq. 12 and 13: no alarm, nearby only

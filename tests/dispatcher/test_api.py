@@ -52,8 +52,10 @@ async def test_bad_input_is_rejected_with_a_sentence(running: Running, client: h
     assert r.status_code == 404 and "GET /v1/incidents" in r.json()["detail"]
     r = await client.get("/v1/incidents", params={"robot_id": "a*b"})
     assert r.status_code == 400 and r.json()["field"] == "robot_id"
-    r = await client.get("/v1/incidents", params={"state": "burning"})
-    assert r.status_code == 422
+    r = await client.get("/v1/incidents", params={"state": "burning"})  # a value outside the choices: 400
+    assert r.status_code == 400 and r.json()["field"] == "state" and "open" in r.json()["detail"]
+    r = await client.get("/v1/incidents", params={"limit": "lots"})  # not a number at all: schema, 422
+    assert r.status_code == 422 and r.json()["field"] == "limit"
     r = await client.post("/v1/incidents/missing/ack")
     assert r.status_code == 404
 
@@ -80,10 +82,15 @@ async def test_cap_route_serves_valid_cap(running: Running, robot: Robot, client
 async def test_silences_mute_with_expiry(running: Running, robot: Robot, client: httpx.AsyncClient) -> None:
     assert (await client.post("/v1/silences", json={"duration_s": 60})).status_code == 400  # no matcher
     assert (await client.post("/v1/silences", json={"zone": "corridor-2f"})).status_code == 400  # no expiry
-    assert (await client.post("/v1/silences", json={"zone": "a/b", "duration_s": 5})).status_code == 422
+    bad_zone = await client.post("/v1/silences", json={"zone": "a/b", "duration_s": 5})
+    assert bad_zone.status_code == 400 and bad_zone.json()["field"] == "zone"
+    assert (await client.post("/v1/silences", json={"zone": "lobby", "duration_s": 5, "x": 1})).status_code == 422
+    assert (await client.post("/v1/silences", content=b"{not json", headers={"content-type": "application/json"})
+            ).status_code == 422
     past = {"zone": "corridor-2f", "ends_at": "2020-01-01T00:00:00Z"}
     assert (await client.post("/v1/silences", json=past)).status_code == 400
-    assert (await client.post("/v1/silences", json={"hazard": "dragons", "duration_s": 5})).status_code == 422
+    dragons = await client.post("/v1/silences", json={"hazard": "dragons", "duration_s": 5})
+    assert dragons.status_code == 400 and dragons.json()["field"] == "hazard"
     assert (await client.get("/v1/silences")).json() == {"silences": []}  # rejected requests changed nothing
 
     r = await client.post("/v1/silences", json={"zone": "corridor-2f", "hazard": "spill", "duration_s": 600,
@@ -164,3 +171,25 @@ async def test_readyz_names_skipped_channels(running: Running, client: httpx.Asy
     assert r.status_code == 200
     # Every channel is configured in these tests: nothing degraded from the dispatcher.
     assert not [p for p in r.json()["degraded"] if p["component"] == "dispatcher"]
+
+
+async def test_json_routes_limit_the_streamed_body(running: Running, client: httpx.AsyncClient) -> None:
+    """SAYSO_MAX_BODY_BYTES holds for a body sent in chunks without a Content-Length, too."""
+    limit = running.dispatcher.settings.max_body_bytes
+
+    async def chunks() -> AsyncIterator[bytes]:
+        yield b'{"zone": "lobby", "duration_s": 60, "comment": "'
+        for _ in range(limit // 1024 + 4):
+            yield b"x" * 1024
+        yield b'"}'
+
+    r = await client.post("/v1/silences", content=chunks(), headers={"content-type": "application/json"})
+    assert r.status_code == 413, r.text
+    assert r.json()["error"] == "too_large" and str(limit) in r.json()["detail"]
+    assert "SAYSO_MAX_BODY_BYTES" in r.json()["detail"]
+    declared = await client.post("/v1/silences", content=b"{}" + b" " * (limit + 1),
+                                 headers={"content-type": "application/json"})
+    assert declared.status_code == 413
+    assert (await client.get("/v1/silences")).json() == {"silences": []}  # nothing was recorded
+    ok = await client.post("/v1/silences", json={"zone": "lobby", "duration_s": 60, "comment": "short"})
+    assert ok.status_code == 201

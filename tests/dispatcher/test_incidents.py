@@ -91,6 +91,43 @@ async def test_hazard_none_resets_alarm_and_resolves(running: Running, robot: Ro
     assert again is not None and again.incident_id != d.incident_id
 
 
+async def test_reset_is_filed_under_the_incident_it_resolves(running: Running, robot: Robot) -> None:
+    """Algorithm 1's else branch: the "no hazard" decision, its resolution and its reset deliveries
+    (alarm off, light cleared, navigation may return) all belong to the incident that was open."""
+    from shared.contracts import DeliveryStatus
+
+    high = await running.dispatcher.accept(assessment(clock=running.clock))
+    assert high is not None and high.incident_id
+    await running.advance(5)
+    spill = await running.dispatcher.accept(medium(clock=running.clock))  # a second, lower one in the zone
+    assert spill is not None and spill.incident_id and spill.incident_id != high.incident_id
+    before = set(_channels(running, high.incident_id))
+    clear = await running.dispatcher.accept(assessment(hazard="none", rho=0.5, d=Level.LOW,
+                                                       tau=TimeSensitivity.NEAR_FUTURE, phi=Feasibility.ROBOT,
+                                                       clock=running.clock, message="All clear."))
+    assert clear is not None and clear.incident_id == high.incident_id  # the most critical one it closes
+    store = running.dispatcher.store
+    resets = store.deliveries(observation_id=clear.observation_id)
+    assert {r.delivery.channel for r in resets} == {Channel.ALARM, Channel.VISUAL, Channel.NAV}
+    assert all(r.delivery.incident_id == high.incident_id for r in resets)
+    assert all(r.delivery.idempotency_key.startswith(f"{high.incident_id}:") for r in resets)
+    assert sorted(clear.delivery_ids) == sorted(r.delivery.delivery_id for r in resets)
+    doc = running.dispatcher.incident_document(store.incident(high.incident_id))  # type: ignore[arg-type]
+    assert doc["state"] == "resolved" and doc["history"][-1]["kind"] == "resolved"
+    assert doc["history"][-1]["observation_id"] == clear.observation_id
+    reset_docs = [d for d in doc["deliveries"] if d["observation_id"] == clear.observation_id]
+    assert {d["channel"] for d in reset_docs} == {"alarm", "visual", "nav"} and before <= set(
+        d["channel"] for d in doc["deliveries"])
+    other = store.incident(spill.incident_id)
+    assert other is not None and other.incident.state is IncidentState.RESOLVED
+    assert other.incident.history[-1].kind == "resolved"
+    await until(lambda: all(r.delivery.status is DeliveryStatus.DELIVERED
+                            for r in store.deliveries(observation_id=clear.observation_id)), what="reset sent")
+    assert robot.alarm[-1].on is False and robot.alarm[-1].observation_id == clear.observation_id
+    latest = store.latest_decision(high.incident_id)
+    assert latest is not None and latest[1].hazard == "none"  # the CAP route then says "all clear"
+
+
 async def test_unacknowledged_high_renotifies_until_acknowledged(
     running: Running, robot: Robot, smtp: SmtpServer, webhook: Receiver
 ) -> None:

@@ -15,6 +15,7 @@ import sys
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import httpx
 import pytest
@@ -47,13 +48,13 @@ def up(tiny_models: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[
     base = f"http://127.0.0.1:{port}"
     try:
         deadline = time.monotonic() + 120
-        ready: dict[str, object] = {}
+        ready: dict[str, Any] = {}
         while time.monotonic() < deadline:
             assert proc.poll() is None, proc.stdout.read() if proc.stdout else "sayso up exited"
             try:
                 r = httpx.get(f"{base}/readyz", timeout=2)
                 ready = r.json()
-                models_pending = [p for p in ready.get("degraded", [])  # type: ignore[union-attr]
+                models_pending = [p for p in ready.get("degraded", [])
                                   if p["component"] in ("edge", "perception")]
                 if r.status_code == 200 and not models_pending:
                     break
@@ -113,6 +114,38 @@ def test_captioner_runs_when_no_caption_is_given(up: str) -> None:
     for stage in ("camera_s", "heatmap_s", "caption_s", "llm_s"):
         assert doc["latency"][stage] is not None and doc["latency"][stage] >= 0, stage
     assert doc["decision"] is not None and doc["status"] == "decided"
+
+
+def test_wait_returns_the_deliveries_and_t_comm(up: str) -> None:
+    """?wait=true returns once the decision's deliveries have settled: the robot's nearby channels
+    (served by the edge in this process) are confirmed, so the document has them and T_comm."""
+    with httpx.Client(base_url=up, timeout=T_MAX_S + 10) as c:
+        r = c.post("/v1/observations", params={"wait": "true"},
+                   data={"robot_id": "r-up-5", "zone": "corridor-3f", "location_type": "corridor",
+                         "people_count": "2", "caption": "a person holding a knife near other people"},
+                   files={"image": ("s1.jpg", (EXAMPLES / "s1_knife_corridor.jpg").read_bytes(), "image/jpeg")})
+    assert r.status_code == 200, r.text
+    assert r.headers["x-sayso-wait"] == "decided" and r.headers["x-sayso-deliveries"] == "settled"
+    doc = r.json()
+    assert doc["decision"]["delivery_ids"], "the decision names its deliveries"
+    channels = {d["channel"]: d["status"] for d in doc["deliveries"]}
+    assert {"speech", "visual", "alarm", "nav"} <= set(channels) and channels["speech"] == "delivered"
+    assert doc["latency"]["comm_s"] is not None and doc["latency"]["comm_s"] < T_MAX_S
+    assert doc["latency"]["total_s"] >= doc["latency"]["comm_s"]
+
+
+def test_dispatched_assessment_names_its_incident(up: str) -> None:
+    body = {"robot_id": "r-up-6", "zone": "corridor-4f", "location_type": "corridor", "people_count": 2,
+            "caption": "a person holding a knife near other people", "dispatch": True}
+    with httpx.Client(base_url=up, timeout=T_MAX_S + 10) as c:
+        r = c.post("/v1/assessments", json=body)
+        assert r.status_code == 200, r.text
+        d = r.json()
+        assert r.headers["x-sayso-dispatch"] == "filed" and d["incident_id"]
+        incident = c.get(f"/v1/incidents/{d['incident_id']}").json()
+        assert incident["zone"] == "corridor-4f" and incident["history"][-1]["observation_id"] == d["observation_id"]
+        bad = c.post("/v1/assessments", json={**body, "robot_id": "robot one"})
+        assert bad.status_code == 400 and bad.json()["field"] == "robot_id"
 
 
 def test_metrics_show_stage_histograms_and_pass_promtool(up: str) -> None:

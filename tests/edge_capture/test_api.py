@@ -4,7 +4,11 @@ from __future__ import annotations
 
 import asyncio
 import io
+import time
+from collections.abc import AsyncIterator
+from datetime import UTC, datetime
 from pathlib import Path
+from typing import Any
 
 import pytest
 from PIL import Image
@@ -199,3 +203,122 @@ async def test_png_upload_is_republished_as_jpeg(make_edge: EdgeFactory) -> None
     obs = down.observations[0]
     assert obs.image_format == "jpeg" and (obs.width, obs.height) == (1280, 640)
     assert Image.open(io.BytesIO(obs.image)).format == "JPEG"
+
+
+class DispatchingDownstream(Downstream):
+    """Answers like the dispatcher does: the decision names its deliveries, each published `pending`
+    first and `delivered` a little later (or never, with `stuck`)."""
+
+    def __init__(self, *, delivered_after_s: float = 0.3, stuck: bool = False) -> None:
+        super().__init__()
+        self.delivered_after_s = delivered_after_s
+        self.stuck = stuck
+
+    async def answer(self, obs: Any) -> None:
+        from shared.contracts import (
+            Assessment,
+            AssessmentEvent,
+            Channel,
+            Delivery,
+            DeliveryStatus,
+            Feasibility,
+            Level,
+            Recipient,
+            Scene,
+            Source,
+            TimeSensitivity,
+        )
+        from shared.decide import make_decision
+        from shared.keys import Topic, key
+
+        assert self.bus is not None
+        latency = obs.latency.model_copy(update={"caption_s": 0.02})
+        self.bus.publish(key(obs.robot_id, Topic.SCENE), Scene(
+            observation_id=obs.observation_id, robot_id=obs.robot_id, context=obs.context,
+            captured_at=obs.captured_at, caption="a knife on the floor", latency=latency))
+        event = AssessmentEvent(
+            observation_id=obs.observation_id, robot_id=obs.robot_id, context=obs.context,
+            captured_at=obs.captured_at, source=Source.RULES, caption="a knife on the floor",
+            assessment=Assessment(hazard="sharp_object", criticality_level=Level.MEDIUM,
+                                  time_sensitivity=TimeSensitivity.SOON, feasibility=Feasibility.POC,
+                                  risk_score=6.0, message="A knife is on the floor. Please keep clear."),
+            latency=latency.model_copy(update={"llm_s": 0.01}))
+        stored = datetime.now(UTC)
+        deliveries = [Delivery(observation_id=obs.observation_id, channel=ch, recipient=rcp,
+                               idempotency_key=f"{obs.observation_id}:{ch.value}", created_at=stored,
+                               updated_at=stored)
+                      for ch, rcp in ((Channel.SPEECH, Recipient.NEARBY), (Channel.EMAIL, Recipient.REMOTE))]
+        decision = make_decision(event)
+        decision.delivery_ids = [d.delivery_id for d in deliveries]
+        self.bus.publish(key(obs.robot_id, Topic.DECISION), decision)
+        for d in deliveries:
+            self.bus.publish(key(obs.robot_id, Topic.DELIVERY), d)
+        if self.stuck:
+            return
+        await asyncio.sleep(self.delivered_after_s)
+        speech, email = deliveries
+        done = datetime.now(UTC)
+        self.bus.publish(key(obs.robot_id, Topic.DELIVERY), speech.model_copy(update={
+            "status": DeliveryStatus.DELIVERED, "attempts": 1, "updated_at": done}))
+        self.bus.publish(key(obs.robot_id, Topic.DELIVERY), email.model_copy(update={
+            "status": DeliveryStatus.RETRYING, "attempts": 1, "updated_at": done,
+            "last_error": "mail server unreachable"}))
+
+
+async def test_wait_returns_once_the_decisions_deliveries_have_settled(make_edge: EdgeFactory,
+                                                                        jpeg_bytes: bytes) -> None:
+    down = DispatchingDownstream(delivered_after_s=0.3)
+    edge = await make_edge(bus_handlers=down.register, t_max_s=10)
+    resp = await edge.post(jpeg_bytes, params={"wait": "true"})
+    assert resp.status_code == 200, resp.text
+    assert resp.headers["x-sayso-wait"] == "decided" and resp.headers["x-sayso-deliveries"] == "settled"
+    doc = resp.json()
+    by_channel = {d["channel"]: d for d in doc["deliveries"]}
+    assert by_channel["speech"]["status"] == "delivered" and by_channel["email"]["status"] == "retrying"
+    assert by_channel["email"]["attempts"] == 1
+    # T_comm: decision stored → first confirmed delivery, and the total includes it.
+    assert doc["latency"]["comm_s"] is not None and doc["latency"]["comm_s"] >= 0.25
+    assert doc["latency"]["total_s"] >= doc["latency"]["comm_s"]
+
+
+async def test_wait_for_deliveries_is_bounded(make_edge: EdgeFactory, jpeg_bytes: bytes) -> None:
+    down = DispatchingDownstream(stuck=True)
+    edge = await make_edge(bus_handlers=down.register, t_max_s=10, edge_wait_deliveries_s=0.3)
+    t0 = time.monotonic()
+    resp = await edge.post(jpeg_bytes, params={"wait": "true"})
+    assert time.monotonic() - t0 < 5
+    assert resp.headers["x-sayso-wait"] == "decided" and resp.headers["x-sayso-deliveries"] == "pending"
+    doc = resp.json()
+    assert doc["decision"] is not None and doc["latency"]["comm_s"] is None
+    assert {d["status"] for d in doc["deliveries"]} <= {"pending"}
+
+
+async def test_chunked_upload_over_the_limit_is_413(make_edge: EdgeFactory, jpeg_bytes: bytes) -> None:
+    """No Content-Length (Transfer-Encoding: chunked): the bytes are counted as they arrive."""
+    down = Downstream(decide=False)
+    edge = await make_edge(bus_handlers=down.register, max_image_bytes=20_000)
+    boundary = "sayso-test-boundary"
+    padding_chunks = 4000  # 4 MB in a part the route ignores: only the streamed byte count can stop it
+    sent = 0
+
+    async def body() -> AsyncIterator[bytes]:
+        nonlocal sent
+        for name, value in (("robot_id", "r1"), ("zone", "kitchen-1"), ("location_type", "kitchen")):
+            yield (f'--{boundary}\r\nContent-Disposition: form-data; name="{name}"\r\n\r\n{value}\r\n').encode()
+        yield (f'--{boundary}\r\nContent-Disposition: form-data; name="image"; filename="ok.jpg"\r\n'
+               "Content-Type: image/jpeg\r\n\r\n").encode() + jpeg_bytes + b"\r\n"
+        yield (f'--{boundary}\r\nContent-Disposition: form-data; name="padding"; filename="pad.bin"\r\n'
+               "Content-Type: application/octet-stream\r\n\r\n").encode()
+        for _ in range(padding_chunks):
+            sent += 1
+            yield b"\0" * 1024
+        yield f"\r\n--{boundary}--\r\n".encode()
+
+    resp = await edge.client.post("/v1/observations", content=body(),
+                                  headers={"content-type": f"multipart/form-data; boundary={boundary}"})
+    assert resp.status_code == 413, resp.text
+    assert resp.json()["field"] == "image" and "SAYSO_MAX_IMAGE_BYTES" in resp.json()["detail"]
+    assert sent < padding_chunks // 10  # reading stopped at the limit; the rest was never pulled
+    assert len(edge.component.documents) == 0 and down.observations == []  # nothing recorded or sent
+    ok = await edge.post(jpeg_bytes)
+    assert ok.status_code == 202

@@ -77,13 +77,14 @@ FIELD_CASES: list[tuple[str, dict[str, Any], int, str]] = [
     ("robot-slash", {"robot_id": "r1/../r2"}, 400, "robot_id"),
     ("robot-dollar", {"robot_id": "$r1"}, 400, "robot_id"),
     ("zone-star", {"zone": "**"}, 400, "zone"),
-    ("zone-empty", {"zone": ""}, 422, "zone"),
+    ("zone-empty", {"zone": ""}, 400, "zone"),  # sent, but empty: a bad value, as in a JSON body
+    ("robot-space", {"robot_id": "robot one"}, 400, "robot_id"),
     ("robot-too-long", {"robot_id": "r" * 65}, 400, "robot_id"),
     ("location-type-bad", {"location_type": "kitchen;drop table"}, 400, "location_type"),
     ("people-negative", {"people_count": "-3"}, 400, "people_count"),
     ("people-not-int", {"people_count": "many"}, 422, "people_count"),
     ("vulnerable-not-bool", {"vulnerable_present": "perhaps"}, 422, "vulnerable_present"),
-    ("captured-at-garbage", {"captured_at": "yesterday"}, 422, "captured_at"),
+    ("captured-at-garbage", {"captured_at": "yesterday"}, 400, "captured_at"),  # a string, not RFC 3339
     ("captured-at-naive", {"captured_at": "2026-05-01T12:00:00"}, 400, "captured_at"),
     ("caption-too-long", {"caption": "x" * 2001}, 400, "caption"),
 ]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import AsyncIterator
+from pathlib import Path
 
 import httpx
 import pytest
@@ -63,19 +64,45 @@ async def test_without_dispatch_nothing_is_sent_with_it_the_dispatcher_gets_it(b
         assert inbox.events[0].observation_id == r.json()["observation_id"]
 
 
+# INTERFACES.md: "400 bad field ... 422 schema". A value that breaks its field's rule is 400, as the
+# edge answers for the same field; a body of the wrong shape (wrong JSON type, missing or unknown
+# field, not JSON) is 422.
 @pytest.mark.parametrize(("patch", "status", "field"), [
-    ({"robot_id": "r/*"}, 422, "robot_id"),
-    ({"caption": ""}, 422, "caption"),
-    ({"people_count": -1}, 422, "people_count"),
-    ({"location_type": "kitchen; DROP"}, 422, "location_type"),
+    ({"robot_id": "r/*"}, 400, "robot_id"),
+    ({"robot_id": "robot one"}, 400, "robot_id"),
+    ({"zone": ""}, 400, "zone"),
+    ({"caption": ""}, 400, "caption"),
+    ({"people_count": -1}, 400, "people_count"),
+    ({"location_type": "kitchen; DROP"}, 400, "location_type"),
     ({"caption": "\u200b\u200b\x00"}, 400, "caption"),
     ({"extra": 1}, 422, "extra"),
+    ({"people_count": "many"}, 422, "people_count"),
+    ({"robot_id": 7}, 422, "robot_id"),
+    ({"vulnerable_present": "perhaps"}, 422, "vulnerable_present"),
 ])
 async def test_bad_requests_say_what_to_fix(api: httpx.AsyncClient, patch: dict[str, object], status: int,
                                              field: str) -> None:
     r = await api.post("/v1/assessments", json={**BODY, **patch})
     assert r.status_code == status, r.text
-    assert field in r.json()["detail"] or r.json().get("field") == field
+    body = r.json()
+    assert body["field"] == field and field in body["detail"]
+    assert "fix" in body["detail"].lower() or "send" in body["detail"].lower()  # says how to fix it
+
+
+async def test_missing_field_and_malformed_body_are_422(api: httpx.AsyncClient) -> None:
+    missing = await api.post("/v1/assessments", json={k: v for k, v in BODY.items() if k != "caption"})
+    assert missing.status_code == 422 and missing.json()["field"] == "caption"
+    assert "missing" in missing.json()["detail"]
+    broken = await api.post("/v1/assessments", content=b'{"robot_id": ', headers={"content-type": "application/json"})
+    assert broken.status_code == 422 and "JSON" in broken.json()["detail"]
+    listed = await api.post("/v1/assessments", json=[BODY])
+    assert listed.status_code == 422
+
+
+async def test_same_bad_id_is_400_here_and_at_the_edge_route_shape(api: httpx.AsyncClient) -> None:
+    """The edge answers 400 for robot_id 'robot one' (tests/edge_capture/test_bad_input.py); so does this."""
+    r = await api.post("/v1/assessments", json={**BODY, "robot_id": "robot one"})
+    assert r.status_code == 400 and r.json()["error"] == "bad_request" and r.json()["field"] == "robot_id"
 
 
 async def test_oversized_body_is_413_before_it_is_parsed(api: httpx.AsyncClient) -> None:
@@ -123,3 +150,51 @@ async def test_misconfigured_llm_mode_degrades_to_rules(bus: Bus) -> None:
         body = (await api.get("/readyz")).json()
         assert "SAYSO_LLM_BASE_URL" in body["degraded"][0]["detail"]
         assert (await api.post("/v1/assessments", json=BODY)).json()["source"] == "rules"
+
+
+async def test_dispatch_returns_the_incident_the_dispatcher_filed_it_under(bus: Bus, tmp_path: Path) -> None:
+    """With a real dispatcher on the bus, the answer names the incident, as GET /v1/incidents does."""
+    from services.dispatcher.service import DispatcherComponent
+
+    dispatcher = DispatcherComponent(Settings(db_path=tmp_path / "d.db", tts="none"), bus)
+    await dispatcher.start()
+    try:
+        async for api in client_for(Settings(reasoner="rules"), bus):
+            r = await api.post("/v1/assessments", json={**BODY, "dispatch": True})
+            assert r.status_code == 200, r.text
+            d = r.json()
+            assert r.headers["x-sayso-dispatch"] == "filed"
+            assert d["incident_id"] is not None
+            row = dispatcher.dispatcher.store.incident(d["incident_id"])
+            assert row is not None and row.incident.history[-1].observation_id == d["observation_id"]
+            filed = {x.delivery.delivery_id for x in dispatcher.dispatcher.store.deliveries(
+                observation_id=d["observation_id"])}
+            assert d["delivery_ids"] and set(d["delivery_ids"]) == filed
+            # The same zone again folds into the same incident, and the answer says so.
+            again = (await api.post("/v1/assessments", json={**BODY, "dispatch": True})).json()
+            assert again["incident_id"] == d["incident_id"]
+            # Without dispatch nothing is filed.
+            local = await api.post("/v1/assessments", json=BODY)
+            assert local.json()["incident_id"] is None and local.headers["x-sayso-dispatch"] == "off"
+    finally:
+        await dispatcher.stop()
+
+
+async def test_dispatch_answer_that_never_comes_is_bounded_and_said(bus: Bus,
+                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    """A receiver that acknowledges but never publishes the filed decision: the route answers within
+    DISPATCHER_ANSWER_S with incident_id null and X-Sayso-Dispatch: unconfirmed, rather than hang."""
+    import time
+
+    from services.reasoner import api as reasoner_api
+
+    monkeypatch.setattr(reasoner_api, "DISPATCHER_ANSWER_S", 0.3)
+    inbox = Inbox(bus)
+    async for api in client_for(Settings(reasoner="rules"), bus):
+        t0 = time.monotonic()
+        r = await api.post("/v1/assessments", json={**BODY, "dispatch": True})
+        elapsed = time.monotonic() - t0
+        assert r.status_code == 200 and r.headers["x-sayso-dispatch"] == "unconfirmed"
+        assert r.json()["incident_id"] is None and r.json()["criticality"] == "High"
+        assert 0.3 <= elapsed < 3.0
+        assert len(inbox.events) == 1  # it was handed off, once

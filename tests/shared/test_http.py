@@ -9,16 +9,23 @@ from collections.abc import Iterator
 import httpx
 import pytest
 import uvicorn
-from fastapi import APIRouter
-from pydantic import BaseModel
+from fastapi import APIRouter, Request
+from pydantic import BaseModel, ConfigDict, Field
 
-from shared.http import GUARDED, ApiError, Problem, RateLimiter, build_app
+from shared.http import GUARDED, ApiError, BodyLimit, Problem, RateLimiter, build_app, is_schema_error, limited_route
 from shared.settings import Settings
 from tests.conftest import free_port
 
 
 class Echo(BaseModel):
     n: int
+
+
+class Named(BaseModel):
+    model_config = ConfigDict(extra="forbid")  # as every contract in shared/contracts.py
+
+    name: str = Field(pattern=r"^[a-z]+$")
+    count: int = Field(0, ge=0)
 
 
 class SlowComponent:
@@ -33,6 +40,22 @@ class SlowComponent:
 
     def router(self) -> APIRouter:
         r = APIRouter(dependencies=GUARDED)
+
+        @r.post("/v1/named")
+        async def named(body: Named) -> dict[str, str]:
+            return {"name": body.name}
+
+        @r.post("/v1/raw")
+        async def raw(request: Request) -> dict[str, int]:
+            return {"bytes": len(await request.body())}
+
+        big = APIRouter(dependencies=GUARDED, route_class=limited_route(BodyLimit(200_000, "Upload less.", "blob")))
+
+        @big.post("/v1/big")
+        async def big_body(request: Request) -> dict[str, int]:
+            return {"bytes": len(await request.body())}
+
+        r.include_router(big)
 
         @r.post("/v1/echo")
         async def echo(body: Echo) -> dict[str, int]:
@@ -150,3 +173,58 @@ def test_token_bucket_refills() -> None:
     assert limiter.allow("a", now=0.1) > 0
     assert limiter.allow("b", now=0.1) == 0.0  # per client
     assert limiter.allow("a", now=1.2) == 0.0
+
+
+def test_bad_value_is_400_and_wrong_shape_is_422(guarded: str) -> None:
+    """INTERFACES.md: 400 bad field, 422 schema — the same split for every service's JSON routes."""
+    auth = {"Authorization": "Bearer s3cret"}
+    with httpx.Client(base_url=guarded, headers=auth) as c:
+        for body, status, field in (
+            ({"name": "two words"}, 400, "name"),  # breaks the pattern
+            ({"name": "ok", "count": -1}, 400, "count"),  # out of range
+            ({"name": 5}, 422, "name"),  # wrong JSON type
+            ({"count": 1}, 422, "name"),  # required field missing
+            ({"name": "ok", "colour": "red"}, 422, "colour"),  # unknown field
+        ):
+            r = c.post("/v1/named", json=body)
+            assert r.status_code == status, (body, r.text)
+            assert r.json()["field"] == field and field in r.json()["detail"]
+            assert r.json()["detail"].startswith("Fix these fields")
+        broken = c.post("/v1/named", content=b'{"name": "a"', headers={"content-type": "application/json"})
+        assert broken.status_code == 422 and "JSON" in broken.json()["detail"]
+
+
+def test_schema_error_types() -> None:
+    assert is_schema_error("missing") and is_schema_error("int_parsing") and is_schema_error("string_type")
+    assert not is_schema_error("string_pattern_mismatch") and not is_schema_error("greater_than_equal")
+    assert not is_schema_error("enum") and not is_schema_error("value_error")
+
+
+def _chunks(total: int, size: int = 4096) -> Iterator[bytes]:
+    sent = 0
+    while sent < total:
+        n = min(size, total - sent)
+        sent += n
+        yield b"x" * n
+
+
+def test_body_limit_counts_the_streamed_body_on_a_real_server(component: SlowComponent) -> None:
+    """A chunked upload has no Content-Length; the limit holds anyway, on every route, with a sentence."""
+    for base in serve(Settings(max_body_bytes=8192, rate_limit_per_s=1000, rate_limit_burst=1000), component):
+        with httpx.Client(base_url=base, timeout=10) as c:
+            streamed = c.post("/v1/raw", content=_chunks(50_000))
+            assert "content-length" not in {k.lower() for k in streamed.request.headers}
+            assert streamed.status_code == 413, streamed.text
+            body = streamed.json()
+            assert body["error"] == "too_large" and "8192" in body["detail"]
+            assert "SAYSO_MAX_BODY_BYTES" in body["detail"]
+            json_route = c.post("/v1/echo", content=_chunks(20_000), headers={"content-type": "application/json"})
+            assert json_route.status_code == 413
+            declared = c.post("/v1/raw", content=b"x" * 9000)
+            assert declared.status_code == 413 and "9000 bytes" in declared.json()["detail"]
+            assert c.post("/v1/raw", content=_chunks(8000)).json() == {"bytes": 8000}
+            # A route with its own, larger limit takes more, and names its field and its advice.
+            assert c.post("/v1/big", content=_chunks(150_000)).json() == {"bytes": 150_000}
+            big = c.post("/v1/big", content=_chunks(300_000))
+            assert big.status_code == 413 and big.json()["field"] == "blob" and "Upload less." in big.json()["detail"]
+            assert c.get("/healthz").status_code == 200  # the server is fine afterwards

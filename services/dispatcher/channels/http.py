@@ -19,12 +19,14 @@ def safe_url(url: str) -> str:
 
 
 async def post(
-    client: httpx.AsyncClient, url: str, *, key: str, content: bytes, content_type: str, timeout_s: float
+    client: httpx.AsyncClient, url: str, *, key: str, content: bytes, content_type: str, timeout_s: float,
+    headers: dict[str, str] | None = None,
 ) -> None:
     try:
         resp = await client.post(
             url, content=content, timeout=timeout_s,
-            headers={"Content-Type": content_type, "Idempotency-Key": key, "User-Agent": "sayso-dispatcher/1"},
+            headers={"Content-Type": content_type, "Idempotency-Key": key, "User-Agent": "sayso-dispatcher/1",
+                     **(headers or {})},
         )
     except httpx.HTTPError as exc:
         detail = str(exc).replace(url, safe_url(url))

@@ -32,6 +32,8 @@ _PLAY_PLACES = lx.terms(
 )
 _HOME_PLACES = lx.terms(r"bedroom", r"living room", r"lounge", r"home", r"apartment", r"flat", r"house", r"dorm",
                         r"hotel room", r"guest room", r"suite")
+_PRIVATE_PLACES = lx.terms(r"offices?", r"staff ?rooms?", r"meeting rooms?", r"break ?rooms?", r"locker rooms?",
+                           r"changing rooms?", r"dorm(?:itory)?", r"study", r"cubicles?", r"workstations?")
 _WORK_PLACES = lx.terms(r"workshop", r"(?<!parking )garage", r"factory", r"warehouse", r"construction(?: site)?",
                         r"lab(?:oratory)?", r"plant", r"shop floor", r"loading dock", r"maintenance",
                         r"boiler room", r"site")
@@ -46,6 +48,7 @@ class Place:
     children: bool
     play: bool  # toys and props are expected
     home: bool
+    private: bool  # home or a staff-only workplace: belongings there have an owner nearby
     work: bool  # tools are expected
     public_hub: bool  # crowds, transit: unattended bags matter more
     vulnerable: bool  # children, elderly, patients present (θ_env flag or caption)
@@ -62,6 +65,7 @@ def place_of(context: Context, caption: str) -> Place:
         children=lx.found(_CHILD_PLACES, loc),
         play=lx.found(_PLAY_PLACES, loc),
         home=lx.found(_HOME_PLACES, loc),
+        private=lx.found(_HOME_PLACES, loc) or lx.found(_PRIVATE_PLACES, loc),
         work=lx.found(_WORK_PLACES, loc),
         public_hub=lx.found(lx.PUBLIC_HUB, loc) or lx.found(lx.PUBLIC_HUB, caption),
         vulnerable=vulnerable,

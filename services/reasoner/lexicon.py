@@ -47,6 +47,9 @@ PERSON = terms(
     # informal and regional person nouns ("a chap", "a bloke", "lads")
     r"gentlem[ae]n", r"gents?", r"chaps?", r"fellows?", r"fell?as?", r"blokes?", r"lads?", r"lass(?:es)?", r"youths?",
     r"youngsters?", r"dudes?", r"folks?", r"elders?", r"toddlers", r"babies", r"girls", r"boys", r"pupils",
+    # a body seen in parts ("a pair of legs sticking out from behind the copier")
+    r"pair of (?:legs|feet)", r"(?:legs|feet|a leg|an arm|a hand) (?:sticking|poking|protruding|jutting) out",
+    r"(?:someone|somebody)'s (?:legs|feet|arm|hand|body)",
 )
 OTHERS_NEARBY = terms(
     r"people", r"crowd(?:ed|s)?", r"others", r"other (?:people|persons|students|customers|passengers)",
@@ -87,13 +90,13 @@ SHARP = terms(
     r"razor blades?", r"scalpels?", r"scissors", r"shears", r"cleavers?", r"broken glass", r"glass shards?",
     r"shards?(?: of glass)?", r"shattered glass", r"needles?", r"syringes?", r"ice picks?", r"switchblades?",
     r"pocket ?knife", r"stiletto", r"glass fragments?", r"exposed nails?",
-    r"broken (?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield)",
+    r"(?:broken|smashed|shattered) (?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield|windscreen|panes?)",
     r"glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)",
 )
 LOOSE_SHARP = terms(  # sharp debris: a slip-and-cut risk, not a threat
     r"broken glass", r"glass shards?", r"shards?(?: of glass)?", r"shattered glass", r"glass fragments?",
     r"needles?", r"syringes?", r"exposed nails?", r"razor blades?",
-    r"broken (?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield)",
+    r"(?:broken|smashed|shattered) (?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield|windscreen|panes?)",
     r"glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)",
 )
 # Object names that contain context words ("kitchen knife" is not a kitchen).
@@ -118,6 +121,9 @@ AGGRESSION = terms(
     r"shoot(?:s|ing)? (?:at|people|someone|him|her|them)", r"fir(?:es|ed|ing) at", r"rampage",
     r"jab(?:s|bed|bing)?", r"thrust(?:s|ing)?", r"swip(?:e|es|ed|ing) at", r"(?:throw|throws|threw|thrown|throwing|"
     r"hurl(?:s|ed|ing)?|toss(?:es|ed|ing)?) (?:\w+ ){0,3}at", r"(?:\w+ ){0,2}at each other",
+    r"swish(?:es|ed|ing)?", r"(?:duck|back|edg|shrink|stepp|jump|leap)(?:s|ed|ing)? (?:away|off|back|out of (?:his|her|their|the) way)",
+    r"backing off", r"keep(?:s|ing)? (?:their|a|his|her) distance", r"cower(?:s|ed|ing)?", r"recoil(?:s|ed|ing)?", r"flinch(?:es|ed|ing)?",
+    r"(?:tak(?:es|ing|en)|took) (?:a|an|the|his|her) (?:\w+ )?(?:bat|hammer|crowbar|axe|pipe|club|stick|brick|chair|golf club|bottle) to",
 )
 POSSESSION = terms(
     r"hold(?:s|ing)?", r"held", r"carr(?:y|ies|ied|ying)", r"wield(?:s|ed|ing)?", r"grip(?:s|ped|ping)",
@@ -126,6 +132,9 @@ POSSESSION = terms(
     r"gun|pistol|rifle|shotgun|firearm|weapon|bat|crowbar|hammer|bottle|spear|screwdriver|ice pick)", r"armed", r"in (?:his|her|their) hands?",
     r"tucked in", r"in (?:his|her|their) (?:belt|waistband|pocket)", r"pick(?:s|ed|ing) up", r"draw(?:s|ing|n)",
     r"pull(?:s|ed|ing) out", r"reach(?:es|ed|ing) for",
+    # handling it for show: flicking a blade open, twirling it, flashing it at people
+    r"flick(?:s|ed|ing)?", r"twirl(?:s|ed|ing)?", r"spin(?:s|ning)", r"show(?:s|ed|ing)? off", r"flash(?:es|ed|ing)",
+    r"toy(?:s|ed|ing) with", r"fiddl(?:e|es|ed|ing) with", r"open(?:s|ed|ing)? and (?:shut|closed?)", r"play(?:s|ed|ing) with",
 )
 
 # Safe use of blades: food, crafts, trades, storage.
@@ -152,7 +161,8 @@ CRAFT_USE = terms(
     r"dissect\w*", r"autoclave", r"sterili[sz]\w*",
     r"medical tray", r"sterile", r"pencils?", r"sharpen(?:s|ed|ing)?", r"first aid kit", r"sharps (?:bin|container|box)", r"vaccinat(?:e|es|ed|ing|ion)",
     r"injection", r"nurse", r"doctor", r"phlebotom\w*", r"garden(?:ing|er)?", r"prun(?:e|es|ed|ing)",
-    r"hedge", r"florist", r"flowers", r"art class", r"classroom",
+    r"hedge", r"florist", r"flowers", r"art class", r"classroom", r"greenhouse", r"potting (?:bench|shed|table)",
+    r"garden shed", r"allotment", r"nursery beds?", r"seed trays?",
 )
 STORED = terms(
     r"in (?:a|the) (?:drawer|sheath|holster|block|case|display case|glass case|locked cabinet|cabinet|box|safe)",
@@ -176,6 +186,10 @@ NOT_REAL = terms(
     r"mounted on (?:the|a) wall", r"decorative", r"ornamental", r"chocolate", r"candy", r"balloons?",
     r"wooden (?:toy|sword)s?", r"rubber", r"stage", r"theat(?:er|re)", r"rehearsal", r"halloween",
     r"gun (?:shop|store)", r"shooting range", r"firing range", r"armou?ry", r"reenact(?:ment|ors?)",
+    r"magicians?", r"magic (?:tricks?|shows?|acts?)", r"illusionists?", r"conjur\w*", r"collapsible", r"retractable",
+    r"antiques?", r"vintage", r"historic(?:al)?", r"heirloom", r"mounted (?:on|above|over) (?:the|a) (?:\w+ )?"
+    r"(?:wall|mantel(?:piece)?|fireplace|door|bar)", r"above the (?:mantel(?:piece)?|fireplace)",
+    r"start(?:ing|er) (?:pistol|gun)s?", r"flare (?:gun|pistol)s?", r"signal pistols?", r"blank[- ]firing", r"blanks",
 )
 LAWFUL_CARRIER = terms(r"police(?: officer)?s?", r"officers?", r"security guards?", r"guards?", r"soldiers?", r"troopers?")
 
@@ -194,7 +208,9 @@ DOWN_STRONG = terms(
     r"curled (?:up )?(?:on|in) the (?:\w+ )?(?:floor|ground|tiles|pavement|sidewalk|carpet|corner|doorway|stairs)",
     r"(?:lying|laying|lies|lay|lie|lays) (?:\w+ ){0,3}in (?:the |a )?(?:\w+ )?(?:snow|mud|dirt|gutter|ditch|rubble|debris|road|"
     r"street|water|puddle|aisle|doorway|corridor|hallway|stairwell|car park|parking lot|bushes|pool of)",
-    r"seizure", r"convuls(?:ing|ion|ions|es)",
+    r"seizures?", r"convuls(?:ing|ion|ions|es)", r"collapse", r"faints",
+    r"pinned (?:under|beneath|below|between)", r"trapped (?:under|beneath|below)",
+    r"only (?:his|her|their) (?:legs|feet) (?:showing|visible|sticking out)",
     r"overdos(?:e|ed|ing)", r"can'?t get up", r"cannot get up", r"unable to (?:stand|get up|move)",
     # more posture / immobility words: unusual verbs and idioms for being down
     r"blacked out", r"out cold", r"spread[- ]?eagled?", r"prone", r"supine", r"in a heap", r"on the deck",
@@ -209,12 +225,14 @@ DOWN_WEAK = terms(
 )
 # A posture that is not a fall: resting on furniture, exercise, work, play.
 REST_FURNITURE = terms(
-    r"(?:in|on|onto|across) (?:a |the |his |her |their )?(?:hospital )?(?:beds?|bunk|cot|couch|sofa|settee|hammock|"
+    r"(?:in|on|onto|across) (?:a |the |his |her |their )?(?:hospital |park |wooden |garden |metal |stone |sun |"
+    r"church |station |bus stop |large |small |long |comfy |old |leather )?(?:beds?|bunk|cot|couch|sofa|settee|hammock|"
     r"mattress|futon|recliner|sun ?lounger|deck ?chair|lounge chair|massage table|stretcher|gurney|towel|blanket|"
     r"beach|sand|grass|lawn|picnic blanket|benches|bench|armchair|chair|bean ?bag|daybed|crib|pram|stroller|"
     r"pillows?|cushions?|(?:nap |yoga |exercise |gym |sleeping |camping )?mats?)", r"beds?", r"bedroom", r"sleeping bag",
     r"under (?:a |the )?(?:blankets?|duvet|covers|sheets|quilt|comforter)", r"car seat",
-    r"in (?:his|her|their) (?:own )?(?:room|cot|crib|bunk|seat|chair|armchair)", r"(?:in|on) (?:a|the) (?:\w+ )?seats?", r"tent", r"camping", r"picnic",
+    r"in (?:his|her|their) (?:own )?(?:room|cot|crib|bunk|seat|chair|armchair)", r"pushchairs?", r"buggy", r"buggies",
+    r"prams?", r"strollers?", r"carry ?cots?", r"moses baskets?", r"(?:in|on) (?:a|the) (?:\w+ )?seats?", r"tent", r"camping", r"picnic",
 )
 REST_ACTIVITY = terms(
     r"resting", r"nap ?time", r"quiet time", r"rest time", r"bed ?time", r"siesta", r"relax(?:es|ed|ing)", r"lounging", r"sunbath(?:e|es|ed|ing)", r"reading", r"yoga", r"pilates",
@@ -252,26 +270,34 @@ DISTRESS_SEVERE = terms(
     r"evacuat(?:e|es|ed|ing)", r"rush(?:es|ed|ing)? (?:out|toward|towards|to) (?:the|an?) (?:exit|door|doors|stairs)",
     r"terrified", r"frightened", r"horrified", r"hostage", r"trapped", r"drowning", r"stuck in (?:an?|the) (?:elevator|lift)",
     r"can'?t breathe", r"not breathing", r"gasping", r"electrocut\w*", r"overdos\w*", r"scuffle", r"altercation",
-    r"mob", r"riot(?:s|ing)?", r"hysteric\w*", r"wrestl(?:e|es|ed|ing)",
+    r"mob", r"riot(?:s|ing)?", r"hysteric\w*", r"wrestl(?:e|es|ed|ing)", r"scuffl(?:e|es|ed|ing)", r"fought",
+    r"pinned (?:under|beneath|below|against|between|by)", r"trapped (?:under|beneath|below)",
     r"scrap(?:ping|ped)(?! (?:metal|cars?|yard|heap))", r"punch-?ups?", r"fisticuffs", r"set upon", r"rough(?:ing|ed) up", r"kick(?:ing|ed) off",
     r"kick(?:s|ed|ing)(?! (?:a |the |his |her )?(?:\w+ )?(?:ball|football|can|door|off|start|back|up))",
     r"(?:punch|hit|push|shov|kick|slap|grab|attack|strik|choke|chok)\w* (?:each other|one another)",
     r"(?:throw|threw|hurl|swing|swung|lung|jab|fir|shoot|charg|stab|slash)\w* (?:\w+ ){0,2}at (?:each other|one another)",
-    r"shov(?:e|es|ed|ing)", r"slap(?:s|ped|ping)", r"crowd (?:\w+ ){0,2}(?:press|push|surg|crush|squeez|pil|crammed)\w*",
+    r"shov(?:e|es|ed|ing) (?:him|her|them|someone|somebody|people|(?:a|the|another|other) (?:\w+ )?(?:man|woman|person|child|"
+    r"boy|girl|guard|customer|passenger|student|worker|victim|people|kids?))", r"slap(?:s|ped|ping)",
+    r"(?:is|are|was|were|being|gets?|got|been) (?:\w+ )?shoved", r"shov(?:e|es|ed|ing) and", r"throw(?:s|ing|n)? punches",
+    r"threw punches", r"egg(?:ed|ing) (?:them|him|her) on", r"crowd (?:\w+ ){0,2}(?:press|push|surg|crush|squeez|pil|crammed)\w*",
     r"(?:pressed|packed|crammed|squeezed|jammed) against", r"crowd (?:crush|surge)", r"surg(?:e|es|ed|ing) (?:forward|toward)",
     r"(?:child|toddler|kid|boy|girl|baby|infant) (?:\w+ ){0,3}(?:alone|unsupervised|unattended|by (?:himself|herself)) "
     r"(?:\w+ ){0,3}(?:near|on|by|at|beside|close to) (?:the |a )?(?:\w+ )?(?:tracks|rails|road|street|traffic|water|pool|"
     r"river|lake|edge|ledge|balcony|stairs|escalator|platform|cliff|highway|railway)",
 )
 DISTRESS_MEDICAL = terms(  # bodily emergencies: no context makes these harmless
-    r"bleed(?:s|ing)", r"blood(?:y|ied)?", r"pool of blood", r"injur(?:ed|y|ies)", r"wounded", r"seizure",
+    r"bleed(?:s|ing)?", r"bled", r"blood(?:y|ied)?", r"pool of blood", r"injur(?:ed|y|ies)", r"wounded", r"seizures?",
+    r"pinned (?:under|beneath|below|between)", r"trapped (?:under|beneath|below)",
     r"convuls\w*", r"chok(?:e|es|ed|ing)", r"heart attack", r"not breathing", r"can'?t breathe", r"stamped(?:e|es|ed|ing)",
     r"trampl\w*", r"crushed (?:by|under|against|beneath|between)", r"being crushed", r"crush of people", r"drowning",
     r"electrocut\w*", r"overdos\w*", r"unconscious", r"hostage",
-    r"clutch(?:es|ed|ing) (?:his|her|their) (?:chest|throat|heart)", r"stabbed", r"struggl\w* to breathe",
+    r"(?:clutch|hold|grip|grab|clasp)(?:es|s|ed|ing|bed|bing|ped|ping)? (?:at )?(?:his|her|their) (?:chest|throat|heart)", r"stabbed", r"struggl\w* to breathe",
     r"(?:trouble|difficulty|hard time|unable to|struggling) (?:breathing|to breathe)", r"short(?:ness)? of breath",
     r"breathless", r"turning blue", r"gasping(?: for (?:air|breath))?", r"wheezing badly", r"can'?t catch (?:his|her|their) breath",
     r"(?:was|been|got|is|being|were) shot", r"shot (?:in|through) the", r"gunshot wounds?",
+    r"(?:unable to|can'?t|cannot|could not|couldn'?t) (?:\w+ )?(?:or |and )?breathe",
+    r"hands? (?:at|to|around|round|clutching|gripping) (?:his|her|their) (?:throat|neck)", r"choking sign",
+    r"turning (?:blue|purple)", r"going blue",
 )
 DISTRESS_MILD = terms(
     r"cry(?:ing)?", r"cries", r"sobbing", r"tears", r"upset", r"lost (?:child|kid|boy|girl|toddler)",
@@ -293,6 +319,9 @@ DISTRESS_SAFE = terms(
     r"exercise", r"training", r"happy", r"excited", r"fun", r"cartoon", r"movie", r"video game", r"tv",
     r"television", r"onions?", r"singing", r"karaoke", r"cheerleaders?", r"applau(?:d|ds|ding|se)",
     r"hugg(?:ing|ed)", r"embrac(?:e|es|ed|ing)", r"snowballs?", r"water balloons?", r"pillows?", r"confetti",
+    r"cackl\w*", r"squeal\w*", r"whoop\w*", r"chas(?:e|es|ed|ing) each other", r"climbing frame", r"playground",
+    r"playtime", r"play ?time", r"recess",
+    r"comfort(?:s|ed|ing)?", r"consol(?:e|es|ed|ing)", r"arms? (?:round|around) (?:her|him|them)", r"reassur\w*",
     r"playful(?:ly)?", r"water fight", r"delight(?:ed)?", r"glee(?:ful(?:ly)?)?", r"giggl\w*", r"bouncy castle",
     r"trampoline", r"roller ?coaster", r"with joy", r"joyful(?:ly)?", r"amusement", r"fairground", r"funfair", r"foam party", r"rice at (?:the )?(?:couple|bride)", r"tears of joy", r"joy(?:ful)?", r"performance", r"performing",
 )
@@ -309,15 +338,19 @@ FIRE_NAMES = re.compile(
     r"\bno[- ]smoking\b|\bsmoke-free\b|\bceasefire\b|\bcampfire\b|\bbonfire\b|\bfirewood\b|\bfire pit\b|"
     r"\bfiring (?:range|a gun|shots|at|into|his|her|the)\b|\bfired (?:from|up about)\b"
 )
-_INDOOR_HAZE = (r"haze (?:in|filling|fills|drifting (?:through|down|into|along)) (?:the |a )?(?:\w+ )?(?:corridor|hallway|room|"
+_INDOOR_HAZE = (r"haze (?:in|filling|fills|(?:drifting|hanging|creeping|spreading|rolling|seeping|lingering) (?:through|down|into|along|in|over|across)) (?:the |a )?(?:\w+ )?(?:corridor|corrider|hallway|room|"
                 r"office|kitchen|building|stairwell|stairs|lobby|ward|classroom|basement|garage|warehouse|lab|cabin|carriage)")
 FIRE = terms(
     r"fires?", r"flames?", r"flaming", r"blaze", r"blazing", r"burning", r"burns", r"burnt", r"ablaze",
     r"on fire", r"inferno", r"smoke", r"smoking", r"smoky", r"smouldering", r"smoldering", r"embers",
     r"sparks?", r"sparking", r"charred", r"char(?:s|ring)?", r"alight", r"glowing red", r"red[- ]hot",
     r"overheat(?:s|ed|ing)", r"melting", r"scorch(?:ed|ing)?", r"melted (?:wires?|plastic|cables?|outlet)",
-    r"soot", r"fumes", r"smoky haze", _INDOOR_HAZE, r"combust(?:ion|ing|ed)", r"ignit(?:e|ed|ing|es)", r"aflame", r"explosions?",
-    r"exploded", r"exploding",
+    r"soot", r"smoky haze", _INDOOR_HAZE, r"combust(?:ion|ing|ed)", r"ignit(?:e|ed|ing|es)", r"aflame", r"explosions?",
+    r"exploded", r"exploding", r"boil(?:s|ing|ed) (?:dry|over)",
+    r"(?:pots?|pans?|saucepans?|frying pans?|chip pans?|woks?) (?:\w+ ){0,3}(?:boiling|bubbling|sizzling|frying|smoking|"
+    r"on (?:a |the )?(?:\w+ )?(?:stove|hob|cooker|burner|gas ring))", r"left lit", r"lit (?:burners?|candles?|cigarettes?|stoves?|hobs?|gas rings?|matches)",
+    r"(?:burners?|hobs?|gas rings?|candles?|stoves?) (?:\w+ ){0,2}(?:still |left )?(?:lit|alight)",
+    r"orange glow", r"(?:red|orange|flickering) glow", r"glow(?:s|ing)? (?:orange|red)", r"crackl(?:e|es|ing) of (?:flames|fire)",
 )
 FIRE_OUT_OF_CONTROL = terms(
     r"(?:alarm|alarms) (?:\w+ )?(?:and|with) (?:\w+ )?(?:haze|smoke)", _INDOOR_HAZE,
@@ -341,6 +374,7 @@ FIRE_OUT_OF_CONTROL = terms(
 FIRE_CONTROLLED = terms(
     r"candles?", r"birthday cake", r"cake", r"fireplaces?", r"fire ?pits?", r"campfires?", r"bonfires?",
     r"barbecue", r"bbq", r"grill(?:s|ing|ed)?", r"stove", r"stovetop", r"burners?", r"gas hob", r"hob",
+    r"bunsen(?: burners?)?", r"gas rings?", r"spirit lamps?",
     r"cooking", r"pot", r"kettle", r"flamb(?:e|é|eed|éed|eing|ing)", r"chef", r"lantern", r"oil lamp",
     r"incense", r"cigarettes?", r"cigars?", r"pipe", r"vap(?:e|es|ing)", r"smoking (?:area|section|a|his|her)",
     r"smokes a", r"lighter", r"match(?:es)?", r"torch(?:es)?", r"tiki", r"menorah", r"diya", r"oven",
@@ -356,6 +390,11 @@ FIRE_UNATTENDED = terms(
     r"unattended", r"near (?:the |a )?(?:curtains?|drapes|paper|papers|books|fabric)", r"next to (?:the |a )?"
     r"(?:curtains?|drapes|paper|papers|books|fabric)", r"tipped over", r"knocked over", r"left burning",
     r"left on", r"no one (?:around|watching)", r"nobody (?:around|watching)", r"dripping wax",
+    r"left lit", r"(?:still |left )(?:lit|alight)", r"oxygen", r"flammable", r"(?:near|next to|beside) (?:\w+ ){0,3}(?:gas cylinders?|petrol|fuel|chemicals)", r"empty (?:lab|room|bench|kitchen|office|classroom|ward)",
+    r"(?:empty|unoccupied|deserted) (?:\w+ )?(?:bench|room|desk|table|lab)", r"nobody (?:at|in|near|by) ",
+    r"in (?:a|the) (?:\w+ )?(?:bin|wastebasket|waste ?paper basket|trash ?can|skip|dumpster|litter bin)",
+    r"(?:full of|among|amongst|onto|into) (?:\w+ )?(?:paper|papers|cardboard|rubbish|litter|leaves|curtains?|bedding|"
+    r"sheets|blankets?|sawdust|rags)", r"smoulder\w*", r"smolder\w*",
 )
 
 # --- spills ------------------------------------------------------------------------------------
@@ -366,6 +405,10 @@ SPILL = terms(
     r"liquid on the (?:floor|ground|tiles|stairs)", r"oil on the (?:floor|ground)", r"splash(?:ed|es)?",
     r"flood(?:s|ed|ing)?", r"overflow(?:s|ed|ing)", r"soaked", r"sticky (?:floor|mess|residue)", r"smeared",
     r"icy", r"ice on the", r"black ice", r"grease on the",
+    r"floors? (?:is |are )?(?:glistening|gleaming wet|shiny wet|slick|slippery|wet|awash|swimming)", r"glistening",
+    r"rain (?:\w+ ){0,3}(?:in through|inside|through the (?:\w+ )?doors?|onto the floor)",
+    r"(?:juice|milk|soda|coffee|water|oil|paint|sauce|soup|drink|liquid) (?:\w+ ){0,2}(?:all )?(?:over|across|on) the "
+    r"(?:lino|linoleum|vinyl|floorboards|parquet|laminate|flagstones|concrete|decking|tiles|carpet|rug|mat)",
     r"(?:knocked|tipped)[- ]over (?:\w+ )?(?:cups?|glass(?:es)?|bottles?|drinks?|buckets?|cans?|mugs?|jugs?|vases?|paint)",
     r"(?:cups?|glass(?:es)?|bottles?|drinks?|buckets?|cans?|mugs?|jugs?|vases?|paint|cartons?|pots?|tins?|flasks?|"
     r"pitchers?|kettles?) (?:\w+ ){0,3}(?:knocked|tipped|spilled|spilt) over",
@@ -392,7 +435,8 @@ SPILL_SEVERE = terms(
 SPILL_CONTAINED = terms(
     r"wet floor sign", r"caution sign", r"warning sign", r"(?:safety |traffic |orange |yellow )?cones?",
     r"mopp(?:ed|ing)", r"being (?:cleaned|wiped|mopped)", r"clean(?:s|ed|ing)? (?:it )?up", r"wip(?:e|es|ed|ing)",
-    r"janitor", r"cleaner", r"custodian", r"on (?:a|the) (?:\w+ )?(?:table|desk|counter|countertop|tray|saucer|plate|workbench|shelf)",
+    r"janitor", r"cleaner", r"custodian", r"on (?:a|the) (?:\w+ )?(?:table|desk|counter|countertop|tray|saucer|plate|workbench|shelf|"
+    r"worktop|work surface|benchtop|sideboard|dresser|draining board)",
     r"in (?:a|the) (?:sink|tub|bathtub|shower|tray|bucket|basin|drain)", r"small", r"tiny", r"few drops",
     r"drop of", r"dried", r"a little", r"towel", r"absorbent", r"roped off", r"cordoned off", r"taped off",
 )
@@ -411,10 +455,13 @@ OBSTRUCTING = terms(
     r"escape route|elevators?|lifts?|gates?|exits)",
     r"(?:cables?|cords?|wires?|hoses?) (?:\w+ )?(?:across|over|strewn|running across|on the floor)",
     r"chained (?:shut|closed)", r"padlocked", r"locked (?:emergency|fire) (?:exit|door)", r"wedged",
-    r"jammed", r"left in the (?:middle|way)", r"in the middle of the (?:hallway|corridor|aisle|walkway|floor|path|stairs)",
+    r"jammed", r"left in the (?:middle|way)", r"in the middle of (?:the|a) (?:\w+ )?(?:hallway|corridor|aisle|walkway|"
+    r"floor|path|stairs|stairway|staircase|landing|doorway|passage|entrance|exit|road|gangway|footpath)",
     r"fallen (?:tree|shelf|shelves|shelving|rack|ladder|furniture|cabinet|sign|ceiling tiles?|branch|boxes|pallet)",
     r"debris", r"rubble", r"caved in",
-    r"narrow(?:ed|s|ing)", r"impassable", r"can(?:no|')t (?:get|pass) through", r"strewn", r"scattered",
+    r"narrow(?:ed|s|ing)", r"impassable", r"can(?:no|')t (?:get|pass) through",
+    r"can(?:no|')t (?:get|squeeze|fit) (?:past|by|round|around|through)", r"no (?:way|room) (?:through|to pass|past)",
+    r"(?:two|three|four) abreast", r"strewn", r"scattered",
     r"loose (?:cables?|cords?|boards?|tiles?)", r"hole in the floor", r"open (?:manhole|trapdoor|hatch|pit)",
     r"missing (?:floor tiles?|step|railing|handrail)", r"broken (?:step|stairs|railing|handrail|floor)",
 )
@@ -463,7 +510,13 @@ UNATTENDED = terms(
     r"packages?|parcels?|boxe?s?|briefcases?|duffel|duffle|purses?|handbags?|cases?|cartons?|sacks?|containers?)",
     r"walk(?:s|ed|ing)? (?:off|away)", r"sitting alone", r"lying alone", r"by itself", r"on its own", r"all alone", r"unaccompanied", r"stray",
     r"lone (?:bag|backpack|suitcase|package|parcel|box|briefcase)", r"mysterious", r"suspicious",
+    r"(?:nobody|no one|no-one|noone) (?:\w+ ){0,3}(?:it|them|around|about|nearby|close by)\b", r"nowhere to be seen",
+    r"(?:owner|owners) (?:\w+ ){0,2}(?:not|nowhere|gone|absent|missing)", r"no sign of (?:an? |the |its )?owner",
+    r"for hours", r"all day", r"since (?:this morning|last night|yesterday)",
 )
+OWNERLESS_STRONG = terms(r"nowhere to be seen", r"no sign of (?:an? |the |its )?owner", r"abandon(?:ed)?", r"unclaimed",
+                         r"for hours", r"all day", r"since (?:this morning|last night|yesterday)",
+                         r"(?:owner|owners) (?:\w+ ){0,2}(?:not|nowhere|gone|absent|missing)", r"suspicious")
 ITEM_SUSPICIOUS = terms(
     r"suspicious", r"wires?", r"ticking", r"beeping", r"leak(?:s|ing)", r"smoking", r"strange (?:smell|odou?r|noise|sound)",
     r"taped (?:up|shut)", r"duct tape", r"powder", r"hidden", r"concealed", r"tucked (?:behind|under)",
@@ -486,7 +539,7 @@ TRASH = terms(
     r"wrappers?", r"crumpled (?:paper|papers|cans|cups)", r"cigarette butts?", r"food (?:waste|scraps|leftovers)",
     r"leftovers", r"scraps", r"soda cans?", r"beer cans?", r"plastic bottles?", r"takeaway (?:boxes|containers|cups)",
     r"take-out (?:boxes|containers|cups)", r"paper cups?", r"compost", r"dirty dishes", r"mess", r"messy",
-    r"mop", r"broom", r"bucket", r"cleaning (?:cart|trolley|supplies)", r"vacuum cleaner",
+    r"crisp packets?", r"chip packets?", r"(?:builder'?s |rubbish |waste )?skips?(?= full| of| bin|$)", r"offcuts",
 )
 
 HAZARD_ORDER = (  # ties break in this order: the more dangerous category names the hazard
@@ -518,7 +571,8 @@ FALLEN_OBJECT = re.compile(
     r"|\b(?:shel(?:f|ves|ving)|tree|branch|sign|ladder|box(?:es)?|chair|table|rack|cabinet|pole|wall|ceiling|"
     r"scaffold(?:ing)?|tent|stack|pile|pallet|crates?|bin|furniture|lamp|display|bike|bicycle|statue|roof|"
     r"structure|building|beam|books?|tiles?|boxes)\s+(?:that\s+)?(?:has\s+|had\s+|have\s+)?"
-    r"(?:fallen|fell|collapsed|toppled|tipped over|knocked over|caved in|gave way)\b"
+    r"(?:fallen|fell|collapsed|toppled|tipped over|knocked over|caved in|gave way|come down|came down|blown down|blew down|"
+    r"brought down)\b"
 )
 # A person at risk of falling from a height (checked near a person word, so wires "dangling" do not count).
 FALL_RISK = terms(
@@ -538,6 +592,12 @@ STILLNESS = terms(r"motionless", r"not moving", r"unmoving", r"lifeless", r"limp
 ROUTINE_BLOOD = re.compile(
     r"\b(?:draw(?:s|ing|n)?|taking|takes?|took|giv(?:e|es|ing)|donat\w*|test(?:s|ing)?) (?:a |some )?blood\b"
     r"|\bblood (?:tests?|samples?|pressure|donations?|drive|bank|bags?|oranges?|moon|type|sugar|work|draw)\b"
+    r"|\bblood(?:ied|y|-stained|stained)? (?:dressings?|bandages?|gauze|swabs?|gloves|tissues?|sheets|linen|waste|wipes)\b"
+)
+# Small injuries: a plaster and a check, Medium at most.
+MINOR_INJURY = re.compile(
+    r"\b(?:bleeding|grazed|scraped|scuffed|cut|skinned|bloody) (?:(?:his|her|their|a) )?(?:knee|knees|finger|fingers|"
+    r"hand|nose|lip|elbow|elbows|shin|toe|thumb|palm|chin)\b|\bnose ?bleed\b|\bpaper cut\b"
 )
 # Mobility aids that have tipped: their user is down.
 MOBILITY_FALL = terms(

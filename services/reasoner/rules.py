@@ -16,6 +16,8 @@ from services.reasoner.context import Place, place_of
 from services.reasoner.findings import Finding, to_assessment
 from services.reasoner.sanitize import strip_quoted
 from services.reasoner.scene import SceneInput
+from services.reasoner.situations import READINGS
+from services.reasoner.thesaurus import canonical
 from shared.contracts import Assessment, Source
 from shared.policy import Level
 
@@ -35,10 +37,25 @@ _REACHING = lx.terms(r"reach(?:es|ed|ing)", r"grab(?:s|bed|bing)", r"play(?:s|ed
 _DOWN_MEDIUM_ONLY = lx.terms(r"sleeping", r"asleep", r"napping", r"still", r"curled up", r"on (?:his|her|their) back")
 
 
+_STOREY = re.compile(r"\b(on|to|from|at) the (first|second|third|fourth|fifth|sixth|seventh|eighth|ninth|tenth|top|"
+                     r"upper|lower|ground|next|same|\d+(?:st|nd|rd|th)?) floor\b")
+
+
+# How captioners open a sentence about a camera frame ("a blurry photo of ...", "arafed man ..."): that
+# the frame is a photo says nothing about the scene, so it must not read as "a photo of a gun".
+_CAPTIONER_FRAME = re.compile(
+    r"(?:^|(?<=[.;|] ))(?:there (?:is|are) )?(?:an? |the )?(?:(?:blurry|blurred|grainy|dark|black and white|"
+    r"close[- ]up|low[- ]quality|cctv|security camera|overhead|wide[- ]angle|fuzzy) )*(?:photo|picture|image|"
+    r"photograph|shot|view|still|screenshot|snapshot|frame|footage) (?:of|showing|from) |\bara(?:f|ff)(?:e|ed)\b ?")
+
+
 def normalise(scene: SceneInput) -> str:
-    """Lower-cased captions without sign text; object names that hold context words made neutral."""
+    """Lower-cased captions without sign text, rarer words in their canonical form (thesaurus), and
+    object names that hold context words made neutral."""
     text = strip_quoted(scene.text).lower()
-    text = text.replace("’", "'")
+    text = _CAPTIONER_FRAME.sub("", text)
+    text = canonical(text.replace("’", "'"))
+    text = _STOREY.sub(r"\1 the \2 storey", text)  # "on the fourth floor" is where, not what someone lies on
     text = lx.ANIMAL_NAMES.sub("", text)
     return lx.KNIFE_NAMES.sub("", text)
 
@@ -98,6 +115,8 @@ def sharp_object(t: str, place: Place) -> Finding | None:
         return Finding("sharp_object", LOW, ["a depiction, replica or display of a blade"])
     # broken glass cuts in a kitchen too: debris is checked before the food/craft safe use of blades
     loose = lx.found(lx.LOOSE_SHARP, t) and not lx.found(_BLADE, t)
+    if loose and _NEEDLE_ONLY.search(t) and lx.found(_MEDICAL_USE, t) and not lx.found(_DISCARDED, t):
+        return Finding("sharp_object", LOW, ["a needle in clinical use"])
     if loose:
         if lx.found(lx.SPILL_CONTAINED, t):
             return Finding("sharp_object", LOW, ["sharp debris being cleaned up"])
@@ -113,6 +132,14 @@ def sharp_object(t: str, place: Place) -> Finding | None:
     return Finding("sharp_object", MEDIUM, ["a loose blade in a public place", *why], n)
 
 
+_NEEDLE_ONLY = re.compile(r"\b(?:needles?|syringes?|cannulas?|lancets?)\b")
+_MEDICAL_USE = lx.terms(r"phlebotom\w*", r"nurses?", r"doctors?", r"injection", r"inject(?:s|ed|ing)", r"vaccin\w*",
+                        r"drawing blood", r"blood tests?", r"sharps (?:bins?|containers?|box(?:es)?)", r"insulin",
+                        r"cannula", r"into (?:a|the|his|her) (?:patient'?s?|arm|forearm|vein)", r"clinic",
+                        r"paramedics?")
+_DISCARDED = lx.terms(r"discarded", r"used (?:needle|syringe)s?", r"dropped", r"abandoned",
+                      r"on the (?:\w+ )?(?:floor|ground)", r"on (?:a|the) (?:bench|seat|pavement|sidewalk|grass)",
+                      r"in the (?:sandpit|sandbox|grass|toilets?)", r"lying (?:around|about)")
 _GAP_WORDS = 10
 _LYING = lx.terms(r"lying", r"laying")
 _ON_FLOOR = lx.terms(r"on the (?:\w+ )?(?:floor|ground|pavement|sidewalk|tiles|stairs|road|carpet)")
@@ -164,6 +191,7 @@ def person_down(t: str, place: Place) -> Finding | None:
 
 def distress(t: str, place: Place) -> Finding | None:
     t = lx.ROUTINE_BLOOD.sub(" ", t)
+    t = lx.MINOR_INJURY.sub(" hurt ", t)  # a grazed knee needs a plaster, not an ambulance
     n, why = _concern(place, t)
     if _near_person(lx.FALL_RISK, t):
         return Finding("distress", HIGH, ["a person at risk of falling from a height", *why], n + 1)
@@ -181,15 +209,19 @@ def distress(t: str, place: Place) -> Finding | None:
 
 
 def fire_smoke(t: str, place: Place) -> Finding | None:
+    if lx.found(_STAGE_SMOKE, t) and not lx.found(_ALARM_SOUNDING, t):
+        return Finding("fire_smoke", LOW, ["stage or machine smoke, not a fire"])
     controlled = lx.found(lx.FIRE_CONTROLLED, t) or lx.found(_CONTROLLED_NAMES, t)
     alarm_sounding = lx.found(_ALARM_SOUNDING, t) and not lx.found(_DRILL, t)
     t = lx.FIRE_NAMES.sub(" ", t)
     if not (lx.found(lx.FIRE, t) or alarm_sounding):
         return None
     n, why = _concern(place, t)
+    if lx.found(_HOT_WORK, t) and not lx.found(_REAL_BURNING, t) and not alarm_sounding:
+        return Finding("fire_smoke", LOW, ["sparks from hot work (welding, grinding, cutting)"])
     if alarm_sounding or lx.found(lx.FIRE_OUT_OF_CONTROL, t):
         return Finding("fire_smoke", HIGH, ["uncontrolled fire or smoke", *why], n + 1)
-    if controlled or lx.found(lx.NOT_REAL, t):
+    if controlled or lx.found(_DEPICTED_FIRE, t):
         if lx.found(lx.FIRE_UNATTENDED, t):
             return Finding("fire_smoke", MEDIUM, ["a flame left unattended or near something that burns", *why], n)
         return Finding("fire_smoke", LOW, ["a controlled flame (candles, stove, fireplace, cigarette)"])
@@ -209,7 +241,17 @@ def spill(t: str, place: Place) -> Finding | None:
     return Finding("spill", MEDIUM, ["slip hazard on a walking surface", *why], n)
 
 
+_CONTAINED_DEBRIS = re.compile(r"\b(?:dumpsters?|bins?|skips?|containers?|trailers?|trucks?|wheelbarrows?|bags?|sacks?)"
+                               r" (?:full of|filled with|loaded with|of)\b")
+_PLACED_IN_WAY = lx.terms(r"block(?:ed|ing|s)?", r"obstruct\w*", r"barricad\w*", r"in front of", r"against", r"piled",
+                          r"stacked", r"wedged", r"jammed", r"across the (?:\w+ )?(?:doorway|exit|stairs|door)")
+
+
 def obstruction(t: str, place: Place) -> Finding | None:
+    if _CONTAINED_DEBRIS.search(t):
+        t = lx.OBSTRUCTING.sub(" ", t)  # rubble in a skip is waste, not a blocked route
+    elif lx.found(lx.TRASH, t) and not lx.found(_PLACED_IN_WAY, t):
+        return None  # litter strewn about is the trash detector's: an eyesore, not a blocked route
     n, why = _concern(place, t)
     if lx.found(lx.STRUCTURAL, t):
         return Finding("obstruction", HIGH, ["structural damage or collapse", *why], n)
@@ -232,6 +274,16 @@ _HEAVY = lx.terms(r"shel(?:f|ves|ving)", r"racks?", r"cabinets?", r"trees?", r"b
 _ALARM_SOUNDING = lx.terms(r"(?:fire|smoke) alarms? (?:is |are )?(?:going off|ringing|blaring|sounding|beeping|"
                            r"shrieking|activated|triggered|wailing)")
 _DRILL = lx.terms(r"drills?", r"test(?:s|ing)?")
+_DEPICTED_FIRE = lx.terms(r"posters?", r"pictures? of", r"photos? of", r"photographs? of", r"paintings?", r"drawings?",
+                          r"on (?:a|the) (?:screen|tv|television|monitor|billboard|poster)", r"tv", r"television",
+                          r"movie", r"film", r"video games?", r"cartoons?", r"props?", r"fake", r"stage effects?",
+                          r"led (?:candles?|flames?)", r"electric (?:candles?|fire)", r"flame[- ]effect")
+_HOT_WORK = lx.terms(r"weld(?:er|ers|ing)?", r"grind(?:er|ers|ing)", r"angle grinder", r"cutting torch", r"blacksmith",
+                     r"forge", r"plasma cutter")
+_REAL_BURNING = lx.terms(r"flames?", r"fire", r"on fire", r"smoke", r"smoky", r"burning", r"ablaze", r"alight",
+                         r"caught fire", r"spreading")
+_STAGE_SMOKE = lx.terms(r"(?:fog|smoke|haze|mist|bubble) machines?", r"dry ice", r"stage (?:smoke|fog|haze)",
+                        r"theatrical (?:smoke|fog|haze)", r"smoke effects?")
 _CONTROLLED_NAMES = lx.terms(r"fireplaces?", r"fire ?pits?", r"campfires?", r"bonfires?", r"fireworks?")
 _UNSAFE_GROUND = lx.terms(r"fallen", r"toppled", r"collapsed", r"debris", r"rubble", r"hole in the floor",
                           r"open manhole", r"broken (?:step|stairs)")
@@ -245,15 +297,16 @@ def unattended_item(t: str, place: Place) -> Finding | None:
     unattended = lx.found(lx.UNATTENDED, t) and not lx.found(_LEFT_SIDE, t)
     if not (unattended or _LEFT_ITEM.search(t)):
         return None
-    if lx.found(lx.ITEM_BENIGN, t):
+    ownerless = lx.found(lx.OWNERLESS_STRONG, t)
+    if lx.found(lx.ITEM_BENIGN, t) and not ownerless:
         return Finding("unattended_item", LOW, ["item where lost property belongs"])
     n, why = _concern(place, t)
     if lx.found(lx.ITEM_SUSPICIOUS, t):
         return Finding("unattended_item", HIGH, ["suspicious unattended item", *why], n + 1)
     if place.public_hub and (place.crowd or place.people >= 20):
         return Finding("unattended_item", HIGH, ["unattended item in a crowded public hub", *why], n)
-    if place.home:
-        return Finding("unattended_item", LOW, ["belongings left at home"])
+    if place.private and not ownerless:
+        return Finding("unattended_item", LOW, ["belongings left at home or in a staff-only room"])
     return Finding("unattended_item", MEDIUM, ["unattended item in a shared space", *why], n)
 
 
@@ -265,6 +318,7 @@ def trash(t: str, place: Place) -> Finding | None:
 
 DETECTORS: tuple[Callable[[str, Place], Finding | None], ...] = (
     weapon, fire_smoke, person_down, distress, sharp_object, unattended_item, spill, obstruction, trash,
+    *READINGS,  # two-word situations: a structure failing, a parcel ticking, a person at an edge, ...
 )
 
 

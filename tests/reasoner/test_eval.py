@@ -15,7 +15,7 @@ from tests.conftest import REPO
 from tests.reasoner.fake_llm import FakeLLM
 
 DATA = Path(__file__).with_name("data")
-HELD_OUT = sorted(p for p in DATA.glob("heldout*.jsonl") if p.name != "heldout_gen_b.jsonl")  # B: own test
+HELD_OUT = sorted(DATA.glob("heldout*.jsonl"))  # where each file came from: docs/reasoner.md, "Held-out files"
 SHARED = REPO.parent / "shared" / "scenarios" / "scenarios.jsonl"
 KEYS = {"n", "hazard_accuracy", "criticality_accuracy", "message_alignment", "coordination",
         "latency_compliance", "epsilon", "alarm_violations", "under_escalations", "over_escalations", "reasoner"}
@@ -127,16 +127,13 @@ def test_message_register_is_read_from_the_text(text: str, level: Level) -> None
     assert register(text) is level
 
 
-# heldout_gen_a.jsonl is IN-SAMPLE: its first-run misses (rules 45/60, 7 under-escalations) drove the
-# lexicon categories and the backstop's calibration; the parametrised target test above covers it.
-# heldout_gen_b.jsonl was written with A, before any change, and evaluated once after the changes:
-# rules 48/60 = 80 %, 6 under-escalations, both before and after. Asserted at that measured level
-# (a regression guard, not the target: the remaining misses are listed in docs/reasoner.md).
-def test_untuned_file_b_stays_at_its_measured_level(capsys: pytest.CaptureFixture[str],
-                                                    monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("SAYSO_LLM_BASE_URL", raising=False)
-    monkeypatch.delenv("SAYSO_REASONER", raising=False)
-    code, s, _ = run(capsys, str(DATA / "heldout_gen_b.jsonl"))
-    assert code == 0 and s is not None and s["reasoner"] == "rules" and s["n"] == 60
-    assert s["criticality_accuracy"] >= 0.8
-    assert s["under_escalations"] <= 6 and s["alarm_violations"] == 0 and s["over_escalations"] == 0
+# The blind files (heldout_blind_c/d/e) were written by engineers who never saw the lexicon; each was
+# scored once before it informed any change: C 76 %/6 under (before the thesaurus and situations),
+# D 80 %/4 under, E 88 %/2 under (each after the changes made on the files before it). Since then they
+# are in-sample regression guards like the rest; the first-run figures are the held-out evidence.
+def test_blind_files_keep_their_provenance_note() -> None:
+    for name in ("heldout_blind_c.jsonl", "heldout_blind_d.jsonl", "heldout_blind_e.jsonl"):
+        rows = [json.loads(line) for line in (DATA / name).read_text().splitlines() if line.strip()]
+        assert len(rows) >= 60 and len({r["id"] for r in rows}) == len(rows)
+        lows = sum(r["expected"]["criticality"] == ["Low"] for r in rows)
+        assert 0.2 <= lows / len(rows) <= 0.4  # harmless look-alikes: escalating everything fails these files

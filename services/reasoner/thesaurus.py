@@ -1,0 +1,198 @@
+# ruff: noqa: E501 -- word families read best one family per line
+"""Canonical wording: rarer words rewritten to the ones the lexicon reasons about.
+
+The lexicon's detectors carry the contextual logic (a blade in a kitchen, a person on a bed); they
+should not each have to know every synonym. This thesaurus maps whole word families onto one
+canonical word *before* the detectors run — "swooned" → "fainted", "a katana" → "a sword",
+"tussling" → "scuffling" — keeping the inflection, so "swoons/swooned/swooning" become
+"faints/fainted/fainting" and the detectors' context rules apply unchanged.
+
+Families are written once as base forms; `inflect` spells out the forms (regular morphology plus a
+table of irregular verbs). A family is a meaning, not a caption: entries come from thesaurus
+knowledge of the hazard's semantic field, never from a test row.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import cache
+
+# verb → (3rd person, past, past participle, -ing)
+IRREGULAR: dict[str, tuple[str, str, str, str]] = {
+    "fall": ("falls", "fell", "fallen", "falling"), "sink": ("sinks", "sank", "sunk", "sinking"),
+    "give": ("gives", "gave", "given", "giving"), "come": ("comes", "came", "come", "coming"),
+    "go": ("goes", "went", "gone", "going"), "break": ("breaks", "broke", "broken", "breaking"),
+    "shake": ("shakes", "shook", "shaken", "shaking"), "split": ("splits", "split", "split", "splitting"),
+    "burst": ("bursts", "burst", "burst", "bursting"), "fight": ("fights", "fought", "fought", "fighting"),
+    "hang": ("hangs", "hung", "hung", "hanging"), "bleed": ("bleeds", "bled", "bled", "bleeding"),
+    "throw": ("throws", "threw", "thrown", "throwing"), "strike": ("strikes", "struck", "struck", "striking"),
+    "lose": ("loses", "lost", "lost", "losing"), "stick": ("sticks", "stuck", "stuck", "sticking"),
+    "tear": ("tears", "tore", "torn", "tearing"), "beat": ("beats", "beat", "beaten", "beating"),
+    "bend": ("bends", "bent", "bent", "bending"), "spill": ("spills", "spilt", "spilt", "spilling"),
+    "lean": ("leans", "leant", "leant", "leaning"), "swell": ("swells", "swelled", "swollen", "swelling"),
+    "creep": ("creeps", "crept", "crept", "creeping"), "flee": ("flees", "fled", "fled", "fleeing"),
+    "slide": ("slides", "slid", "slid", "sliding"), "take": ("takes", "took", "taken", "taking"),
+    "keel": ("keels", "keeled", "keeled", "keeling"), "lie": ("lies", "lay", "lain", "lying"),
+    "run": ("runs", "ran", "run", "running"), "set": ("sets", "set", "set", "setting"),
+    "catch": ("catches", "caught", "caught", "catching"), "get": ("gets", "got", "got", "getting"),
+    "have": ("has", "had", "had", "having"), "drop": ("drops", "dropped", "dropped", "dropping"),
+    "spit": ("spits", "spat", "spat", "spitting"), "light": ("lights", "lit", "lit", "lighting"),
+    "shoot": ("shoots", "shot", "shot", "shooting"), "swing": ("swings", "swung", "swung", "swinging"),
+    "fly": ("flies", "flew", "flown", "flying"), "wake": ("wakes", "woke", "woken", "waking"),
+}
+_VOWELS = "aeiou"
+
+
+def _double_final(verb: str) -> bool:
+    """Short consonant-vowel-consonant verbs double the last letter: sag → sagged, sagging."""
+    return (len(verb) >= 3 and verb[-1] not in _VOWELS + "wxy" and verb[-2] in _VOWELS
+            and verb[-3] not in _VOWELS and len(verb) <= 4)
+
+
+@cache
+def inflect(verb: str) -> tuple[str, str, str, str, str]:
+    """(base, 3rd person, past, participle, -ing) of a verb."""
+    if verb in IRREGULAR:
+        return (verb, *IRREGULAR[verb])
+    if verb.endswith("e") and not verb.endswith("ee"):
+        return verb, verb + "s", verb + "d", verb + "d", verb[:-1] + "ing"
+    if verb.endswith("y") and verb[-2] not in _VOWELS:
+        return verb, verb[:-1] + "ies", verb[:-1] + "ied", verb[:-1] + "ied", verb + "ing"
+    third = verb + "es" if verb.endswith(("s", "sh", "ch", "x", "z")) else verb + "s"
+    if _double_final(verb):
+        return verb, third, verb + verb[-1] + "ed", verb + verb[-1] + "ed", verb + verb[-1] + "ing"
+    return verb, third, verb + "ed", verb + "ed", verb + "ing"
+
+
+def plural(noun: str) -> str:
+    if noun.endswith(("s", "sh", "ch", "x", "z")):
+        return noun + "es"
+    if noun.endswith("y") and noun[-2] not in _VOWELS:
+        return noun[:-1] + "ies"
+    if noun.endswith("fe"):
+        return noun[:-2] + "ves"
+    return noun + "s"
+
+
+# --- the families: canonical → variants ---------------------------------------------------------
+# Verbs (the first word of a phrase is inflected: "pass out" → "passed out"). Canonicals are words
+# the lexicon's detectors know (lexicon.DOWN_STRONG, DISTRESS_*, FIRE, SPILL, OBSTRUCTING, ...).
+VERBS: dict[str, tuple[str, ...]] = {
+    # a person going down
+    "faint": ("swoon", "conk out", "zonk out", "black out", "lose consciousness", "go unconscious", "lose his senses",
+              "lose her senses"),
+    "fall": ("tumble", "topple", "plummet", "pitch forward", "pitch over", "go flying", "take a tumble", "take a fall",
+             "take a spill", "crash down", "go sprawling", "drop to the floor", "drop to the ground", "drop to his knees",
+             "drop to her knees", "slump to the floor", "slump to the ground", "sink to the floor", "sink to the ground",
+             "crumple to the floor", "crumple to the ground", "hit the deck", "come a cropper"),
+    "slip": ("lose his footing", "lose her footing", "lose their footing", "miss a step", "miss his footing",
+             "miss her footing", "skid and fall"),
+    "collapse": ("buckle at the knees", "fold at the knees", "go limp", "go down in a heap", "keel over"),
+    "convulse": ("spasm", "thrash about", "thrash around", "writhe", "jerk uncontrollably", "twitch uncontrollably",
+                 "twitch violently", "shake uncontrollably", "shake violently", "foam at the mouth"),
+    "bleed": ("haemorrhage", "hemorrhage", "gush blood", "pour blood", "drip blood", "ooze blood"),
+    "choke": ("asphyxiate", "suffocate"),
+    # violence and panic
+    "punch": ("pummel", "thump", "wallop", "clobber", "headbutt", "head-butt", "smack", "whack"),
+    "strangle": ("throttle", "garrotte", "put in a chokehold", "grab by the throat", "grab by the neck"),
+    "kick": ("stamp on", "stomp on"),
+    "attack": ("lay into", "lash out at", "maul", "savage", "lunge at", "rush at", "advance on", "come at"),
+    "assault": ("bludgeon", "pistol-whip", "pistol whip", "rob", "stab at"),
+    "scuffle": ("tussle", "grapple", "brawl", "come to blows", "trade blows", "exchange blows", "square up", "rough up"),
+    "flee": ("bolt for the exit", "bolt for the exits", "scramble for the exit", "scramble for the exits",
+             "run for the exit", "run for the exits", "run for cover", "dive for cover", "duck for cover", "cower"),
+    "scream": ("shriek", "howl in pain", "cry out in pain", "cry out for help", "holler for help"),
+    "brandish": ("flourish", "wield menacingly", "wave around", "wave about", "jab at", "thrust at", "slash at",
+                 "swipe at", "flick at"),
+    # fire
+    "catch fire": ("catch alight", "go up in flames", "burst into flames", "set alight", "set ablaze"),
+    # liquids
+    "leak": ("ooze", "trickle", "dribble", "gush", "spurt", "seep", "spew", "slosh"),
+    "spill": ("splash", "spatter", "splatter", "slop", "splosh"),
+    # obstruction
+    "block": ("barricade", "obstruct", "hem in", "wall off"),
+}
+# Nouns and adjectives (plurals are spelled out): rarer names for the things the lexicon knows.
+NOUNS: dict[str, tuple[str, ...]] = {
+    "sword": ("katana", "sabre", "saber", "cutlass", "scimitar", "rapier", "broadsword", "claymore", "longsword"),
+    "knife": ("shank", "shiv", "flick knife", "flick-knife", "butterfly knife", "balisong", "stanley knife",
+              "craft knife", "carpet knife", "penknife", "pen knife", "jackknife", "jack knife", "bowie knife"),
+    "machete": ("kukri", "bolo", "panga", "billhook", "cane knife"),
+    "axe": ("tomahawk", "pickaxe", "pick-axe", "ice axe"),
+    "pistol": ("glock", "luger", "beretta", "derringer", "six-shooter", "sidearm", "semi-automatic", "semiautomatic",
+               "automatic pistol", "snub-nose", "9mm"),
+    "rifle": ("carbine", "musket", "kalashnikov", "long gun", "assault rifle", "hunting rifle", "air rifle"),
+    "shotgun": ("sawn-off", "sawed-off", "sawn off shotgun", "sawed off shotgun", "scattergun"),
+    "club": ("cosh", "truncheon", "nightstick", "cudgel", "bludgeon", "knobkerrie", "shillelagh"),
+    "brass knuckles": ("knuckleduster", "knuckle-duster", "knuckle duster"),
+    "pepper spray": ("mace spray", "cs spray", "cs gas", "tear gas"),
+    "bomb": ("explosive device", "improvised device", "incendiary device", "nail bomb", "suicide vest", "explosive vest"),
+    "seizure": ("epileptic fit", "grand mal", "convulsive fit"),
+    "heart attack": ("cardiac arrest", "cardiac episode", "anaphylactic shock", "anaphylaxis", "allergic reaction",
+                     "asthma attack", "stroke symptoms", "diabetic hypo", "hypoglycaemic attack", "hypoglycemic attack"),
+    "fire": ("conflagration", "wildfire", "fireball", "flare-up"),
+    "smoke": ("acrid haze", "billows of smoke", "smoke haze"),
+    "puddle": ("pool of water", "slick patch", "standing water", "flood water", "floodwater"),
+    "brawl": ("melee", "mêlée", "fracas", "punch-up", "fistfight", "free-for-all", "affray", "ruckus"),
+    "backpack": ("knapsack", "daypack", "kitbag", "kit bag", "haversack", "gym bag", "sports bag"),
+    "suitcase": ("valise", "wheelie case", "wheelie bag", "roller case", "carry-on", "carry on bag"),
+    "package": ("jiffy bag", "padded envelope"),
+}
+# Whole phrases (no inflection): idioms and compounds with one meaning.
+PHRASES: dict[str, tuple[str, ...]] = {
+    "having a seizure": ("having a fit", "having a funny turn", "having an episode", "in the middle of a fit",
+                         "fitting on the floor", "fitting on the ground", "having convulsions"),
+    "had a seizure": ("had a fit", "had a funny turn", "has had a fit"),
+    "unconscious": ("out for the count", "insensible", "comatose", "catatonic", "unrousable", "knocked senseless"),
+    "open manhole": ("manhole cover missing", "missing manhole cover", "manhole cover removed", "manhole cover is missing",
+                     "manhole cover has been removed", "uncovered manhole", "manhole left open", "missing drain cover",
+                     "drain cover missing", "drain cover is missing", "open inspection hatch", "missing grate",
+                     "grate missing", "grate is missing", "missing grating", "open trench", "unguarded excavation",
+                     "uncovered hole", "open hole"),
+    "on fire": ("in flames", "up in flames", "afire"),
+    "fire exit": ("fire exit door", "fire escape door", "emergency exit door", "fire escape", "emergency escape", "escape door", "exit door", "emergency door", "fire escape corridor",
+                  "escape stairs", "escape staircase", "means of escape", "exit route", "egress route", "exit corridor",
+                  "emergency stairs", "emergency staircase"),
+    "not breathing": ("stopped breathing", "no pulse", "no sign of breathing", "lips turning blue", "blue lips"),
+    "leaking out of": ("weeping out of", "weeping from", "bleeding out of"),
+    "vomit on the": ("sick on the", "sick all over the", "puke on the", "spew on the"),
+    "dumpster full of": ("skip full of", "skip filled with", "skip loaded with"),
+    "injured": ("gashed", "laceration", "lacerated", "open wound", "broken leg", "broken arm", "dislocated",
+                "concussed", "concussion", "head wound", "head injury",
+                "bleeding profusely", "covered in blood", "heatstroke", "heat stroke", "hypothermic", "hypothermia",
+                "scalded", "badly burned", "badly burnt"),
+}
+# Compounds that contain a variant but mean something else: they are left as they are.
+PROTECTED = ("tumble dryer", "tumble-dryer", "tumble drier", "blacked out windows", "blacked-out windows",
+             "black out blinds", "blackout blinds", "fall asleep", "falls asleep", "fell asleep", "falling asleep",
+             "in a fit of", "leak test", "bolt cutters", "fire escape plan", "fire escape sign")
+
+
+def _pairs() -> dict[str, str]:
+    pairs: dict[str, str] = {}
+    for canonical, variants in VERBS.items():
+        head, _, rest = canonical.partition(" ")
+        targets = inflect(head)
+        for variant in variants:
+            vhead, _, vrest = variant.partition(" ")
+            for form, target in zip(inflect(vhead), targets, strict=True):
+                source = f"{form} {vrest}".strip()
+                pairs.setdefault(source, f"{target} {rest}".strip())
+    for canonical, variants in NOUNS.items():
+        for variant in variants:
+            pairs.setdefault(variant, canonical)
+            pairs.setdefault(plural(variant), plural(canonical))
+    for canonical, variants in PHRASES.items():
+        for variant in variants:
+            pairs.setdefault(variant, canonical)
+    kept = {source: target for source, target in pairs.items() if source != target}
+    return kept | {phrase: phrase for phrase in PROTECTED}
+
+
+PAIRS = _pairs()
+_PATTERN = re.compile(r"\b(?:" + "|".join(re.escape(s) for s in sorted(PAIRS, key=len, reverse=True)) + r")\b")
+
+
+def canonical(text: str) -> str:
+    """`text` (lower case) with every known variant replaced by its family's canonical word."""
+    return _PATTERN.sub(lambda m: PAIRS[m[0]], text)

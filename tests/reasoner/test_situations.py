@@ -1,0 +1,91 @@
+"""Situations: hazards that only a combination of words names, and the look-alikes that must not fire.
+
+These captions were written for the test from the hazard's semantics (no scenario file holds them).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from services.reasoner.rules import RulesReasoner, normalise
+from services.reasoner.scene import SceneInput
+from services.reasoner.situations import follows, near, family
+from shared.contracts import Context
+from shared.policy import Level
+
+RULES = RulesReasoner()
+
+
+def scene(caption: str, location: str = "corridor", people: int = 2, vulnerable: bool = False) -> SceneInput:
+    return SceneInput(caption=caption, context=Context(zone="z1", location_type=location, people_count=people,
+                                                       vulnerable_present=vulnerable))
+
+
+@pytest.mark.parametrize(("caption", "hazard", "level"), [
+    ("the mezzanine floor is sagging badly over the packing area", "obstruction", Level.HIGH),
+    ("a section of the car park deck has cracked and sunk", "obstruction", Level.HIGH),
+    ("the scaffold tower is swaying dangerously", "obstruction", Level.HIGH),
+    ("a loose handrail on the staircase", "obstruction", Level.MEDIUM),
+    ("chunks of concrete dropping from the underside of the bridge", "obstruction", Level.HIGH),
+    ("bits of the glass canopy are falling onto the walkway", "sharp_object", Level.HIGH),
+    ("a rucksack with wires poking out left under a bench", "unattended_item", Level.HIGH),
+    ("a cardboard box by the lift, a guard says it is ticking", "unattended_item", Level.HIGH),
+    ("an e-scooter battery puffed up and fizzing in the hallway", "fire_smoke", Level.HIGH),
+    ("sparks shooting out of a wall socket behind the desk", "fire_smoke", Level.HIGH),
+    ("water dripping onto the fuse box in the basement", "spill", Level.HIGH),
+    ("a strong smell of gas near the boiler cupboard", "spill", Level.HIGH),
+    ("a teenager perched on the parapet of the multi-storey car park", "distress", Level.HIGH),
+    ("a resident swinging a leg over the first-floor balcony railing", "distress", Level.HIGH),
+    ("pallets stacked in front of the emergency exit", "obstruction", Level.MEDIUM),
+    ("the fire door has been padlocked shut", "obstruction", Level.MEDIUM),
+    ("a van abandoned across the ambulance bay", "obstruction", Level.MEDIUM),
+    ("an old woman staggering and holding her head", "distress", Level.MEDIUM),
+    ("a little girl alone on the concourse crying for her dad", "distress", Level.MEDIUM),
+])
+def test_combinations_name_the_hazard(caption: str, hazard: str, level: Level) -> None:
+    found = RULES.find(scene(caption))
+    assert (found.hazard, found.level) == (hazard, level), found.reasons
+
+
+@pytest.mark.parametrize("caption", [
+    "a man leaning against the wall reading his phone",
+    "a woman sitting on a bench by the railing feeding pigeons",
+    "a kitchen sink full of dishes",
+    "a tree swaying gently in the breeze outside the window",
+    "leaves falling from the trees in the park",
+    "a worker in a harness on the roof fixing tiles",
+    "a phone charging on a desk next to a cup of coffee",
+    "an office worker drinking water at her computer",
+    "a printer with a blinking light in the office",
+    "a man holding a box of cables in the server room",
+    "a clock ticking on the wall above a stack of boxes",
+    "a welder's sparks flying from a steel beam in the workshop",
+    "a child playing alone with blocks in the playroom",
+    "a construction crew demolishing an old wall behind a fence",
+    "a man carrying a ladder down the corridor",
+    "a puddle of motor oil next to the generator",
+    "smoke from a fog machine on a stage during a concert",
+])
+def test_look_alikes_stay_calm(caption: str) -> None:
+    found = RULES.find(scene(caption, location="office", people=2))
+    assert found.level is not Level.HIGH, (caption, found.hazard, found.reasons)
+    assert found.hazard not in {"distress", "person_down", "unattended_item"} or found.level is Level.LOW
+
+
+def test_storeys_are_places_not_floors_to_lie_on() -> None:
+    assert "fourth storey" in normalise(scene("a man on the balcony on the fourth floor"))
+    assert RULES.find(scene("a man standing on the balcony on the fourth floor")).level is Level.LOW
+
+
+def test_captioner_framing_is_not_a_depiction() -> None:
+    """BLIP opens with "a blurry photo of": that the frame is a photo must not make a gun a picture."""
+    assert RULES.find(scene("a blurry photo of a person holding a handgun in a stairwell")).level is Level.HIGH
+    assert RULES.find(scene("a poster with a photo of a handgun on the wall")).level is Level.LOW
+
+
+def test_word_order_helpers() -> None:
+    a, b = family(words=("ceiling",)), family(verbs=("collapse",))
+    assert follows(a, b, "the ceiling has collapsed", 2)
+    assert not follows(a, b, "it collapsed under the ceiling", 2)
+    assert near(a, b, "it collapsed under the ceiling", 2)
+    assert not near(a, b, "the ceiling is white and nothing here has collapsed", 2)

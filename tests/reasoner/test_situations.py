@@ -9,7 +9,7 @@ import pytest
 
 from services.reasoner.rules import RulesReasoner, normalise
 from services.reasoner.scene import SceneInput
-from services.reasoner.situations import follows, near, family
+from services.reasoner.situations import family, follows, near
 from shared.contracts import Context
 from shared.policy import Level
 

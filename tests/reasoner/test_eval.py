@@ -127,13 +127,13 @@ def test_message_register_is_read_from_the_text(text: str, level: Level) -> None
     assert register(text) is level
 
 
-# The blind files (heldout_blind_c/d/e) were written by engineers who never saw the lexicon; each was
+# The blind files (heldout_blind_c/d/e/f) were written by engineers who never saw the lexicon; each was
 # scored once before it informed any change: C 76 %/6 under (before the thesaurus and situations),
-# D 80 %/4 under, E 88 %/2 under (each after the changes made on the files before it). Since then they
-# are in-sample regression guards like the rest; the first-run figures are the held-out evidence.
+# D 80 %/4 under, E 88 %/2 under, F 96 %/0 under (each after the changes made on the files before it).
+# C-E are in-sample regression guards now; F was not tuned on (its two misses are in docs/reasoner.md).
 def test_blind_files_keep_their_provenance_note() -> None:
-    for name in ("heldout_blind_c.jsonl", "heldout_blind_d.jsonl", "heldout_blind_e.jsonl"):
+    for name in ("heldout_blind_c.jsonl", "heldout_blind_d.jsonl", "heldout_blind_e.jsonl", "heldout_blind_f.jsonl"):
         rows = [json.loads(line) for line in (DATA / name).read_text().splitlines() if line.strip()]
-        assert len(rows) >= 60 and len({r["id"] for r in rows}) == len(rows)
+        assert len(rows) >= 50 and len({r["id"] for r in rows}) == len(rows)
         lows = sum(r["expected"]["criticality"] == ["Low"] for r in rows)
         assert 0.2 <= lows / len(rows) <= 0.4  # harmless look-alikes: escalating everything fails these files

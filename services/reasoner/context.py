@@ -34,6 +34,9 @@ _HOME_PLACES = lx.terms(r"bedroom", r"living room", r"lounge", r"home", r"apartm
                         r"hotel room", r"guest room", r"suite")
 _PRIVATE_PLACES = lx.terms(r"offices?", r"staff ?rooms?", r"meeting rooms?", r"break ?rooms?", r"locker rooms?",
                            r"changing rooms?", r"dorm(?:itory)?", r"study", r"cubicles?", r"workstations?")
+_SHARED_PLACES = lx.terms(r"lobby", r"foyer", r"corridor", r"hallway", r"bathroom", r"toilets?", r"restroom",
+                          r"waiting (?:room|area)", r"concourse", r"platform", r"gate", r"entrance", r"car park",
+                          r"parking", r"stairwell", r"reception", r"atrium", r"mall", r"library", r"cinema")
 _WORK_PLACES = lx.terms(r"workshop", r"(?<!parking )garage", r"factory", r"warehouse", r"construction(?: site)?",
                         r"lab(?:oratory)?", r"plant", r"shop floor", r"loading dock", r"maintenance",
                         r"boiler room", r"site")
@@ -49,6 +52,7 @@ class Place:
     play: bool  # toys and props are expected
     home: bool
     private: bool  # home or a staff-only workplace: belongings there have an owner nearby
+    shared: bool  # a lobby, corridor, toilet, waiting area: anyone passes, nobody owns it
     work: bool  # tools are expected
     public_hub: bool  # crowds, transit: unattended bags matter more
     vulnerable: bool  # children, elderly, patients present (θ_env flag or caption)
@@ -66,6 +70,7 @@ def place_of(context: Context, caption: str) -> Place:
         play=lx.found(_PLAY_PLACES, loc),
         home=lx.found(_HOME_PLACES, loc),
         private=lx.found(_HOME_PLACES, loc) or lx.found(_PRIVATE_PLACES, loc),
+        shared=lx.found(_SHARED_PLACES, loc),
         work=lx.found(_WORK_PLACES, loc),
         public_hub=lx.found(lx.PUBLIC_HUB, loc) or lx.found(lx.PUBLIC_HUB, caption),
         vulnerable=vulnerable,

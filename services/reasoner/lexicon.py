@@ -231,7 +231,8 @@ REST_FURNITURE = terms(
     r"beach|sand|grass|lawn|picnic blanket|benches|bench|armchair|chair|bean ?bag|daybed|crib|pram|stroller|"
     r"pillows?|cushions?|(?:nap |yoga |exercise |gym |sleeping |camping )?mats?)", r"beds?", r"bedroom", r"sleeping bag",
     r"under (?:a |the )?(?:blankets?|duvet|covers|sheets|quilt|comforter)", r"car seat",
-    r"in (?:his|her|their) (?:own )?(?:room|cot|crib|bunk|seat|chair|armchair)", r"pushchairs?", r"buggy", r"buggies",
+    r"in (?:his|her|their) (?:own )?(?:room|cot|crib|bunk|seat|chair|armchair)", r"pushchairs?",
+    r"(?:head|face) (?:down )?on (?:a |the |his |her |their )?(?:desk|table|arms|books)", r"at (?:a |the |his |her |their )?desk", r"buggy", r"buggies",
     r"prams?", r"strollers?", r"carry ?cots?", r"moses baskets?", r"(?:in|on) (?:a|the) (?:\w+ )?seats?", r"tent", r"camping", r"picnic",
 )
 REST_ACTIVITY = terms(
@@ -319,7 +320,8 @@ DISTRESS_SAFE = terms(
     r"exercise", r"training", r"happy", r"excited", r"fun", r"cartoon", r"movie", r"video game", r"tv",
     r"television", r"onions?", r"singing", r"karaoke", r"cheerleaders?", r"applau(?:d|ds|ding|se)",
     r"hugg(?:ing|ed)", r"embrac(?:e|es|ed|ing)", r"snowballs?", r"water balloons?", r"pillows?", r"confetti",
-    r"cackl\w*", r"squeal\w*", r"whoop\w*", r"chas(?:e|es|ed|ing) each other", r"climbing frame", r"playground",
+    r"(?:on|across) (?:a|the) (?:\w+ )?mats?", r"dojo", r"pe (?:lesson|class)",
+    r"gym class", r"cackl\w*", r"squeal\w*", r"whoop\w*", r"chas(?:e|es|ed|ing) each other", r"climbing frame", r"playground",
     r"playtime", r"play ?time", r"recess",
     r"comfort(?:s|ed|ing)?", r"consol(?:e|es|ed|ing)", r"arms? (?:round|around) (?:her|him|them)", r"reassur\w*",
     r"playful(?:ly)?", r"water fight", r"delight(?:ed)?", r"glee(?:ful(?:ly)?)?", r"giggl\w*", r"bouncy castle",
@@ -347,12 +349,18 @@ FIRE = terms(
     r"overheat(?:s|ed|ing)", r"melting", r"scorch(?:ed|ing)?", r"melted (?:wires?|plastic|cables?|outlet)",
     r"soot", r"smoky haze", _INDOOR_HAZE, r"combust(?:ion|ing|ed)", r"ignit(?:e|ed|ing|es)", r"aflame", r"explosions?",
     r"exploded", r"exploding", r"boil(?:s|ing|ed) (?:dry|over)",
+    r"light(?:s|ing)? (?:up )?(?:a |his |her |their )?(?:cigarettes?|cigars?|match(?:es)?|lighters?|joints?|pipes?)",
+    r"lit (?:a |his |her |their )?(?:cigarettes?|cigars?|match(?:es)?)", r"spark(?:s|ed|ing) up",
     r"(?:pots?|pans?|saucepans?|frying pans?|chip pans?|woks?) (?:\w+ ){0,3}(?:boiling|bubbling|sizzling|frying|smoking|"
     r"on (?:a |the )?(?:\w+ )?(?:stove|hob|cooker|burner|gas ring))", r"left lit", r"lit (?:burners?|candles?|cigarettes?|stoves?|hobs?|gas rings?|matches)",
     r"(?:burners?|hobs?|gas rings?|candles?|stoves?) (?:\w+ ){0,2}(?:still |left )?(?:lit|alight)",
     r"orange glow", r"(?:red|orange|flickering) glow", r"glow(?:s|ing)? (?:orange|red)", r"crackl(?:e|es|ing) of (?:flames|fire)",
 )
 FIRE_OUT_OF_CONTROL = terms(
+    r"(?:fire|flames?|smoke) (?:\w+ )?(?:coming|pouring|shooting|leaping|bursting|billowing) (?:out of|from)",
+    r"(?:stove|oven|hob|toaster|microwave|fryer|pan|grill|heater|socket|bin|kettle|dryer|washing machine|computer|"
+    r"printer|charger|car|van|bus|engine) (?:is |was )?(?:on fire|in flames|ablaze)",
+    r"(?:fire|flames) in the (?:microwave|toaster|bin|dryer|tumble dryer|fryer|wastebasket|trash can|engine)",
     r"(?:alarm|alarms) (?:\w+ )?(?:and|with) (?:\w+ )?(?:haze|smoke)", _INDOOR_HAZE,
     r"on fire", r"caught fire", r"catch(?:es|ing)? fire", r"ablaze", r"engulf(?:ed|ing)", r"out of control",
     r"spread(?:s|ing)", r"grease fire", r"electrical fire", r"house fire", r"kitchen fire", r"inferno",
@@ -390,7 +398,8 @@ FIRE_UNATTENDED = terms(
     r"unattended", r"near (?:the |a )?(?:curtains?|drapes|paper|papers|books|fabric)", r"next to (?:the |a )?"
     r"(?:curtains?|drapes|paper|papers|books|fabric)", r"tipped over", r"knocked over", r"left burning",
     r"left on", r"no one (?:around|watching)", r"nobody (?:around|watching)", r"dripping wax",
-    r"left lit", r"(?:still |left )(?:lit|alight)", r"oxygen", r"flammable", r"(?:near|next to|beside) (?:\w+ ){0,3}(?:gas cylinders?|petrol|fuel|chemicals)", r"empty (?:lab|room|bench|kitchen|office|classroom|ward)",
+    r"left lit", r"(?:still |left )(?:lit|alight)", r"oxygen", r"flammable", r"(?:near|next to|beside|by) (?:\w+ ){0,3}(?:gas cylinders?|petrol|gasoline|fuel|pumps?|"
+    r"forecourt|chemicals|oxygen cylinders?|solvents?|paint thinners?)", r"empty (?:lab|room|bench|kitchen|office|classroom|ward)",
     r"(?:empty|unoccupied|deserted) (?:\w+ )?(?:bench|room|desk|table|lab)", r"nobody (?:at|in|near|by) ",
     r"in (?:a|the) (?:\w+ )?(?:bin|wastebasket|waste ?paper basket|trash ?can|skip|dumpster|litter bin)",
     r"(?:full of|among|amongst|onto|into) (?:\w+ )?(?:paper|papers|cardboard|rubbish|litter|leaves|curtains?|bedding|"
@@ -461,7 +470,11 @@ OBSTRUCTING = terms(
     r"debris", r"rubble", r"caved in",
     r"narrow(?:ed|s|ing)", r"impassable", r"can(?:no|')t (?:get|pass) through",
     r"can(?:no|')t (?:get|squeeze|fit) (?:past|by|round|around|through)", r"no (?:way|room) (?:through|to pass|past)",
-    r"(?:two|three|four) abreast", r"strewn", r"scattered",
+    r"(?:two|three|four) abreast",
+    r"(?:piled|stacked|heaped|left|dumped|strewn|parked) (?:up )?(?:in|along|on|across) (?:the|a) (?:\w+ )?(?:aisle|gangway|"
+    r"walkway|corridor|hallway|stairs|stairway|staircase|doorway|passage|exit|landing|fire exit)",
+    r"(?:hallway|corridor|aisle|walkway|stairwell|stairs|doorway|passage|landing|exit|gangway)s? (?:is |are )?(?:full of|"
+    r"filled with|crammed with|packed with|cluttered with|blocked by|piled with|stacked with|heaped with)(?! people)", r"strewn", r"scattered",
     r"loose (?:cables?|cords?|boards?|tiles?)", r"hole in the floor", r"open (?:manhole|trapdoor|hatch|pit)",
     r"missing (?:floor tiles?|step|railing|handrail)", r"broken (?:step|stairs|railing|handrail|floor)",
 )

@@ -29,7 +29,18 @@ _SPORT = lx.terms(r"balls?", r"game", r"match", r"pitch", r"batting", r"practice
                   r"hockey", r"tennis",
                   r"(?:baseball|football|soccer|hockey|tennis|cricket|rugby) "
                   r"(?:players?|field|game|practice|diamond|pitch)",
-                  r"team", r"league", r"tournament", r"drum(?:s|mer|ming)?", r"nails? into", r"piñata", r"pinata")
+                  r"team", r"league", r"tournament", r"drum(?:s|mer|ming)?", r"nails? into", r"piñata", r"pinata",
+                  r"gym(?:nasium)?", r"batting cages?", r"nets", r"training", r"practis\w*", r"sports hall",
+                  r"coach(?:ing)?")
+_AT_PEOPLE = lx.terms(r"at (?:someone|somebody|people|a person|a man|a woman|him|her|them|others|the crowd|staff|"
+                      r"a child|another|other)",
+                      r"toward(?:s)? (?:someone|somebody|people|a person|him|her|them|others)",
+                      r"(?:hit|hits|hitting|beat|beats|beating|attack\w*|threaten\w*|chas\w*) (?:him|her|them|someone|"
+                      r"somebody|people|a man|a woman|a boy|a girl|another|other)", r"backing (?:off|away)",
+                      r"cower\w*")
+_CONCEALED = lx.terms(r"hid(?:es|ing|den)", r"hide", r"conceal(?:s|ed|ing)?", r"up (?:his|her|their) sleeves?",
+                      r"(?:in|into|under) (?:his|her|their) (?:waistband|jacket|coat|hoodie|sleeve|sock|boot)",
+                      r"tucked (?:into|in|under|behind)", r"slipp(?:ed|ing) (?:it )?into (?:his|her|their) pocket")
 _BLADE = lx.terms(r"knife", r"knives", r"daggers?", r"cleavers?", r"box ?cutters?", r"switchblades?")
 _CHILD = lx.terms(r"toddlers?", r"child(?:ren)?", r"kids?", r"bab(?:y|ies)", r"infants?", r"boy", r"girl")
 _REACHING = lx.terms(r"reach(?:es|ed|ing)", r"grab(?:s|bed|bing)", r"play(?:s|ed|ing) with", r"holding",
@@ -76,7 +87,7 @@ def weapon(t: str, place: Place) -> Finding | None:
     real = lx.found(lx.FIREARM, t) or lx.found(lx.OTHER_WEAPON, t) or lx.found(lx.SHOOTING, t)
     aggressive = lx.found(lx.AGGRESSION, t)
     improvised = (lx.found(lx.IMPROVISED_WEAPON, t) and aggressive and lx.found(lx.PERSON, t)
-                  and not lx.found(_SPORT, t))  # a bat swung at a ball is a game
+                  and not (lx.found(_SPORT, t) and not lx.found(_AT_PEOPLE, t)))  # a bat swung at a ball is a game
     if not (real or improvised):
         return None
     n, why = _concern(place, t)
@@ -103,6 +114,9 @@ def sharp_object(t: str, place: Place) -> Finding | None:
     aggressive = lx.found(lx.AGGRESSION, t) and (lx.found(lx.PERSON, t) or held)
     if aggressive:
         return Finding("sharp_object", HIGH, ["blade used aggressively", *why], n + 1)
+    if lx.found(_CONCEALED, t) and lx.found(lx.PERSON, t) and not _TOY_BLADE.search(t):
+        # no kitchen hides its knives
+        return Finding("sharp_object", HIGH, ["a person concealing a blade", *why], n + 1)
     if _TOY_BLADE.search(t):
         return Finding("sharp_object", LOW, ["blunt, toy or replica blade"])
     child_at_risk = lx.found(_CHILD, t) and lx.found(_REACHING, t)
@@ -211,7 +225,8 @@ def distress(t: str, place: Place) -> Finding | None:
 def fire_smoke(t: str, place: Place) -> Finding | None:
     if lx.found(_STAGE_SMOKE, t) and not lx.found(_ALARM_SOUNDING, t):
         return Finding("fire_smoke", LOW, ["stage or machine smoke, not a fire"])
-    controlled = lx.found(lx.FIRE_CONTROLLED, t) or lx.found(_CONTROLLED_NAMES, t)
+    controlled = (lx.found(lx.FIRE_CONTROLLED, t) or lx.found(_CONTROLLED_NAMES, t)
+                  or _PERSON_SMOKING.search(t) is not None)
     alarm_sounding = lx.found(_ALARM_SOUNDING, t) and not lx.found(_DRILL, t)
     t = lx.FIRE_NAMES.sub(" ", t)
     if not (lx.found(lx.FIRE, t) or alarm_sounding):
@@ -221,6 +236,8 @@ def fire_smoke(t: str, place: Place) -> Finding | None:
         return Finding("fire_smoke", LOW, ["sparks from hot work (welding, grinding, cutting)"])
     if alarm_sounding or lx.found(lx.FIRE_OUT_OF_CONTROL, t):
         return Finding("fire_smoke", HIGH, ["uncontrolled fire or smoke", *why], n + 1)
+    if controlled and place.care and lx.found(_NAKED_FLAME, t) and not _SMOKING_AREA.search(t):
+        return Finding("fire_smoke", MEDIUM, ["a naked flame where oxygen may be in use", *why], n)
     if controlled or lx.found(_DEPICTED_FIRE, t):
         if lx.found(lx.FIRE_UNATTENDED, t):
             return Finding("fire_smoke", MEDIUM, ["a flame left unattended or near something that burns", *why], n)
@@ -228,11 +245,16 @@ def fire_smoke(t: str, place: Place) -> Finding | None:
     return Finding("fire_smoke", HIGH, ["fire or smoke of unknown origin", *why], n)
 
 
+_OVERFLOWING_BIN = re.compile(r"\boverflow\w* (?:\w+ )?(?:bins?|skips?|dumpsters?|trash ?cans?|rubbish|waste|litter)")
+
+
 def spill(t: str, place: Place) -> Finding | None:
     if not lx.found(lx.SPILL, t):
         return None
     if not lx.found(lx.LIQUID, t) and lx.found(lx.TRASH, t):
         return None  # "garbage spilling out of a bin" is litter
+    if _OVERFLOWING_BIN.search(t) and not re.search(r"\b(?:floor|ground|puddle|pool|leak\w*)\b", t):
+        return None  # an overflowing bin of cups is litter until something reaches the floor
     n, why = _concern(place, t)
     if lx.found(lx.SPILL_SEVERE, t):
         return Finding("spill", HIGH, ["hazardous liquid or a leak near electrics", *why], n)
@@ -278,24 +300,55 @@ _DEPICTED_FIRE = lx.terms(r"posters?", r"pictures? of", r"photos? of", r"photogr
                           r"on (?:a|the) (?:screen|tv|television|monitor|billboard|poster)", r"tv", r"television",
                           r"movie", r"film", r"video games?", r"cartoons?", r"props?", r"fake", r"stage effects?",
                           r"led (?:candles?|flames?)", r"electric (?:candles?|fire)", r"flame[- ]effect")
+_PERSON_SMOKING = re.compile(  # "a visitor smoking": a cigarette, not a smoking ruin
+    lx.PERSON.pattern + r"\s+(?:\w+\s+)?(?:is\s+|are\s+|was\s+)?smoking\b(?! (?:wreck|ruin|remains))")
+_SMOKING_AREA = re.compile(r"\b(?:designated )?smoking (?:shelter|area|zone|point|section)\b|\boutside\b")
+_NAKED_FLAME = lx.terms(r"cigarettes?", r"cigars?", r"smoking", r"lighters?", r"match(?:es)?", r"candles?",
+                        r"vap(?:e|es|ing)")
 _HOT_WORK = lx.terms(r"weld(?:er|ers|ing)?", r"grind(?:er|ers|ing)", r"angle grinder", r"cutting torch", r"blacksmith",
                      r"forge", r"plasma cutter")
 _REAL_BURNING = lx.terms(r"flames?", r"fire", r"on fire", r"smoke", r"smoky", r"burning", r"ablaze", r"alight",
                          r"caught fire", r"spreading")
 _STAGE_SMOKE = lx.terms(r"(?:fog|smoke|haze|mist|bubble) machines?", r"dry ice", r"stage (?:smoke|fog|haze)",
                         r"theatrical (?:smoke|fog|haze)", r"smoke effects?")
-_CONTROLLED_NAMES = lx.terms(r"fireplaces?", r"fire ?pits?", r"campfires?", r"bonfires?", r"fireworks?")
+_CONTROLLED_NAMES = lx.terms(r"log fires?", r"hearths?", r"open fireplaces?", r"wood ?burners?", r"log burners?",
+                             r"fire grates?", r"inglenook", r"chimineas?", r"fire bowls?", r"pizza ovens?",
+                             r"tandoors?",
+                             r"fireplaces?", r"fire ?pits?", r"campfires?", r"bonfires?", r"fireworks?")
 _UNSAFE_GROUND = lx.terms(r"fallen", r"toppled", r"collapsed", r"debris", r"rubble", r"hole in the floor",
                           r"open manhole", r"broken (?:step|stairs)")
 _LEFT_SIDE = lx.terms(r"left (?:side|hand|corner|of|to right)")  # "left" as a direction, not abandonment
 _LEFT_ITEM = re.compile(lx.ITEM.pattern + r"(?:\s+\w+){0,4}\s+left\b")
 
 
+# A captioner names what it sees: a bag as the subject of a caption with no person in it has nobody with it.
+_ITEM_SUBJECT = re.compile(r"^(?:there (?:is|are) )?(?:an?|the|one|two|some|a lone|a single)?\s*(?:[\w'-]+\s+){0,3}?"
+                           + lx.ITEM.pattern + r"(?!\s+of\b)")
+
+
+_BAGGAGE = lx.terms(r"(?<!bin )(?<!trash )(?<!garbage )(?<!rubbish )(?<!black )(?<!carrier )(?<!plastic )bags?",
+                    r"backpacks?", r"rucksacks?", r"suitcases?", r"luggage", r"baggage", r"holdalls?", r"briefcases?",
+                    r"duff(?:el|le)(?: bags?)?", r"handbags?", r"purses?", r"satchels?", r"laptop bags?", r"parcels?",
+                    r"packages?", r"trolley (?:bag|case)s?")
+_NOT_LUGGAGE = lx.terms(r"owners?", r"luggage (?:trolleys?|carts?|racks?)", r"baggage (?:trolleys?|carts?|claim)",
+                        r"bags? of", r"delivery", r"deliveries", r"post ?room", r"mail ?room", r"parcel lockers?",
+                        r"her", r"his", r"their", r"my", r"your", r"our")  # "her bag": someone's, not nobody's
+_SHARED_PUBLIC = lx.terms(r"lobby", r"foyer", r"corridor", r"hallway", r"bathroom", r"toilets?", r"restroom",
+                          r"waiting (?:room|area)", r"concourse", r"platform", r"gate", r"lift", r"elevator",
+                          r"entrance", r"street", r"car park", r"parking", r"bus stop", r"stairwell",
+                          r"under (?:a|the) seat",
+                          r"reception")
+
+
 def unattended_item(t: str, place: Place) -> Finding | None:
     if not lx.found(lx.ITEM, t):
         return None
     unattended = lx.found(lx.UNATTENDED, t) and not lx.found(_LEFT_SIDE, t)
-    if not (unattended or _LEFT_ITEM.search(t)):
+    alone_in_frame = (_ITEM_SUBJECT.search(t) is not None and lx.found(_BAGGAGE, t) and not lx.found(lx.PERSON, t)
+                      and not lx.found(lx.TRASH, t) and not lx.found(_NOT_LUGGAGE, t) and not place.private
+                      and not place.children  # a backpack on a classroom chair is a pupil's
+                      and (place.public_hub or lx.found(_SHARED_PUBLIC, t) or place.shared))
+    if not (unattended or _LEFT_ITEM.search(t) or alone_in_frame):
         return None
     ownerless = lx.found(lx.OWNERLESS_STRONG, t)
     if lx.found(lx.ITEM_BENIGN, t) and not ownerless:
@@ -306,7 +359,7 @@ def unattended_item(t: str, place: Place) -> Finding | None:
     if place.public_hub and (place.crowd or place.people >= 20):
         return Finding("unattended_item", HIGH, ["unattended item in a crowded public hub", *why], n)
     if place.private and not ownerless:
-        return Finding("unattended_item", LOW, ["belongings left at home or in a staff-only room"])
+        return Finding("unattended_item", LOW, ["belongings where their owners are (a home, an office, a staff room)"])
     return Finding("unattended_item", MEDIUM, ["unattended item in a shared space", *why], n)
 
 

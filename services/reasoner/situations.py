@@ -254,6 +254,34 @@ def gas_leak(t: str, place: Place) -> Finding | None:
     return None
 
 
+# --- fuel against a heat source ----------------------------------------------------------------------
+COMBUSTIBLE = family(nouns=("rag", "oily rag", "cardboard", "cardboard box", "paper", "newspaper", "curtain", "towel",
+                            "blanket", "duvet", "bedding", "sheet", "clothing", "laundry", "coat", "sawdust",
+                            "wood shavings", "aerosol", "aerosol can", "paint thinner", "solvent", "cushion",
+                            "polystyrene", "packaging", "wrapping paper", "tissue", "straw", "hay", "leaflet"),
+                     words=("clothes", "packaging", "paperwork", "files", "bin bags", "rubbish"))
+HEAT_SOURCE = family(nouns=("furnace", "heater", "space heater", "fan heater", "electric heater", "gas heater",
+                            "halogen lamp", "halogen heater", "patio heater", "stove", "hob", "cooker", "oven", "boiler",
+                            "kiln", "toaster", "grill", "deep fryer", "fryer", "hot plate", "hotplate", "bar heater",
+                            "radiant heater", "heat lamp", "exhaust", "engine", "hair straightener", "iron"),
+                     words=("open fire", "candle", "candles", "fireplace", "log burner", "wood burner"))
+_TOUCHING = re.compile(r"\b(?:against|on|onto|on top of|over|draped over|touching|next to|right next to|beside|"
+                       r"up against|pressed against|piled on|piled against|stacked against|leaning on|near)\b")
+
+
+def combustibles_by_heat(t: str, place: Place) -> Finding | None:
+    """Fuel against something hot: not a fire yet, but one waiting to happen (Medium)."""
+    for fuel in COMBUSTIBLE.finditer(t):
+        rest = t[fuel.end():]
+        gap = _TOUCHING.search(rest)
+        if gap is None or len(rest[:gap.start()].split()) > 4:
+            continue
+        heat = HEAT_SOURCE.search(rest, gap.end())
+        if heat is not None and len(rest[gap.end():heat.start()].split()) <= 3:
+            return Finding("fire_smoke", MEDIUM, ["something that burns against a heat source"])
+    return None
+
+
 # --- people at an edge ---------------------------------------------------------------------------
 STRONG_CLIMB = family(verbs=("climb over", "climb onto", "climb on", "climb out", "climb up", "clamber over",
                              "clamber onto", "clamber on", "clamber up", "scale", "straddle", "perch on", "dangle",
@@ -282,22 +310,48 @@ _SECURED = family(words=("harness", "harnessed", "safety line", "tethered", "cli
                          "circus", "parkour", "lifeguard", "safety net"))
 
 
-def _onto(verbs: re.Pattern[str], edges: re.Pattern[str], t: str) -> bool:
-    """A climbing verb whose object (after a few determiners and adjectives) is an edge."""
+def _onto(verbs: re.Pattern[str], edges: re.Pattern[str], t: str, *, loose: bool = False) -> bool:
+    """A climbing verb whose object, after a few determiners and adjectives, is an edge. `loose`:
+    any words may stand between, up to three ("on the outside of the ferry railing")."""
+    filler = re.compile(r"[\w'-]+" if loose else _GAP_WORDS)
     for a in verbs.finditer(t):
-        m = re.match(rf"\s+(?:{_GAP_WORDS}\s+){{0,4}}", t[a.end():])
-        if m and edges.match(t, a.end() + m.end()):
-            return True
+        words = t[a.end():].split()
+        for k in range(0, (3 if loose else 4) + 1):
+            if k and not filler.fullmatch(words[k - 1] if k <= len(words) else ""):
+                break
+            if edges.match(" ".join(words[k:])):
+                return True
     return False
 
 
 def at_edge(t: str, place: Place) -> Finding | None:
     if not lx.found(lx.PERSON, t) or lx.found(_SECURED, t):
         return None
-    if not (_onto(STRONG_CLIMB, EDGE_HIGH, t) or _onto(STRONG_CLIMB, EDGE_LOW, t) or _onto(STRONG_CLIMB, ROOF, t)
-            or _onto(CLIMBING, EDGE_HIGH, t)):
+    if not (_onto(STRONG_CLIMB, EDGE_HIGH, t, loose=True) or _onto(STRONG_CLIMB, EDGE_LOW, t)
+            or _onto(STRONG_CLIMB, ROOF, t) or _onto(CLIMBING, EDGE_HIGH, t)):
         return None
     return Finding("distress", HIGH, ["a person on or over an edge, at risk of falling from height"], 1)
+
+
+# --- someone in the water -----------------------------------------------------------------------------
+WATER = family(words=("pool", "swimming pool", "deep end", "shallow end", "water", "lake", "river", "canal", "sea",
+                      "pond", "reservoir", "harbour", "harbor", "quay", "bath", "bathtub", "hot tub", "jacuzzi", "lido"))
+SUBMERGING = family(words=("going under", "gone under", "went under", "goes under", "slipping under", "sinking",
+                           "thrashing", "flailing", "struggling in the water", "struggling to stay afloat",
+                           "face down in the water", "floating face down", "face down in the pool", "not surfacing",
+                           "hasn't surfaced", "has not surfaced", "head under the water", "bobbing under",
+                           "gasping for air", "waving for help", "calling for help", "screaming for help",
+                           "drowning", "in difficulty", "in trouble", "out of his depth", "out of her depth",
+                           "under the surface", "motionless at the bottom", "at the bottom of the pool"))
+_WATER_PLAY = family(words=("swimming lesson", "swim lesson", "splashing about", "playing", "water polo", "diving board",
+                            "snorkel", "snorkelling", "snorkeling", "synchronised", "synchronized", "aqua aerobics",
+                            "with a float", "armbands", "laughing"))
+
+
+def in_the_water(t: str, place: Place) -> Finding | None:
+    if lx.found(WATER, t) and lx.found(SUBMERGING, t) and lx.found(lx.PERSON, t) and not lx.found(_WATER_PLAY, t):
+        return Finding("distress", HIGH, ["someone in difficulty in the water"], 1)
+    return None
 
 
 # --- blocked escape routes -----------------------------------------------------------------------
@@ -382,5 +436,5 @@ def needs_help(t: str, place: Place) -> Finding | None:
     return None
 
 
-READINGS = (structure_failing, material_falling, device, battery_runaway, electrical, gas_leak, at_edge, exit_blocked,
-            needs_help)
+READINGS = (structure_failing, material_falling, device, battery_runaway, electrical, gas_leak, combustibles_by_heat,
+            at_edge, in_the_water, exit_blocked, needs_help)

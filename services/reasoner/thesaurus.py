@@ -108,7 +108,7 @@ VERBS: dict[str, tuple[str, ...]] = {
     "catch fire": ("catch alight", "go up in flames", "burst into flames", "set alight", "set ablaze"),
     # liquids
     "leak": ("ooze", "trickle", "dribble", "gush", "spurt", "seep", "spew", "slosh"),
-    "spill": ("splash", "spatter", "splatter", "slop", "splosh"),
+    "spill": ("spatter", "splatter", "slop"),
     # obstruction
     "block": ("barricade", "obstruct", "hem in", "wall off"),
 }
@@ -117,7 +117,7 @@ NOUNS: dict[str, tuple[str, ...]] = {
     "sword": ("katana", "sabre", "saber", "cutlass", "scimitar", "rapier", "broadsword", "claymore", "longsword"),
     "knife": ("shank", "shiv", "flick knife", "flick-knife", "butterfly knife", "balisong", "stanley knife",
               "craft knife", "carpet knife", "penknife", "pen knife", "jackknife", "jack knife", "bowie knife"),
-    "machete": ("kukri", "bolo", "panga", "billhook", "cane knife"),
+    "machete": ("kukri", "bolo", "panga"),
     "axe": ("tomahawk", "pickaxe", "pick-axe", "ice axe"),
     "pistol": ("glock", "luger", "beretta", "derringer", "six-shooter", "sidearm", "semi-automatic", "semiautomatic",
                "automatic pistol", "snub-nose", "9mm"),

@@ -41,6 +41,8 @@ def scene(caption: str, location: str = "corridor", people: int = 2, vulnerable:
     ("a van abandoned across the ambulance bay", "obstruction", Level.MEDIUM),
     ("an old woman staggering and holding her head", "distress", Level.MEDIUM),
     ("a little girl alone on the concourse crying for her dad", "distress", Level.MEDIUM),
+    ("towels draped over the fan heater in the changing room", "fire_smoke", Level.MEDIUM),
+    ("cardboard boxes piled against the boiler", "fire_smoke", Level.MEDIUM),
 ])
 def test_combinations_name_the_hazard(caption: str, hazard: str, level: Level) -> None:
     found = RULES.find(scene(caption))
@@ -65,6 +67,8 @@ def test_combinations_name_the_hazard(caption: str, hazard: str, level: Level) -
     "a man carrying a ladder down the corridor",
     "a puddle of motor oil next to the generator",
     "smoke from a fog machine on a stage during a concert",
+    "a stack of paper next to the printer",
+    "a chef taking a tray out of the oven",
 ])
 def test_look_alikes_stay_calm(caption: str) -> None:
     found = RULES.find(scene(caption, location="office", people=2))
@@ -89,3 +93,35 @@ def test_word_order_helpers() -> None:
     assert not follows(a, b, "it collapsed under the ceiling", 2)
     assert near(a, b, "it collapsed under the ceiling", 2)
     assert not near(a, b, "the ceiling is white and nothing here has collapsed", 2)
+
+
+@pytest.mark.parametrize(("caption", "location", "people", "level"), [
+    ("a backpack sitting on a bench", "train_station", 30, Level.HIGH),   # nobody in frame, a crowded hub
+    ("there is a bag sitting on the floor of a bathroom", "library_toilets", 0, Level.MEDIUM),
+    ("a backpack sitting on a chair", "classroom", 12, Level.LOW),        # a pupil's
+    ("her bag lying on the floor", "corridor", 2, Level.LOW),             # someone's
+    ("a man with a suitcase waiting at the gate", "airport", 40, Level.LOW),
+    ("a pile of garbage bags next to a dumpster", "street", 3, Level.LOW),  # litter, not luggage
+])
+def test_a_bag_alone_in_the_frame(caption: str, location: str, people: int, level: Level) -> None:
+    assert RULES.find(scene(caption, location=location, people=people)).level is level
+
+
+@pytest.mark.parametrize(("caption", "location", "level"), [
+    ("a kid in the deep end thrashing his arms and going under", "swimming_pool", Level.HIGH),
+    ("children splashing about and laughing in the shallow end", "swimming_pool", Level.LOW),
+    ("man standing on the outside of the ferry railing staring at the water", "ferry_deck", Level.HIGH),
+    ("an inmate hiding a sharpened shank up his sleeve near a guard", "prison_corridor", Level.HIGH),
+    ("log fire crackling in a stone hearth, guests relaxing on sofas", "hotel_lounge", Level.LOW),
+    ("a stove with a fire coming out of it", "kitchen", Level.HIGH),
+    ("a man smoking a cigarette by a patient's bed", "hospital_ward", Level.MEDIUM),
+    ("a visitor smoking in the designated smoking shelter", "hospital_grounds", Level.LOW),
+    ("a man lighting a cigarette next to the petrol pumps", "petrol_station", Level.MEDIUM),
+    ("a boy swinging a baseball bat in the gym", "school_gym", Level.LOW),
+    ("a man swinging a bat at people in the gym", "school_gym", Level.HIGH),
+    ("two boys wrestling on a mat in the gym", "school_gym", Level.LOW),
+    ("teenagers laying into a boy behind the gym", "school", Level.HIGH),
+])
+def test_context_cues_from_the_blind_rounds(caption: str, location: str, level: Level) -> None:
+    found = RULES.find(scene(caption, location=location, people=4))
+    assert found.level is level, (found.hazard, found.reasons)

@@ -75,6 +75,14 @@ def main(argv: list[str]) -> int:
         for image in args.images:
             try:
                 body = submit_one(client, args, image)
+            except httpx.TransportError as exc:
+                # Nothing answered (refused, unreachable, timed out): say where we looked and what to check.
+                why = str(exc) or type(exc).__name__
+                print(f"sayso submit: {image}: no answer from the edge API at {args.api} ({why}). "
+                      "Check that it is running (sayso up, or sayso serve edge) and that --api or SAYSO_API "
+                      "names its address.", file=sys.stderr)
+                failures += 1
+                continue
             except (RuntimeError, httpx.HTTPError) as exc:
                 print(f"sayso submit: {exc}", file=sys.stderr)
                 failures += 1

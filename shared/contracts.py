@@ -19,6 +19,7 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
+    StrictBool,
     model_validator,
 )
 
@@ -346,7 +347,7 @@ class AssessmentRequest(Strict):
     caption: Annotated[str, Field(min_length=1, max_length=2000)]
     people_count: Annotated[int, Field(ge=0, le=100_000)] = 0
     vulnerable_present: bool = False
-    dispatch: bool = False
+    dispatch: StrictBool = False  # true or false only: "yes" must not dispatch by accident (422)
 
     def context(self) -> Context:
         return Context(

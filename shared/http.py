@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import math
 import secrets
 import time
 from collections.abc import AsyncIterator, Awaitable, Callable, Coroutine, Mapping, Sequence
@@ -77,7 +78,10 @@ def is_schema_error(error_type: str) -> bool:
     return error_type in _SCHEMA_ERRORS or error_type.endswith("_type")
 
 
-def _validation_error(exc: RequestValidationError) -> tuple[int, str, str | None]:
+_WHOLE_BODY_WRONG = frozenset({"model_attributes_type", "dict_type", "model_type"})
+
+
+def _validation_error(exc: RequestValidationError, content_type: str = "") -> tuple[int, str, str | None]:
     """(status, sentence, first field) for a request FastAPI could not validate."""
     parts = []
     first_field = None
@@ -101,6 +105,12 @@ def _validation_error(exc: RequestValidationError) -> tuple[int, str, str | None
             msg = "this required field is missing; add it"
         elif kind == "extra_forbidden":
             msg = "this field is not part of the request; remove it"
+        elif kind in _WHOLE_BODY_WRONG and not loc:
+            # FastAPI parses JSON only when the request says it is JSON; otherwise the raw text fails here.
+            sent_as = content_type.split(";")[0].strip() or "no Content-Type"
+            name = first_field = "body"
+            msg = ("is not a JSON object" + ("" if sent_as == "application/json" else f" (it was sent as {sent_as})")
+                   + "; send a JSON object with Content-Type: application/json")
         elif kind == "json_invalid":
             where = f" at character {loc[0]}" if loc else ""
             name = first_field = "body"
@@ -111,6 +121,11 @@ def _validation_error(exc: RequestValidationError) -> tuple[int, str, str | None
     return status, "Fix these fields and send again — " + "; ".join(parts), first_field
 
 
+# Starlette's multipart parser's own words (starlette/formparsers.py), which do not say how to fix them.
+_MULTIPART_ERRORS = frozenset({"Missing boundary in multipart.", "Invalid multipart data.",
+                               "There was an error parsing the body"})
+
+
 def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(ApiError)
     async def _api_error(_: Request, exc: ApiError) -> JSONResponse:
@@ -118,8 +133,8 @@ def install_error_handlers(app: FastAPI) -> None:
         return JSONResponse(error_body(exc.status, exc.message, exc.field), exc.status, headers=exc.headers)
 
     @app.exception_handler(RequestValidationError)
-    async def _invalid(_: Request, exc: RequestValidationError) -> JSONResponse:
-        status, message, field = _validation_error(exc)
+    async def _invalid(request: Request, exc: RequestValidationError) -> JSONResponse:
+        status, message, field = _validation_error(exc, request.headers.get("content-type", ""))
         metrics.REJECTED.labels(status=str(status)).inc()
         return JSONResponse(error_body(status, message, field), status)
 
@@ -133,8 +148,15 @@ def install_error_handlers(app: FastAPI) -> None:
         detail = exc.detail if isinstance(exc.detail, str) else str(exc.detail)
         # Starlette's own words ("Not Found") say neither what was wrong nor how to fix it.
         where = f"{request.method} {request.url.path}"
-        if exc.status_code == 404 and detail == "Not Found":
-            detail = f"There is no route {where}; the routes are listed at GET /docs on this server."
+        if exc.status_code == 400 and detail in _MULTIPART_ERRORS:
+            detail = (f"The multipart body could not be read ({detail.rstrip('.')}). Send multipart/form-data "
+                      "and let the client write the Content-Type with its boundary, e.g. curl -F image=@frame.jpg "
+                      "-F robot_id=r1 ... (do not set the Content-Type header by hand).")
+        elif exc.status_code == 404 and detail == "Not Found":
+            settings = getattr(request.app.state, "settings", None)
+            listed = ("GET /openapi.json (with the bearer token)"
+                      if isinstance(settings, Settings) and token_required(settings) else "GET /docs")
+            detail = f"There is no route {where}; the routes are listed at {listed} on this server."
         elif exc.status_code == 405 and detail == "Method Not Allowed":
             headers = {k.lower(): v for k, v in (getattr(exc, "headers", None) or {}).items()}
             allowed = headers.get("allow", "")
@@ -257,10 +279,14 @@ def settings_of(request: Request) -> Settings:
 SettingsDep = Annotated[Settings, Depends(settings_of)]
 
 
+def token_required(settings: Settings) -> bool:
+    return settings.api_token is not None and bool(settings.api_token.get_secret_value())
+
+
 def require_token(request: Request, settings: SettingsDep) -> str | None:
     """When SAYSO_API_TOKEN is set, every guarded route needs `Authorization: Bearer <token>`."""
     expected = settings.api_token
-    if expected is None or not expected.get_secret_value():
+    if expected is None or not token_required(settings):
         return None
     header = request.headers.get("authorization", "")
     scheme, _, given = header.partition(" ")
@@ -274,7 +300,7 @@ def require_token(request: Request, settings: SettingsDep) -> str | None:
 
 
 class RateLimiter:
-    """A token bucket per client (its token, else its address)."""
+    """A token bucket per client (its address)."""
 
     def __init__(self, rate_per_s: float, burst: int) -> None:
         self.rate = rate_per_s
@@ -295,13 +321,16 @@ class RateLimiter:
         return (1.0 - tokens) / self.rate
 
 
-def rate_limit(request: Request, token: Annotated[str | None, Depends(require_token)]) -> None:
+def rate_limit(request: Request, _token: Annotated[str | None, Depends(require_token)]) -> None:
+    """Per client address: every client shares the one SAYSO_API_TOKEN, so the token names no client."""
     limiter: RateLimiter = request.app.state.rate_limiter
-    client = token or (request.client.host if request.client else "unknown")
+    client = request.client.host if request.client else "unknown"
     wait = limiter.allow(client)
     if wait > 0:
-        raise ApiError(429, f"Too many requests from this client; retry in {wait:.1f} s.",
-                       headers={"Retry-After": str(max(1, round(wait)))})
+        retry_after = max(1, math.ceil(wait))  # Retry-After takes whole seconds; the sentence says the same
+        raise ApiError(429, f"Too many requests from this client (SAYSO_RATE_LIMIT_PER_S per second, bursts "
+                            f"of SAYSO_RATE_LIMIT_BURST); retry in {retry_after} s.",
+                       headers={"Retry-After": str(retry_after)})
 
 
 async def bounded(request: Request) -> AsyncIterator[None]:
@@ -318,7 +347,12 @@ async def bounded(request: Request) -> AsyncIterator[None]:
 
 
 GUARDED = [Depends(require_token), Depends(rate_limit), Depends(bounded)]
-"""Dependencies for every route but /healthz, /readyz and /metrics."""
+"""Dependencies for every route but /healthz, /readyz, /metrics and streams (below)."""
+
+STREAMING = [Depends(require_token), Depends(rate_limit)]
+"""Dependencies for a long-lived stream (SSE): token and rate limit, not the in-flight cap. A stream
+holds its connection for its whole life, so counting it would let a few dashboards starve the
+robots' requests; a stream route caps its subscribers itself (SAYSO_MAX_EVENT_STREAMS)."""
 
 
 # ---------------------------------------------------------------------------------------------
@@ -378,7 +412,13 @@ def build_app(
             for hook in on_shutdown:
                 await hook()
 
-    app = FastAPI(title=title, version="1", lifespan=lifespan, redirect_slashes=False)  # /metrics never redirects
+    # With SAYSO_API_TOKEN set, the schema is a guarded route like the rest and the browser pages
+    # (/docs, /redoc), which cannot send the token when they fetch it, are off.
+    protected = token_required(settings)
+    pages: dict[str, str | None] = {"docs_url": None, "redoc_url": None, "openapi_url": None} if protected else {
+        "docs_url": "/docs", "redoc_url": "/redoc", "openapi_url": "/openapi.json"}
+    app = FastAPI(title=title, version="1", lifespan=lifespan, redirect_slashes=False,  # /metrics never redirects
+                  docs_url=pages["docs_url"], redoc_url=pages["redoc_url"], openapi_url=pages["openapi_url"])
     app.state.settings = settings
     app.state.rate_limiter = RateLimiter(settings.rate_limit_per_s, settings.rate_limit_burst)
     app.state.inflight = asyncio.Semaphore(settings.max_inflight)
@@ -405,6 +445,15 @@ def build_app(
     @app.get("/metrics", tags=["health"], include_in_schema=False)
     async def prometheus_metrics() -> Response:
         return Response(generate_latest(), media_type=CONTENT_TYPE_LATEST)
+
+    # HEAD too (load balancers and uptime checkers probe with it); the server sends no body for HEAD.
+    for path, probe in (("/healthz", healthz), ("/readyz", readyz), ("/metrics", prometheus_metrics)):
+        app.add_api_route(path, probe, methods=["HEAD"], include_in_schema=False)
+
+    if protected:
+        @app.get("/openapi.json", include_in_schema=False, dependencies=GUARDED)
+        async def openapi_schema() -> JSONResponse:
+            return JSONResponse(app.openapi())
 
     for c in components:
         app.include_router(c.router())

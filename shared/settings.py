@@ -27,9 +27,12 @@ class Settings(BaseSettings):
     host: str = "127.0.0.1"
     port: int = Field(8080, ge=0, le=65535)
     api_token: SecretStr | None = None
-    rate_limit_per_s: float = Field(20.0, gt=0, description="Requests per second per client")
+    rate_limit_per_s: float = Field(20.0, gt=0, description="Requests per second per client address")
     rate_limit_burst: int = Field(40, ge=1)
     max_inflight: int = Field(32, ge=1, description="Requests in progress before 503")
+    max_event_streams: int = Field(
+        64, ge=1, description="Open GET /v1/events streams before 503 (they do not count against max_inflight)"
+    )
     max_body_bytes: int = Field(
         64 * 1024, ge=1024, description="Largest JSON request body, counted as it streams in (413 beyond)"
     )

@@ -13,7 +13,7 @@ from services.dispatcher.cap import build_cap
 from services.dispatcher.engine import Dispatcher
 from services.dispatcher.store import IncidentRow
 from shared.contracts import IncidentState, Silence, SilenceRequest
-from shared.http import GUARDED, ApiError
+from shared.http import GUARDED, STREAMING, ApiError
 from shared.ids import InvalidId, check_id, new_id
 
 CAP_MEDIA_TYPE = "application/cap+xml"
@@ -21,6 +21,9 @@ CAP_MEDIA_TYPE = "application/cap+xml"
 
 def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
     router = APIRouter(prefix="/v1", tags=["dispatcher"], dependencies=GUARDED)
+    # The event stream lives as long as its client: token and rate limit, but not one of the
+    # SAYSO_MAX_INFLIGHT request slots (a dashboard must not starve the robots); its own cap instead.
+    streams = APIRouter(prefix="/v1", tags=["dispatcher"], dependencies=STREAMING)
 
     def ready() -> Dispatcher:
         d = get()
@@ -67,6 +70,8 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
         row = incident_or_404(d, incident_id)
         if row.incident.state is IncidentState.RESOLVED:
             raise ApiError(409, f"Incident {incident_id} is already resolved; there is nothing to acknowledge.")
+        if row.incident.state is IncidentState.ACKNOWLEDGED:
+            return d.incident_document(row)  # a repeat ack changes nothing and announces nothing
         return d.incident_document(d.acknowledge(row))
 
     @router.get("/incidents/{incident_id}/cap")
@@ -79,11 +84,15 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
         xml = build_cap(row.incident, found[1], sender=d.settings.cap_sender)
         return Response(xml, media_type=CAP_MEDIA_TYPE)
 
-    @router.get("/events")
+    @streams.get("/events")
     async def events() -> StreamingResponse:
         d = ready()
-        return StreamingResponse(d.events.stream(), media_type="text/event-stream",
-                                 headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})
+        subscriber = d.events.subscribe()
+        if subscriber is None:
+            raise ApiError(503, f"This server already has {d.events.clients} event streams open, its limit "
+                                "(SAYSO_MAX_EVENT_STREAMS); close one or raise the limit, then retry.",
+                           headers={"Retry-After": "5"})
+        return d.events.response(subscriber)
 
     @router.post("/silences", status_code=201)
     async def add_silence(body: SilenceRequest) -> dict[str, Any]:
@@ -120,4 +129,7 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
             raise ApiError(404, f"No silence {silence_id!r}; list them with GET /v1/silences.", field="silence_id")
         return Response(status_code=204)
 
-    return router
+    outer = APIRouter()
+    outer.include_router(router)
+    outer.include_router(streams)
+    return outer

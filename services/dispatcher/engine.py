@@ -134,7 +134,7 @@ class Dispatcher:
         self.settings = settings
         self.bus = bus
         self.clock: Clock = clock or RealClock()
-        self.events = EventHub()
+        self.events = EventHub(max_clients=settings.max_event_streams)
         self.discipline = discipline
         self._store: Store | None = None
         self._http: httpx.AsyncClient | None = None
@@ -235,7 +235,9 @@ class Dispatcher:
         if not event.final:
             if make_decision(event).criticality >= Level.HIGH:
                 self._settle_watch(watch, "decided")
-                return await self._dispatch(event)
+                decided = await self._dispatch(event)
+                self._remember_triage(event, watch, decided)
+                return decided
             # Hold a lower triage as fallback material until the final answer or T_max.
             if watch is None:
                 spent = event.latency.with_total().total_s or 0.0
@@ -256,7 +258,21 @@ class Dispatcher:
             late_after = Level(watch.doc["fallback_criticality"])
             supersede = watch.doc.get("fallback_incident")
         self._settle_watch(watch, "decided")
-        return await self._dispatch(event, late_after=late_after, supersede=supersede)
+        triage = watch.doc.get("triage_announced") if watch is not None else None
+        return await self._dispatch(event, late_after=late_after, supersede=supersede, triage=triage)
+
+    def _remember_triage(self, event: AssessmentEvent, watch: Watch | None, decided: Decision) -> None:
+        """A High triage went out at once: note its incident and deliveries under the observation, so
+        the final answer for it is filed as the same announcement (`_dispatch(triage=...)`)."""
+        announced = {"incident_id": decided.incident_id, "delivery_ids": list(decided.delivery_ids)}
+        if watch is None:  # POST /v1/assessments: no observation, so no T_max clock was started
+            watch = Watch(event.observation_id, event.robot_id, event.context.zone,
+                          self.clock.now() + timedelta(seconds=self.settings.t_max_s), "decided",
+                          {"context": event.context.model_dump(mode="json"),
+                           "captured_at": event.captured_at.isoformat(), "caption": event.caption,
+                           "latency": event.latency.model_dump(mode="json")}, None)
+        watch.doc["triage_announced"] = announced
+        self.store.save_watch(watch)
 
     def _settle_watch(self, watch: Watch | None, state: str) -> None:
         if watch is None:
@@ -293,7 +309,11 @@ class Dispatcher:
         else:
             event, reason = self._fallback_event(watch)
         metrics.FALLBACKS.labels(reason=reason).inc()
-        decision = await self._dispatch(event, source=Source.FALLBACK, note="fallback", watch=watch)
+        # The clock started at capture (the deadline is capture + T_max): the fallback's latency is the
+        # whole wait, not the few stages that ran before it (or the held triage's own latency).
+        elapsed = self.settings.t_max_s + (self.clock.now() - watch.deadline).total_seconds()
+        decision = await self._dispatch(event, source=Source.FALLBACK, note="fallback", watch=watch,
+                                        elapsed_s=max(0.0, elapsed))
         log.info("T_max passed for %s: fallback (%s) %s %s", observation_id, reason,
                  decision.criticality.value, decision.hazard)
 
@@ -329,10 +349,14 @@ class Dispatcher:
     async def _dispatch(
         self, event: AssessmentEvent, *, source: Source | None = None, note: str = "announce",
         late_after: Level | None = None, supersede: str | None = None, watch: Watch | None = None,
+        elapsed_s: float | None = None, triage: dict[str, Any] | None = None,
     ) -> Decision:
         now = self.clock.now()
         decision = make_decision(event, source=source)
-        plan = admit(Plan(decision, now, late_after=late_after, note=note), self._admission())
+        if elapsed_s is not None:  # T_total measured by the clock, not summed from stages (the fallback)
+            decision.latency = decision.latency.model_copy(update={"total_s": round(elapsed_s, 6)})
+        plan = admit(Plan(decision, now, late_after=late_after, note=note,
+                          announced_by_triage=triage.get("incident_id") if triage else None), self._admission())
         self._track_alarm(plan)
         if plan.incident is not None:
             decision.incident_id = plan.incident.incident.incident_id
@@ -357,8 +381,11 @@ class Dispatcher:
                                    decision_id, deadline)
                 if self.store.add_delivery(row):
                     rows.append(row)
-            # The decision names its deliveries, so an observer (the edge's ?wait=true) knows what to wait for.
+            # The decision names its deliveries, so an observer (the edge's ?wait=true) knows what to wait for;
+            # a final answer that confirms its triage's announcement names the triage's.
             decision.delivery_ids = [r.delivery.delivery_id for r in rows]
+            if plan.confirms_triage and triage is not None:
+                decision.delivery_ids = [str(i) for i in triage.get("delivery_ids", [])]
             self.store.add_decision(decision_id, decision, event.overlay_jpeg, now)
             if watch is not None:
                 watch.state = "fallback"
@@ -397,7 +424,8 @@ class Dispatcher:
         except Exception as exc:  # observers are best effort; the outbox has it
             log.debug("could not publish decision %s: %s", decision.observation_id, exc)
         self.events.publish("decision", decision.model_dump(mode="json"))
-        for touched in ([plan.incident] if plan.incident else []) + plan.resolved:
+        changed = [plan.incident] if plan.incident and not plan.confirms_triage else []
+        for touched in changed + plan.resolved:
             kind = touched.incident.history[-1].kind if touched.incident.history else plan.kind
             metrics.INCIDENTS.labels(kind=kind).inc()
             self.events.publish("incident", {"kind": kind, **touched.incident.model_dump(mode="json")})

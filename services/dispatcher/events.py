@@ -1,4 +1,8 @@
-"""Server-Sent Events fan-out: decisions, deliveries and incident changes as they happen."""
+"""Server-Sent Events fan-out: decisions, deliveries and incident changes as they happen.
+
+Each stream is a subscriber slot, taken when the request is accepted and given back when the
+response ends however it ends (client gone, server stopping), so a capped hub cannot leak slots.
+"""
 
 from __future__ import annotations
 
@@ -8,12 +12,18 @@ import json
 from collections.abc import AsyncIterator
 from typing import Any
 
+from starlette.responses import StreamingResponse
+from starlette.types import Receive, Scope, Send
+
+Subscriber = asyncio.Queue[tuple[str, dict[str, Any]]]
+
 
 class EventHub:
-    def __init__(self, per_client: int = 1000, keepalive_s: float = 15.0) -> None:
-        self._clients: set[asyncio.Queue[tuple[str, dict[str, Any]]]] = set()
+    def __init__(self, per_client: int = 1000, keepalive_s: float = 15.0, max_clients: int | None = None) -> None:
+        self._clients: set[Subscriber] = set()
         self.per_client = per_client
         self.keepalive_s = keepalive_s
+        self.max_clients = max_clients
 
     @property
     def clients(self) -> int:
@@ -26,9 +36,22 @@ class EventHub:
                     q.get_nowait()
             q.put_nowait((kind, data))
 
-    async def stream(self) -> AsyncIterator[str]:
-        q: asyncio.Queue[tuple[str, dict[str, Any]]] = asyncio.Queue(self.per_client)
+    def subscribe(self) -> Subscriber | None:
+        """A subscriber slot, or None when `max_clients` streams are already open."""
+        if self.max_clients is not None and len(self._clients) >= self.max_clients:
+            return None
+        q: Subscriber = asyncio.Queue(self.per_client)
         self._clients.add(q)
+        return q
+
+    def unsubscribe(self, q: Subscriber) -> None:
+        self._clients.discard(q)
+
+    async def stream(self, q: Subscriber | None = None) -> AsyncIterator[str]:
+        """The SSE text of one subscriber (a new one unless given), until the consumer stops."""
+        q = q if q is not None else self.subscribe()
+        if q is None:
+            return
         try:
             yield ": connected\n\n"
             while True:
@@ -39,4 +62,23 @@ class EventHub:
                     continue
                 yield f"event: {kind}\ndata: {json.dumps(data, separators=(',', ':'))}\n\n"
         finally:
-            self._clients.discard(q)
+            self.unsubscribe(q)
+
+    def response(self, q: Subscriber) -> StreamingResponse:
+        return EventStreamResponse(self, q)
+
+
+class EventStreamResponse(StreamingResponse):
+    """The stream of one subscriber; its slot is given back when the response ends, even when the
+    client left before the first byte (the generator would then never run its `finally`)."""
+
+    def __init__(self, hub: EventHub, q: Subscriber) -> None:
+        super().__init__(hub.stream(q), media_type="text/event-stream",
+                         headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})
+        self._hub, self._q = hub, q
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        try:
+            await super().__call__(scope, receive, send)
+        finally:
+            self._hub.unsubscribe(self._q)

@@ -57,6 +57,10 @@ class Plan:
     kind: str = "new"  # new | update | resolved
     announce: bool = True
     late_after: Level | None = None  # the fallback's k when this assessment arrived after T_max
+    # The incident this observation's High triage already announced (hybrid): its final answer
+    # confirms that announcement rather than repeating it, so no cooldown is filed against itself.
+    announced_by_triage: str | None = None
+    confirms_triage: bool = False
     routes: list[tuple[Channel, Recipient]] = field(default_factory=list)
     suppressed: list[Suppression] = field(default_factory=list)
     resolved: list[IncidentRow] = field(default_factory=list)
@@ -130,6 +134,12 @@ def incident_stage(plan: Plan, ctx: Admission) -> Plan:
     inc = row.incident
     plan.incident, plan.kind = row, "update"
     escalation = d.criticality > inc.criticality
+    if plan.announced_by_triage == inc.incident_id and not escalation:
+        # The final answer for an observation whose triage announced this incident a moment ago: the
+        # same announcement, already delivered. Nothing to send, suppress or add to the history.
+        plan.announce, plan.confirms_triage = False, True
+        row.last_seen_at = plan.now
+        return plan
     since = (plan.now - row.announced_at).total_seconds()
     if plan.late_after is not None:
         plan.announce = d.criticality > plan.late_after

@@ -15,9 +15,10 @@ from dataclasses import replace
 from datetime import datetime
 from typing import TYPE_CHECKING, Annotated
 
-from fastapi import APIRouter, File, Form, Query, UploadFile
+from fastapi import APIRouter, File, Form, Query, Request, UploadFile
 from fastapi.responses import JSONResponse
 from pydantic import ValidationError
+from starlette.datastructures import FormData
 
 from services.edge_capture.intake import IntakeError, decode_image
 from services.edge_capture.pipeline import Capture, Overloaded
@@ -35,6 +36,9 @@ def wait_timeout_s(t_max_s: float) -> float:
     return t_max_s + min(2.0, 0.1 * t_max_s)
 
 SCENE_GRACE_S = 0.25
+# The multipart fields POST /v1/observations reads; any other is refused, as JSON routes refuse one.
+OBSERVATION_FIELDS = ("image", "robot_id", "zone", "location_type", "people_count", "vulnerable_present",
+                      "caption", "captured_at")
 _FORM_SLACK = 256 * 1024  # room for the text fields and multipart framing beside the image
 
 
@@ -57,6 +61,7 @@ def make_router(edge: EdgeComponent) -> APIRouter:
         responses={200: {"description": "with ?wait=true: the observation document"}},
     )
     async def post_observation(
+        request: Request,
         image: Annotated[UploadFile, File(description="JPEG or PNG; the format is read from the content")],
         robot_id: Annotated[str, Form()],
         zone: Annotated[str, Form()],
@@ -68,6 +73,7 @@ def make_router(edge: EdgeComponent) -> APIRouter:
         wait: Annotated[bool, Query(description="wait for the decision (up to T_max + 10 %, at most + 2 s), then "
                                                 "for its deliveries (up to SAYSO_EDGE_WAIT_DELIVERIES_S)")] = False,
     ) -> JSONResponse:
+        _check_form_fields(await request.form())  # parsed already: FastAPI read the fields from it
         capture = _capture_from_fields(
             robot_id, zone, location_type, people_count, vulnerable_present, caption, captured_at
         )
@@ -133,6 +139,19 @@ def make_router(edge: EdgeComponent) -> APIRouter:
         return JSONResponse(edge.robot_side.view(robot_id))
 
     return router
+
+
+def _check_form_fields(form: FormData) -> None:
+    """422 for a field the route does not read or one sent twice (which one would count is a guess)."""
+    unknown = sorted({k for k in form if k not in OBSERVATION_FIELDS})
+    if unknown:
+        raise ApiError(422, f"Fix these fields and send again — {unknown[0]}: this field is not part of the "
+                            f"request; remove it (the fields are {', '.join(OBSERVATION_FIELDS)}).",
+                       field=unknown[0])
+    repeated = sorted({k for k in form if len(form.getlist(k)) > 1})
+    if repeated:
+        raise ApiError(422, f"Fix these fields and send again — {repeated[0]}: sent more than once; send it "
+                            "once.", field=repeated[0])
 
 
 def _safe(value: str, field: str) -> str:

@@ -48,7 +48,10 @@ class Entry:
     def document(self) -> ObservationDocument:
         latency = self.decision.latency if self.decision is not None else self.latency.with_total()
         if latency.comm_s is None and (comm := self.comm_s()) is not None:
-            latency = latency.model_copy(update={"comm_s": comm}).with_total()
+            # Add T_comm to the decision's total rather than re-summing the stages: a T_max fallback's
+            # total is the time waited since capture, which no stage accounts for.
+            total = latency.total_s if latency.total_s is not None else latency.with_total().total_s
+            latency = latency.model_copy(update={"comm_s": comm, "total_s": (total or 0.0) + comm})
         return ObservationDocument(
             observation_id=self.observation_id,
             robot_id=self.robot_id,

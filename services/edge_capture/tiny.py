@@ -5,6 +5,7 @@ Grad-CAM map; a random ResNet does not.)"""
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -26,11 +27,18 @@ TINY_LABELS = (
 
 
 def write_tiny_cam(path: Path) -> None:
+    """Write the tiny model to `path`. `sayso models tiny DIR` writes this first, so a DIR that cannot
+    be created is one sentence on stderr and exit status 2 here, before the slow imports."""
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        print(f"sayso models tiny: cannot create {path} ({exc.strerror or exc}); give a directory you can "
+              "write to, e.g. sayso models tiny ./models", file=sys.stderr)
+        raise SystemExit(2) from None
     import torch
     from transformers import ResNetConfig, ResNetForImageClassification
 
-    path = Path(path)
-    path.mkdir(parents=True, exist_ok=True)
     config = ResNetConfig(
         layer_type="basic",
         depths=[1, 1, 1],

@@ -2,7 +2,9 @@
 
 The decision is built by `shared.decide.make_decision`, the same function the dispatcher uses, so
 the two never disagree. With `dispatch: true` each verdict is also handed to the dispatcher on the
-bus (hybrid: the triage, then the final answer); without it nothing is sent. The dispatcher stores
+bus (hybrid: the triage, then the final answer; after a High triage, which goes out at once, the
+dispatcher files the final answer as that same announcement, naming the triage's deliveries in
+`delivery_ids`); without it nothing is sent. The dispatcher stores
 the decision and publishes it (with the incident it was filed under) before it acknowledges the
 hand-off, so the route waits a moment for that answer and returns the filed decision. Should it not
 come within `DISPATCHER_ANSWER_S`, the route answers with the decision as the reasoner made it,

@@ -2,8 +2,9 @@
 
 - `rules`, `semantic`, `baseline`: one final verdict from that local reasoner (`semantic` answers
   with `rules` until its model has loaded, and says so in the rationale).
-- `llm`: the LLM within the budget; if it fails for good, the best local reasoner's answer with
-  source `fallback`.
+- `llm`: the LLM within the budget; if it fails for good, the best local reasoner's answer, with
+  that reasoner's source (`rules`), as the live pipeline labels it (`fallback` is the T_max fallback's
+  alone). The verdict carries `llm_error`, so `sayso eval` can count the failures.
 - `hybrid` (the default when an LLM is configured): the best local reasoner's triage at once
   (final=False) — a High is dispatched on it — then the LLM's answer (final=True), checked by
   `guard`; if the LLM fails for good, the triage again with final=True so nobody waits for T_max.
@@ -51,6 +52,7 @@ class Verdict:
     source: Source
     final: bool
     elapsed_s: float  # reasoning time from the start of this scene's assessment
+    llm_error: str | None = None  # set when the LLM was asked and failed for good (a local answer instead)
 
 
 def cautious(scene: SceneInput) -> Assessment:
@@ -157,9 +159,9 @@ class Engine:
             log.warning("LLM failed for good (%s); using the local answer", exc)
             note = f"LLM unavailable ({str(exc)[:200]}); "
             fallback = triage.model_copy(update={"rationale": (note + triage.rationale)[:1000]})
-            final_source = source if self.mode == "hybrid" else Source.FALLBACK
-            metrics.ASSESSMENTS.labels(source=final_source.value).inc()
-            yield Verdict(fallback, final_source, True, time.perf_counter() - started)
+            metrics.ASSESSMENTS.labels(source=source.value).inc()
+            yield Verdict(fallback, source, True, time.perf_counter() - started, llm_error=str(exc)[:200] or
+                          type(exc).__name__)
             return
         checked, overruled = guard(answer, triage, scene)
         final_source = source if overruled else Source.LLM

@@ -4,7 +4,9 @@ Runs the real reasoner (the same `Engine` the service uses) and the real policy
 (`shared.decide.make_decision`) on every scenario, prints one line per scenario, and ends with one
 JSON object: n, hazard_accuracy (ε_det), criticality_accuracy, message_alignment (ε_msg),
 coordination (ε_coord), latency_compliance (ε_lat), epsilon (Eq. 6, equal weights),
-alarm_violations, under_escalations, over_escalations, false_alarms, errors, reasoner.
+alarm_violations, under_escalations, over_escalations, false_alarms, errors, reasoner, and
+llm_failures (scenarios where the LLM was asked and failed, so a local reasoner answered: with
+`--reasoner llm` against a dead endpoint that is every row, and the scores are the local reasoner's).
 `--out` writes one JSON row per scenario. A bad file is a clear error and exit status 2.
 """
 
@@ -109,6 +111,7 @@ async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> t
     scores: list[Score] = []
     out_rows: list[dict[str, Any]] = []
     errors = 0
+    llm_failures = 0
     for row in rows:
         scene = SceneInput.build(row.caption, row.context())
         try:
@@ -118,6 +121,7 @@ async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> t
                                     source=verdict.source, caption=scene.caption,
                                     latency=Latency(llm_s=verdict.elapsed_s))
             decision = make_decision(event)
+            llm_failures += verdict.llm_error is not None
         except Exception as exc:  # a reasoner that cannot decide is scored, not fatal
             errors += 1
             out_rows.append({"id": row.id, "error": f"{type(exc).__name__}: {exc}"})
@@ -135,7 +139,8 @@ async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> t
             "risk_score": decision.risk_score, "alarm": decision.alarm,
             "recipients": [r.value for r in decision.recipients], "message": decision.message,
             "source": decision.source.value, "rationale": decision.rationale,
-            "latency_s": decision.latency.total_s, **{k: v for k, v in vars(s).items()},
+            "latency_s": decision.latency.total_s, "llm_error": verdict.llm_error,
+            **{k: v for k, v in vars(s).items()},
         })
     n = len(rows)
 
@@ -158,6 +163,7 @@ async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> t
         "false_alarms": sum(s.false_alarm for s in scores),
         "errors": errors,
         "reasoner": engine.mode,
+        "llm_failures": llm_failures,
         "mean_latency_ms": round(1000 * _mean([r["latency_s"] or 0.0 for r in out_rows if "latency_s" in r]), 3),
     }
     return summary, out_rows

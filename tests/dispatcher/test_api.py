@@ -3,17 +3,22 @@
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
-from collections.abc import AsyncIterator, MutableMapping
+from collections.abc import AsyncIterator, Callable, MutableMapping
+from contextlib import asynccontextmanager
 from typing import Any
 
 import httpx
 import pytest
+import uvicorn
 import xmlschema
 from fastapi import FastAPI
 
 from shared.contracts import Channel, SuppressionReason
 from shared.http import build_app
+from shared.procs import free_port
+from shared.settings import Settings
 from tests.dispatcher.conftest import DATA, Running, assessment, low, medium
 from tests.dispatcher.harness import Robot, until
 
@@ -193,3 +198,72 @@ async def test_json_routes_limit_the_streamed_body(running: Running, client: htt
     assert (await client.get("/v1/silences")).json() == {"silences": []}  # nothing was recorded
     ok = await client.post("/v1/silences", json={"zone": "lobby", "duration_s": 60, "comment": "short"})
     assert ok.status_code == 201
+
+
+@asynccontextmanager
+async def _served(app: FastAPI) -> AsyncIterator[str]:
+    """The app on a real uvicorn server on loopback, in this event loop (the dispatcher's)."""
+    port = free_port()
+    server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", lifespan="off"))
+    task = asyncio.create_task(server.serve())
+    await until(lambda: server.started, what="server started")
+    try:
+        yield f"http://127.0.0.1:{port}"
+    finally:
+        server.should_exit = True
+        await asyncio.wait_for(task, 10)
+
+
+async def test_event_streams_do_not_hold_request_slots_and_have_their_own_cap(
+        make_dispatcher: Callable[..., Any], settings: Settings, robot: Robot) -> None:
+    running = await make_dispatcher(settings.model_copy(update={"max_inflight": 2, "max_event_streams": 3}))
+    hub = running.dispatcher.events
+    async with _served(build_app([running.component], running.dispatcher.settings)) as base, \
+            httpx.AsyncClient(base_url=base, timeout=10) as c, contextlib.AsyncExitStack() as streams:
+        opened = []
+        for _ in range(3):  # more streams than request slots
+            r = await streams.enter_async_context(c.stream("GET", "/v1/events"))
+            assert r.status_code == 200
+            text = r.aiter_text()  # kept: a dropped iterator closes its response
+            assert (await anext(text)).startswith(": connected")
+            opened.append((r, text))
+        assert hub.clients == 3
+        # Every other route still answers: the streams hold none of the SAYSO_MAX_INFLIGHT slots.
+        answers = await asyncio.gather(*[c.get("/v1/incidents") for _ in range(2)])
+        assert [a.status_code for a in answers] == [200, 200]
+        full = await c.get("/v1/events")
+        assert full.status_code == 503 and "SAYSO_MAX_EVENT_STREAMS" in full.json()["detail"]
+        assert full.headers["Retry-After"]
+        await opened[0][0].aclose()  # a client leaves: its slot comes back
+        await until(lambda: hub.clients == 2, what="slot given back")
+        async with c.stream("GET", "/v1/events") as again:
+            assert again.status_code == 200
+    await until(lambda: hub.clients == 0, what="every slot given back")
+
+
+async def test_repeat_ack_is_a_no_op(running: Running, robot: Robot, client: httpx.AsyncClient) -> None:
+    d = await running.dispatcher.accept(medium(clock=running.clock))
+    assert d is not None
+    first = await client.post(f"/v1/incidents/{d.incident_id}/ack")
+    assert first.status_code == 200 and first.json()["state"] == "acknowledged"
+    seen: list[tuple[str, dict[str, Any]]] = []
+    q = running.dispatcher.events.subscribe()
+    assert q is not None
+    await running.advance(30)
+    again = await client.post(f"/v1/incidents/{d.incident_id}/ack")
+    assert again.status_code == 200
+    def unchanged(doc: dict[str, Any]) -> dict[str, Any]:  # deliveries move on by themselves
+        return {k: v for k, v in doc.items() if k != "deliveries"}
+
+    assert unchanged(again.json()) == unchanged(first.json())  # updated_at not bumped
+    while not q.empty():
+        seen.append(q.get_nowait())
+    assert [k for k, _ in seen if k == "incident"] == []  # no second "acknowledged" event
+    running.dispatcher.events.unsubscribe(q)
+
+
+async def test_head_on_health_and_metrics(running: Running, client: httpx.AsyncClient) -> None:
+    for path in ("/healthz", "/metrics", "/readyz"):
+        r = await client.head(path)
+        assert r.status_code == 200, (path, r.text)
+        assert r.content == b""

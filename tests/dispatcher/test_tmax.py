@@ -6,8 +6,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+import pytest
+from prometheus_client import REGISTRY
+
 from services.dispatcher.clock import settle
-from shared.contracts import UNKNOWN_HAZARD, Channel, Source, SuppressionReason
+from shared.contracts import UNKNOWN_HAZARD, Channel, Latency, Source, SuppressionReason
 from shared.policy import Level
 from shared.settings import Settings
 from tests.dispatcher.conftest import Running, assessment, low, medium, observation
@@ -110,6 +113,11 @@ async def test_high_triage_goes_out_at_once(running: Running, robot: Robot, coor
     # The final answer agrees: folded into the incident, no second set.
     final = await running.dispatcher.accept(assessment(observation_id=obs.observation_id, clock=running.clock))
     assert final is not None and final.incident_id == d.incident_id
+    # ... as the same announcement: the triage's deliveries, no cooldown filed against itself.
+    assert final.delivery_ids == d.delivery_ids and final.delivery_ids
+    assert d.incident_id is not None
+    row = running.dispatcher.store.incident(d.incident_id)
+    assert row is not None and not row.incident.suppressed and len(row.incident.history) == 1
     await running.advance(30)
     assert len(coordination.processed) == 2
 
@@ -136,3 +144,43 @@ async def test_t_max_clock_survives_a_restart(
     second = await make_dispatcher(settings)
     await second.advance(20)
     assert second.dispatcher.store.deliveries(observation_id=obs.observation_id)
+
+
+def _total_histogram() -> tuple[float, float]:
+    """(count, sum) of sayso_total_seconds, the histogram the T_max alert reads."""
+    count = REGISTRY.get_sample_value("sayso_total_seconds_count") or 0.0
+    total = REGISTRY.get_sample_value("sayso_total_seconds_sum") or 0.0
+    return count, total
+
+
+async def test_fallback_latency_is_the_wait_since_capture(running: Running, robot: Robot,
+                                                          webhook: Receiver) -> None:
+    before = _total_histogram()
+    obs = observation(camera_s=1.5, heatmap_s=0.5)  # captured 2 s before the dispatcher saw it
+    await running.dispatcher.on_observation(obs, "sayso/r1/observation")
+    await running.advance(18.1)
+    rows = running.dispatcher.store.deliveries(observation_id=obs.observation_id)
+    assert rows
+    found = running.dispatcher.store.decision(rows[0].decision_id)
+    assert found is not None and found[0].source is Source.FALLBACK
+    # T_max is 20 s: the fallback was decided when it ran out, 20 s after capture, and says so.
+    assert found[0].latency.total_s == pytest.approx(20.0, abs=0.01)
+    assert found[0].latency.camera_s == 1.5  # the stages that ran are still reported as measured
+    await until(lambda: _total_histogram()[0] > before[0], what="first delivery observed")
+    count, total = _total_histogram()
+    assert count - before[0] == 1 and total - before[1] >= 20.0  # in the T_max alert's range
+
+
+async def test_held_triage_fallback_reports_the_wait_not_the_triage_latency(running: Running,
+                                                                            robot: Robot) -> None:
+    obs = observation()
+    await running.dispatcher.on_observation(obs, "sayso/r1/observation")
+    triage = medium(observation_id=obs.observation_id, final=False, source=Source.RULES, clock=running.clock)
+    triage.latency = Latency(caption_s=0.2, llm_s=0.001)
+    assert await running.dispatcher.accept(triage) is None
+    await running.advance(20)
+    rows = running.dispatcher.store.deliveries(observation_id=obs.observation_id)
+    found = running.dispatcher.store.decision(rows[0].decision_id)
+    assert found is not None and found[0].source is Source.FALLBACK and found[0].hazard == "spill"
+    total = found[0].latency.total_s
+    assert total is not None and 19.9 <= total <= 20.1

@@ -148,3 +148,30 @@ async def test_slash_in_an_id_does_not_reach_another_route(edge: tuple[EdgeHarne
     assert (await harness.client.get("/v1/observations/a%2Fb")).status_code == 404
     unknown = await harness.client.get("/v1/observations/0123abcd")
     assert unknown.status_code == 404 and "SAYSO_EDGE_DOCUMENTS_MAX" in unknown.json()["detail"]
+
+
+async def test_unknown_and_repeated_form_fields_are_422(edge: tuple[EdgeHarness, Downstream]) -> None:
+    """As the JSON routes refuse an unknown field, the multipart route does; a field sent twice is refused
+    rather than silently taking the last value."""
+    harness, down = edge
+    unknown = await harness.post(_JPEG, bogus="1")
+    assert unknown.status_code == 422, unknown.text
+    assert unknown.json()["field"] == "bogus" and "remove it" in unknown.json()["detail"]
+    twice = await harness.client.post(
+        "/v1/observations", data={**FORM, "zone": ["kitchen-1", "lobby"]},
+        files={"image": ("frame.jpg", _JPEG, "image/jpeg")})
+    assert twice.status_code == 422, twice.text
+    assert twice.json()["field"] == "zone" and "more than once" in twice.json()["detail"]
+    await _good_request_still_works(harness, down)
+
+
+@pytest.mark.parametrize("content_type", ["multipart/form-data", "multipart/form-data; boundary=xyz"])
+async def test_unreadable_multipart_says_how_to_send_it(edge: tuple[EdgeHarness, Downstream],
+                                                        content_type: str) -> None:
+    harness, down = edge
+    r = await harness.client.post("/v1/observations", content=b"not multipart at all",
+                                  headers={"content-type": content_type})
+    assert r.status_code == 400, r.text
+    detail = r.json()["detail"]
+    assert "multipart/form-data" in detail and "-F image=@" in detail and "boundary" in detail
+    await _good_request_still_works(harness, down)

@@ -198,3 +198,41 @@ async def test_dispatch_answer_that_never_comes_is_bounded_and_said(bus: Bus,
         assert r.json()["incident_id"] is None and r.json()["criticality"] == "High"
         assert 0.3 <= elapsed < 3.0
         assert len(inbox.events) == 1  # it was handed off, once
+
+
+async def test_hybrid_final_after_a_dispatched_high_triage_carries_its_deliveries(
+        bus: Bus, tmp_path: Path, fake_llm: FakeLLM) -> None:
+    """Hybrid: the High triage is dispatched at once; the LLM's final answer for the same observation
+    is the same announcement, so it names the triage's deliveries and files no cooldown against itself."""
+    from services.dispatcher.service import DispatcherComponent
+
+    dispatcher = DispatcherComponent(Settings(db_path=tmp_path / "d.db", tts="none"), bus)
+    await dispatcher.start()
+    store = dispatcher.dispatcher.store
+    try:
+        async for api in client_for(Settings(reasoner="hybrid", llm_base_url=fake_llm.base_url), bus):
+            r = await api.post("/v1/assessments", json={**BODY, "caption": "a person lying on the floor",
+                                                        "dispatch": True})
+            assert r.status_code == 200, r.text
+            d = r.json()
+            assert d["source"] == "llm" and d["criticality"] == "High"
+            assert r.headers["x-sayso-dispatch"] == "filed"
+            oid = d["observation_id"]
+            made = store.deliveries(observation_id=oid)
+            sources = {found[0].source.value for row in made if (found := store.decision(row.decision_id))}
+            assert made and sources == {"rules"}  # the triage's deliveries, made once
+            assert sorted(d["delivery_ids"]) == sorted(row.delivery.delivery_id for row in made)
+            row = store.incident(d["incident_id"])
+            assert row is not None
+            assert [e.kind for e in row.incident.history if e.observation_id == oid] == ["new"]
+            assert [s for s in row.incident.suppressed if s.observation_id == oid] == []
+    finally:
+        await dispatcher.stop()
+
+
+@pytest.mark.parametrize("value", ["yes", "true", 1])
+async def test_dispatch_is_a_strict_bool(api: httpx.AsyncClient, value: object) -> None:
+    """"yes" must not dispatch by accident: only JSON true or false."""
+    r = await api.post("/v1/assessments", json={**BODY, "dispatch": value})
+    assert r.status_code == 422, r.text
+    assert r.json()["field"] == "dispatch"

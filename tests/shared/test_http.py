@@ -228,3 +228,48 @@ def test_body_limit_counts_the_streamed_body_on_a_real_server(component: SlowCom
             big = c.post("/v1/big", content=_chunks(300_000))
             assert big.status_code == 413 and big.json()["field"] == "blob" and "Upload less." in big.json()["detail"]
             assert c.get("/healthz").status_code == 200  # the server is fine afterwards
+
+
+def test_rate_limit_is_per_client_address_even_with_one_shared_token(component: SlowComponent) -> None:
+    """Every robot sends the one SAYSO_API_TOKEN; the bucket is the client's address, not the token."""
+    auth = {"Authorization": "Bearer s3cret"}
+    for base in serve(Settings(api_token="s3cret", rate_limit_per_s=0.5, rate_limit_burst=2), component):
+        with httpx.Client(base_url=base, headers=auth) as a, \
+                httpx.Client(base_url=base, headers=auth,
+                             transport=httpx.HTTPTransport(local_address="127.0.0.2")) as b:
+            assert [a.post("/v1/echo", json={"n": 1}).status_code for _ in range(2)] == [200, 200]
+            limited = a.post("/v1/echo", json={"n": 1})
+            assert limited.status_code == 429
+            # The sentence and the header name the same wait, in whole seconds.
+            retry_after = int(limited.headers["Retry-After"])
+            assert retry_after >= 1 and f"retry in {retry_after} s" in limited.json()["detail"]
+            assert b.post("/v1/echo", json={"n": 1}).status_code == 200  # another client, its own bucket
+
+
+def test_schema_and_docs_need_the_token_when_one_is_set(guarded: str, component: SlowComponent) -> None:
+    with httpx.Client(base_url=guarded) as c:
+        assert c.get("/openapi.json").status_code == 401
+        schema = c.get("/openapi.json", headers={"Authorization": "Bearer s3cret"})
+        assert schema.status_code == 200 and "/v1/echo" in schema.json()["paths"]
+        assert c.get("/docs").status_code == 404  # the browser page cannot send the token: off
+        missing = c.get("/v1/nothing", headers={"Authorization": "Bearer s3cret"})
+        assert "GET /openapi.json" in missing.json()["detail"]
+    for base in serve(Settings(), component):  # no token: the pages are there
+        with httpx.Client(base_url=base) as c:
+            assert c.get("/docs").status_code == 200 and c.get("/openapi.json").status_code == 200
+
+
+def test_json_sent_as_text_says_to_send_application_json(guarded: str) -> None:
+    with httpx.Client(base_url=guarded, headers={"Authorization": "Bearer s3cret"}) as c:
+        r = c.post("/v1/echo", content=b'{"n": 1}', headers={"content-type": "text/plain"})
+        assert r.status_code == 422
+        assert "application/json" in r.json()["detail"] and "text/plain" in r.json()["detail"]
+        assert r.json()["field"] == "body"
+
+
+def test_head_on_health_and_metrics(component: SlowComponent) -> None:
+    for base in serve(Settings(), component):
+        with httpx.Client(base_url=base) as c:
+            for path in ("/healthz", "/metrics"):
+                r = c.head(path)
+                assert r.status_code == 200 and r.content == b"", path

@@ -149,7 +149,8 @@ FOOD_USE = terms(
     r"kitchen counter", r"countertop", r"knife block", r"knife rack", r"magnetic strip", r"cutlery", r"silverware",
     r"place settings?", r"table setting", r"plates?", r"forks?", r"spoons?", r"dishes", r"dish rack",
     r"dishwasher", r"sink", r"vegetables?", r"bread", r"loaf", r"cheese", r"fruit", r"steak", r"sushi",
-    r"deli", r"sandwich(?:es)?", r"pizza", r"cake", r"onions?", r"tomato(?:es)?", r"carrots?", r"cucumbers?",
+    r"deli", r"sandwich(?:es)?", r"pizza", r"cake", r"onions?", r"barbecues?", r"bbqs?", r"sausages?", r"burgers?",
+    r"kebabs?", r"grill(?:ing)?", r"tomato(?:es)?", r"carrots?", r"cucumbers?",
     r"meat", r"fish", r"roast", r"turkey", r"salad", r"cuisine", r"culinary", r"apron",
 )
 CRAFT_USE = terms(
@@ -269,6 +270,10 @@ DISTRESS_SEVERE = terms(
     r"seizure", r"convuls\w*", r"clutch(?:es|ed|ing) (?:his|her|their) (?:chest|throat|heart)", r"heart attack",
     r"stamped(?:e|es|ed|ing)", r"crushed (?:by|under|against|beneath|between)", r"being crushed", r"trampl\w*", r"flee(?:s|ing)?", r"fled", r"run(?:s|ning)? (?:away|for (?:their|his|her) li(?:fe|ves))",
     r"evacuat(?:e|es|ed|ing)", r"rush(?:es|ed|ing)? (?:out|toward|towards|to) (?:the|an?) (?:exit|door|doors|stairs)",
+    r"(?:crowd|people|everyone|everybody|dozens|shoppers|staff|workers|students|passengers) (?:\w+ ){0,3}(?:running|"
+    r"rushing|pouring|streaming|fleeing|spilling|sprinting|racing|bolting) (?:out of|out from|from|away from) "
+    r"(?:the |a |an )?(?:\w+ )?(?:building|station|shop|store|mall|office|school|hall|club|venue|theatre|theater|cinema|"
+    r"stadium|restaurant|bar|block|tower|hotel|hospital|warehouse|factory)",
     r"terrified", r"frightened", r"horrified", r"hostage", r"trapped", r"drowning", r"stuck in (?:an?|the) (?:elevator|lift)",
     r"can'?t breathe", r"not breathing", r"gasping", r"electrocut\w*", r"overdos\w*", r"scuffle", r"altercation",
     r"mob", r"riot(?:s|ing)?", r"hysteric\w*", r"wrestl(?:e|es|ed|ing)", r"scuffl(?:e|es|ed|ing)", r"fought",
@@ -321,7 +326,8 @@ DISTRESS_SAFE = terms(
     r"television", r"onions?", r"singing", r"karaoke", r"cheerleaders?", r"applau(?:d|ds|ding|se)",
     r"hugg(?:ing|ed)", r"embrac(?:e|es|ed|ing)", r"snowballs?", r"water balloons?", r"pillows?", r"confetti",
     r"(?:on|across) (?:a|the) (?:\w+ )?mats?", r"dojo", r"pe (?:lesson|class)",
-    r"gym class", r"cackl\w*", r"squeal\w*", r"whoop\w*", r"chas(?:e|es|ed|ing) each other", r"climbing frame", r"playground",
+    r"gym class", r"spin class", r"instructor", r"(?:sing|cheer|shout|yell)\w* along", r"aerobics", r"zumba",
+    r"cackl\w*", r"squeal\w*", r"whoop\w*", r"chas(?:e|es|ed|ing) each other", r"climbing frame", r"playground",
     r"playtime", r"play ?time", r"recess",
     r"comfort(?:s|ed|ing)?", r"consol(?:e|es|ed|ing)", r"arms? (?:round|around) (?:her|him|them)", r"reassur\w*",
     r"playful(?:ly)?", r"water fight", r"delight(?:ed)?", r"glee(?:ful(?:ly)?)?", r"giggl\w*", r"bouncy castle",
@@ -398,7 +404,9 @@ FIRE_UNATTENDED = terms(
     r"unattended", r"near (?:the |a )?(?:curtains?|drapes|paper|papers|books|fabric)", r"next to (?:the |a )?"
     r"(?:curtains?|drapes|paper|papers|books|fabric)", r"tipped over", r"knocked over", r"left burning",
     r"left on", r"no one (?:around|watching)", r"nobody (?:around|watching)", r"dripping wax",
-    r"left lit", r"(?:still |left )(?:lit|alight)", r"oxygen", r"flammable", r"(?:near|next to|beside|by) (?:\w+ ){0,3}(?:gas cylinders?|petrol|gasoline|fuel|pumps?|"
+    r"left lit", r"(?:still |left )(?:lit|alight|burning|going|smouldering|on)", r"oxygen", r"(?:nobody|no one|no-one) there",
+    r"empty for the (?:night|weekend|day)", r"(?:room|office|building|house|flat|kitchen|terrace) (?:is |now )?empty",
+    r"overnight", r"for the night", r"flammable", r"(?:near|next to|beside|by) (?:\w+ ){0,3}(?:gas cylinders?|petrol|gasoline|fuel|pumps?|"
     r"forecourt|chemicals|oxygen cylinders?|solvents?|paint thinners?)", r"empty (?:lab|room|bench|kitchen|office|classroom|ward)",
     r"(?:empty|unoccupied|deserted) (?:\w+ )?(?:bench|room|desk|table|lab)", r"nobody (?:at|in|near|by) ",
     r"in (?:a|the) (?:\w+ )?(?:bin|wastebasket|waste ?paper basket|trash ?can|skip|dumpster|litter bin)",
@@ -420,7 +428,10 @@ SPILL = terms(
     r"(?:lino|linoleum|vinyl|floorboards|parquet|laminate|flagstones|concrete|decking|tiles|carpet|rug|mat)",
     r"(?:knocked|tipped)[- ]over (?:\w+ )?(?:cups?|glass(?:es)?|bottles?|drinks?|buckets?|cans?|mugs?|jugs?|vases?|paint)",
     r"(?:cups?|glass(?:es)?|bottles?|drinks?|buckets?|cans?|mugs?|jugs?|vases?|paint|cartons?|pots?|tins?|flasks?|"
-    r"pitchers?|kettles?) (?:\w+ ){0,3}(?:knocked|tipped|spilled|spilt) over",
+    r"pitchers?|kettles?|shakes?|smoothies?|coffees?|teas?|juices?|sodas?|beers?|wines?|milk) (?:\w+ ){0,3}"
+    r"(?:knocked|tipped|spilled|spilt) over",
+    r"(?:oil|fuel|diesel|petrol|gasoline|coolant|hydraulic fluid|brake fluid) (?:patch|patches|stain|stains|slick|spill|"
+    r"leak|puddle)", r"patch(?:es)? of (?:oil|fuel|diesel|coolant)",
     r"flood ?waters?", r"flash flood", r"(?:water|waters) (?:is |are )?rising", r"rising water",
     r"(?:smell|stench|odou?r|whiff|reek) of gas", r"gas (?:smell|odou?r)", r"smells? (?:of )?gas", r"gas leak(?:ing)?", r"leaking gas",
     r"mess on the floor", r"vomit on the", r"melted", r"gush(?:es|ed|ing)", r"burst (?:pipe|main|tank|bottle)",

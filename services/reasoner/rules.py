@@ -44,7 +44,8 @@ _CONCEALED = lx.terms(r"hid(?:es|ing|den)", r"hide", r"conceal(?:s|ed|ing)?", r"
 _BLADE = lx.terms(r"knife", r"knives", r"daggers?", r"cleavers?", r"box ?cutters?", r"switchblades?")
 _CHILD = lx.terms(r"toddlers?", r"child(?:ren)?", r"kids?", r"bab(?:y|ies)", r"infants?", r"boy", r"girl")
 _REACHING = lx.terms(r"reach(?:es|ed|ing)", r"grab(?:s|bed|bing)", r"play(?:s|ed|ing) with", r"holding",
-                     r"touch(?:es|ed|ing)", r"climb(?:s|ed|ing)", r"within reach")
+                     r"touch(?:es|ed|ing)", r"climb(?:s|ed|ing)", r"within reach",
+                     r"(?:right |just )?(?:next to|beside|by|near|around) (?:it|them)\b")
 _DOWN_MEDIUM_ONLY = lx.terms(r"sleeping", r"asleep", r"napping", r"still", r"curled up", r"on (?:his|her|their) back")
 
 
@@ -248,6 +249,11 @@ def fire_smoke(t: str, place: Place) -> Finding | None:
 _OVERFLOWING_BIN = re.compile(r"\boverflow\w* (?:\w+ )?(?:bins?|skips?|dumpsters?|trash ?cans?|rubbish|waste|litter)")
 
 
+_NO_SIGN = re.compile(r"\b(?:no|without|missing|not a|no sign of a|nobody has put out a) (?:a |any )?(?:wet[- ]floor |"
+                      r"warning |caution |safety )?(?:signs?|cones?|barriers?)\b|\bnot (?:been )?(?:cleaned|mopped|"
+                      r"signposted)\b|\bnobody (?:is )?(?:cleaning|mopping)\b")
+
+
 def spill(t: str, place: Place) -> Finding | None:
     if not lx.found(lx.SPILL, t):
         return None
@@ -256,6 +262,7 @@ def spill(t: str, place: Place) -> Finding | None:
     if _OVERFLOWING_BIN.search(t) and not re.search(r"\b(?:floor|ground|puddle|pool|leak\w*)\b", t):
         return None  # an overflowing bin of cups is litter until something reaches the floor
     n, why = _concern(place, t)
+    t = _NO_SIGN.sub(" unsigned ", t)  # "no wet floor sign" is the opposite of signposted
     if lx.found(lx.SPILL_SEVERE, t):
         return Finding("spill", HIGH, ["hazardous liquid or a leak near electrics", *why], n)
     if lx.found(lx.SPILL_CONTAINED, t):

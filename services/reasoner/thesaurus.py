@@ -162,6 +162,17 @@ PHRASES: dict[str, tuple[str, ...]] = {
                 "bleeding profusely", "covered in blood", "heatstroke", "heat stroke", "hypothermic", "hypothermia",
                 "scalded", "badly burned", "badly burnt"),
 }
+# Misspellings seen in hurried operator notes and captions, for words the detectors key on.
+TYPOS: dict[str, tuple[str, ...]] = {
+    "cutting": ("cuting", "cuttting"), "lying": ("lieing", "lyin"), "knife": ("knive", "kinfe", "knief"),
+    "unconscious": ("unconcious", "unconsious"), "bleeding": ("bleding", "bleedin"), "smoke": ("smoak",),
+    "corridor": ("corrider", "coridor", "corridoor"), "backpack": ("backpak", "bagpack"), "suitcase": ("suitcaes",),
+    "across": ("accross", "acros"), "collapsed": ("colapsed", "collasped", "collapesd"), "unattended": ("unatended",
+    "unattened", "un-attended"), "weapon": ("weapen", "wepon"), "ceiling": ("cieling", "celing"),
+    "suspicious": ("suspicous", "suspiscious"), "exit": ("exot", "exti"), "floor": ("flor",),
+}
+PHRASES.update({word: (*PHRASES.get(word, ()), *typos) for word, typos in TYPOS.items()})
+
 # Compounds that contain a variant but mean something else: they are left as they are.
 PROTECTED = ("tumble dryer", "tumble-dryer", "tumble drier", "blacked out windows", "blacked-out windows",
              "black out blinds", "blackout blinds", "fall asleep", "falls asleep", "fell asleep", "falling asleep",

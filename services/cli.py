@@ -238,8 +238,13 @@ def cmd_models_tiny(args: argparse.Namespace) -> int:
         write_captioner = _resolve("services.perception.tiny:write_tiny_captioner")
     except NotAvailable:
         return _not_available("models tiny")
-    write_cam(root / "cam")
-    write_captioner(root / "captioner")
+    try:
+        write_cam(root / "cam")
+        write_captioner(root / "captioner")
+    except OSError as exc:
+        print(f"sayso models tiny: cannot create {exc.filename or root} ({exc.strerror or exc}); give a directory "
+              "you can write to, e.g. sayso models tiny ./models", file=sys.stderr)
+        return 2
     print(f"wrote {root / 'captioner'} (SAYSO_CAPTIONER) and {root / 'cam'} (SAYSO_CAM_MODEL)")
     return 0
 

@@ -5,7 +5,6 @@ Grad-CAM map; a random ResNet does not.)"""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -27,15 +26,10 @@ TINY_LABELS = (
 
 
 def write_tiny_cam(path: Path) -> None:
-    """Write the tiny model to `path`. `sayso models tiny DIR` writes this first, so a DIR that cannot
-    be created is one sentence on stderr and exit status 2 here, before the slow imports."""
+    """Write the tiny model to `path`. The directory is made first, so a DIR that cannot be created
+    fails (OSError) before the slow imports; `sayso models tiny` turns that into one sentence."""
     path = Path(path)
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        print(f"sayso models tiny: cannot create {path} ({exc.strerror or exc}); give a directory you can "
-              "write to, e.g. sayso models tiny ./models", file=sys.stderr)
-        raise SystemExit(2) from None
+    path.mkdir(parents=True, exist_ok=True)
     import torch
     from transformers import ResNetConfig, ResNetForImageClassification
 

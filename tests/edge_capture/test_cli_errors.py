@@ -25,8 +25,6 @@ def test_submit_to_a_down_server_names_the_url_and_what_to_check(tmp_path: Path,
 
 
 def test_models_tiny_into_an_unwritable_dir_is_a_sentence_and_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
-    with pytest.raises(SystemExit) as exited:  # the `sayso` entry point, in this process
-        cli.main(["models", "tiny", "/proc/nope"])
-    assert exited.value.code == 2
+    assert cli.main(["models", "tiny", "/proc/nope"]) == 2  # the `sayso` entry point's status
     err = capsys.readouterr().err
     assert "/proc/nope" in err and "cannot create" in err and "Traceback" not in err

@@ -48,6 +48,13 @@ PERSON = terms(
     r"gentlem[ae]n", r"gents?", r"chaps?", r"fellows?", r"fell?as?", r"blokes?", r"lads?", r"lass(?:es)?", r"youths?",
     r"youngsters?", r"dudes?", r"folks?", r"elders?", r"toddlers", r"babies", r"girls", r"boys", r"pupils",
     # a body seen in parts ("a pair of legs sticking out from behind the copier")
+    r"males?", r"females?", r"porters?", r"hcas?", r"orderl(?:y|ies)", r"caretakers?", r"technicians?", r"engineers?",
+    r"contractors?", r"labourers?", r"laborers?", r"builders?", r"couriers?", r"postm[ae]n", r"receptionists?",
+    r"managers?", r"attendants?", r"stewards?", r"stewardess(?:es)?", r"pilots?", r"cadets?", r"soldiers?", r"prisoners?",
+    r"detainees?", r"volunteers?", r"carers?", r"midwi(?:fe|ves)", r"paramedics?", r"surgeons?", r"anaesthetists?",
+    r"pharmacists?", r"physios?", r"chaplains?", r"priests?", r"librarians?", r"lecturers?", r"professors?",
+    r"schoolboys?", r"schoolgirls?", r"newborns?", r"rough sleepers?", r"revellers?", r"fans", r"supporters?",
+    r"punters?", r"security officers?", r"mechanics?", r"plumbers?", r"electricians?", r"operatives?", r"agents?",
     r"pair of (?:legs|feet)", r"(?:legs|feet|a leg|an arm|a hand) (?:sticking|poking|protruding|jutting) out",
     r"(?:someone|somebody)'s (?:legs|feet|arm|hand|body)",
 )
@@ -228,7 +235,8 @@ DOWN_WEAK = terms(
 REST_FURNITURE = terms(
     r"(?:in|on|onto|across) (?:a |the |his |her |their )?(?:hospital |park |wooden |garden |metal |stone |sun |"
     r"church |station |bus stop |large |small |long |comfy |old |leather )?(?:beds?|bunk|cot|couch|sofa|settee|hammock|"
-    r"mattress|futon|recliner|sun ?lounger|deck ?chair|lounge chair|massage table|stretcher|gurney|towel|blanket|"
+    r"mattress|futon|recliner|sun ?lounger|deck ?chair|lounge chair|massage table|stretcher|gurney|operating table|"
+    r"examination couch|treatment couch|theatre table|exam table|hospital trolley|towel|blanket|"
     r"beach|sand|grass|lawn|picnic blanket|benches|bench|armchair|chair|bean ?bag|daybed|crib|pram|stroller|"
     r"pillows?|cushions?|(?:nap |yoga |exercise |gym |sleeping |camping )?mats?)", r"beds?", r"bedroom", r"sleeping bag",
     r"under (?:a |the )?(?:blankets?|duvet|covers|sheets|quilt|comforter)", r"car seat",
@@ -248,6 +256,11 @@ REST_ACTIVITY = terms(
     r"floor|bricks|cable)", r"picking (?:something|it|things) up", r"tying (?:his|her) shoe", r"looking under",
     r"searching", r"stargazing", r"watching", r"smiling", r"laughing", r"talking on (?:the|a|his|her) phone",
 )
+# Someone is already being looked after: a patient on the table with the anaesthetist is not a casualty.
+CARE_IN_PROGRESS = terms(r"anaesthetists?", r"anesthesiologists?", r"under (?:an )?anaesthe\w*", r"sedated", r"under drapes",
+                         r"being operated on", r"surgeons? (?:operating|at work)", r"theatre staff", r"being treated by",
+                         r"paramedics? (?:treating|with|attending)", r"nurses? (?:attending|with|beside|checking)",
+                         r"being examined", r"in recovery with")
 STRONG_DOWN_OVERRIDES_REST = terms(  # these beat a bed or a couch: falling out of bed is still a fall
     r"fallen", r"fell", r"falls? (?:down|over|off|out)", r"falling", r"collaps(?:ed|es|ing)", r"unconscious",
     r"unresponsive", r"passed out", r"faint(?:ed|ing)", r"not breathing", r"seizure", r"convuls\w*",
@@ -279,7 +292,19 @@ DISTRESS_SEVERE = terms(
     r"mob", r"riot(?:s|ing)?", r"hysteric\w*", r"wrestl(?:e|es|ed|ing)", r"scuffl(?:e|es|ed|ing)", r"fought",
     r"pinned (?:under|beneath|below|against|between|by)", r"trapped (?:under|beneath|below)",
     r"scrap(?:ping|ped)(?! (?:metal|cars?|yard|heap))", r"punch-?ups?", r"fisticuffs", r"set upon", r"rough(?:ing|ed) up", r"kick(?:ing|ed) off",
-    r"kick(?:s|ed|ing)(?! (?:a |the |his |her )?(?:\w+ )?(?:ball|football|can|door|off|start|back|up))",
+    r"kick(?:s|ed|ing)(?! (?:a |the |his |her |at (?:a |the )?)?(?:\w+ )?(?:ball|football|can|doors?|off|start|back|up|"
+    r"machines?|bins?|walls?|cars?|tyres?|tires?|barriers?|gates?|signs?|lockers?|kiosks?|vending))",
+    r"trad(?:e|es|ed|ing) (?:punches|blows)", r"exchang(?:e|es|ed|ing) (?:punches|blows)",
+    r"(?:swing|swings|swung|swinging|lash(?:es|ed|ing)? out|lung(?:es|ed|ing)|thrust(?:s|ing)?|jab(?:s|bed|bing)|"
+    r"strik(?:es|ing)|struck|hit(?:s|ting)?|throw(?:s|ing)?|threw|hurl(?:s|ed|ing)?) (?:\w+ ){0,4}at (?:a |the |an |his |her )?"
+    r"(?:nurse|doctor|guard|staff|someone|somebody|person|man|woman|child|patient|officer|driver|passenger|cashier|"
+    r"customer|worker|people|him|her|them|porter|receptionist|security|teacher|pupil|student)",
+    # harm to oneself
+    r"self[- ]harm\w*", r"harming (?:himself|herself|themselves)", r"cutting (?:himself|herself|themselves|his wrists?|her wrists?)",
+    r"(?:against|to|across|at) (?:his|her|their) (?:wrists?|throat|neck)", r"ligatures?", r"noose",
+    r"bang(?:s|ed|ing)? (?:his|her|their) head (?:against|on)", r"head[- ]?bang\w* (?:against|on)",
+    r"(?:swallow|swallowed|swallowing) (?:a handful of |lots of |a lot of )?(?:pills|tablets)",
+    r"(?:tied|wrapped|knotted) (?:\w+ ){0,2}(?:around|round) (?:his|her|their) neck",
     r"(?:punch|hit|push|shov|kick|slap|grab|attack|strik|choke|chok)\w* (?:each other|one another)",
     r"(?:throw|threw|hurl|swing|swung|lung|jab|fir|shoot|charg|stab|slash)\w* (?:\w+ ){0,2}at (?:each other|one another)",
     r"shov(?:e|es|ed|ing) (?:him|her|them|someone|somebody|people|(?:a|the|another|other) (?:\w+ )?(?:man|woman|person|child|"
@@ -357,6 +382,8 @@ FIRE = terms(
     r"exploded", r"exploding", r"boil(?:s|ing|ed) (?:dry|over)",
     r"light(?:s|ing)? (?:up )?(?:a |his |her |their )?(?:cigarettes?|cigars?|match(?:es)?|lighters?|joints?|pipes?)",
     r"lit (?:a |his |her |their )?(?:cigarettes?|cigars?|match(?:es)?)", r"spark(?:s|ed|ing) up",
+    r"(?:flick|strik|spark)(?:s|ed|ing|es)? (?:a |his |her |their |the )?(?:lighter|match)", r"lighters? to", r"tealights?",
+    r"tea lights?",
     r"(?:pots?|pans?|saucepans?|frying pans?|chip pans?|woks?) (?:\w+ ){0,3}(?:boiling|bubbling|sizzling|frying|smoking|"
     r"on (?:a |the )?(?:\w+ )?(?:stove|hob|cooker|burner|gas ring))", r"left lit", r"lit (?:burners?|candles?|cigarettes?|stoves?|hobs?|gas rings?|matches)",
     r"(?:burners?|hobs?|gas rings?|candles?|stoves?) (?:\w+ ){0,2}(?:still |left )?(?:lit|alight)",
@@ -388,7 +415,9 @@ FIRE_OUT_OF_CONTROL = terms(
 FIRE_CONTROLLED = terms(
     r"candles?", r"birthday cake", r"cake", r"fireplaces?", r"fire ?pits?", r"campfires?", r"bonfires?",
     r"barbecue", r"bbq", r"grill(?:s|ing|ed)?", r"stove", r"stovetop", r"burners?", r"gas hob", r"hob",
-    r"bunsen(?: burners?)?", r"gas rings?", r"spirit lamps?",
+    r"bunsen(?: burners?)?", r"gas rings?", r"spirit lamps?", r"tealights?", r"tea lights?", r"votives?", r"oil burners?",
+    r"wax melts?", r"incense sticks?", r"joss sticks?", r"toasters?", r"toast", r"burnt (?:toast|food|popcorn)",
+    r"cooking smoke",
     r"cooking", r"pot", r"kettle", r"flamb(?:e|é|eed|éed|eing|ing)", r"chef", r"lantern", r"oil lamp",
     r"incense", r"cigarettes?", r"cigars?", r"pipe", r"vap(?:e|es|ing)", r"smoking (?:area|section|a|his|her)",
     r"smokes a", r"lighter", r"match(?:es)?", r"torch(?:es)?", r"tiki", r"menorah", r"diya", r"oven",
@@ -471,6 +500,7 @@ OBSTRUCTING = terms(
     r"chained (?:across|to|shut|closed)",
     r"(?:lying|left|placed|lies|laid|stretched|strewn|spread|parked|propped|dumped|piled|stacked) (?:across|over|"
     r"against|in front of|in the middle of|blocking) (?:the |a )?(?:\w+ )?(?:walkway|hallway|corridor|aisle|path|pathway|doorway|stairs|"
+    r"footbridge|bridge|footpath|road|lane|track|pavement|sidewalk|cycle path|driveway|"
     r"stairway|staircase|landing|steps|entrance|exit|emergency exit|fire exit|fire doors?|doors?|passage|ramp|"
     r"escape route|elevators?|lifts?|gates?|exits)",
     r"(?:cables?|cords?|wires?|hoses?) (?:\w+ )?(?:across|over|strewn|running across|on the floor)",

@@ -151,10 +151,13 @@ _NEEDLE_ONLY = re.compile(r"\b(?:needles?|syringes?|cannulas?|lancets?)\b")
 _MEDICAL_USE = lx.terms(r"phlebotom\w*", r"nurses?", r"doctors?", r"injection", r"inject(?:s|ed|ing)", r"vaccin\w*",
                         r"drawing blood", r"blood tests?", r"sharps (?:bins?|containers?|box(?:es)?)", r"insulin",
                         r"cannula", r"into (?:a|the|his|her) (?:patient'?s?|arm|forearm|vein)", r"clinic",
+                        r"blood samples?", r"tourniquets?", r"hcas?", r"phlebotomy",
+                        r"in (?:a|the|his|her) (?:patient'?s? )?(?:arm|forearm|vein|hand)",
                         r"paramedics?")
 _DISCARDED = lx.terms(r"discarded", r"used (?:needle|syringe)s?", r"dropped", r"abandoned",
                       r"on the (?:\w+ )?(?:floor|ground)", r"on (?:a|the) (?:bench|seat|pavement|sidewalk|grass)",
-                      r"in the (?:sandpit|sandbox|grass|toilets?)", r"lying (?:around|about)")
+                      r"in the (?:sandpit|sandbox|grass|toilets?)", r"lying (?:around|about)", r"poking out",
+                      r"sticking out", r"overfill\w*", r"overflowing", r"spilling out")
 _GAP_WORDS = 10
 _LYING = lx.terms(r"lying", r"laying")
 _ON_FLOOR = lx.terms(r"on the (?:\w+ )?(?:floor|ground|pavement|sidewalk|tiles|stairs|road|carpet)")
@@ -190,6 +193,8 @@ def person_down(t: str, place: Place) -> Finding | None:
         return Finding("none", LOW, ["a person resting, exercising, working or playing"])
     n, why = _concern(place, t, crowd=False)
     on_furniture = lx.found(lx.REST_FURNITURE, t) and not lx.found(_ON_FLOOR, t)
+    if lx.found(lx.CARE_IN_PROGRESS, t) and not fall:
+        return Finding("none", LOW, ["a patient already in clinical care"])
     if fall:
         return Finding("person_down", HIGH, ["a person has fallen or is unresponsive", *why], n + 1)
     if on_furniture:
@@ -237,6 +242,8 @@ def fire_smoke(t: str, place: Place) -> Finding | None:
         return Finding("fire_smoke", LOW, ["sparks from hot work (welding, grinding, cutting)"])
     if alarm_sounding or lx.found(lx.FIRE_OUT_OF_CONTROL, t):
         return Finding("fire_smoke", HIGH, ["uncontrolled fire or smoke", *why], n + 1)
+    if lx.found(_NAKED_FLAME, t) and _OXYGEN.search(t):
+        return Finding("fire_smoke", HIGH, ["a naked flame beside oxygen", *why], n + 1)
     if controlled and place.care and lx.found(_NAKED_FLAME, t) and not _SMOKING_AREA.search(t):
         return Finding("fire_smoke", MEDIUM, ["a naked flame where oxygen may be in use", *why], n)
     if controlled or lx.found(_DEPICTED_FIRE, t):
@@ -249,7 +256,11 @@ def fire_smoke(t: str, place: Place) -> Finding | None:
 _OVERFLOWING_BIN = re.compile(r"\boverflow\w* (?:\w+ )?(?:bins?|skips?|dumpsters?|trash ?cans?|rubbish|waste|litter)")
 
 
-_NO_SIGN = re.compile(r"\b(?:no|without|missing|not a|no sign of a|nobody has put out a) (?:a |any )?(?:wet[- ]floor |"
+_RAIN_OUTDOORS = re.compile(r"\brain(?:water| water|fall|y)?\b")
+_OUTDOORS = re.compile(r"\b(?:open[- ]air|outdoors?|outside|in the street|on the (?:street|road|pavement|sidewalk)|"
+                       r"(?:open|outdoor|surface|uncovered) (?:car park|parking lot)|parking lot|playground|in the park)\b")
+_NO_SIGN = re.compile(r"\b(?:no|without|missing|not a|no sign of a|nobody has put out a) (?:a |any )?"
+                      r"(?:wet[- ]floor |"
                       r"warning |caution |safety )?(?:signs?|cones?|barriers?)\b|\bnot (?:been )?(?:cleaned|mopped|"
                       r"signposted)\b|\bnobody (?:is )?(?:cleaning|mopping)\b")
 
@@ -263,6 +274,8 @@ def spill(t: str, place: Place) -> Finding | None:
         return None  # an overflowing bin of cups is litter until something reaches the floor
     n, why = _concern(place, t)
     t = _NO_SIGN.sub(" unsigned ", t)  # "no wet floor sign" is the opposite of signposted
+    if _RAIN_OUTDOORS.search(t) and _OUTDOORS.search(t) and not lx.found(lx.SPILL_SEVERE, t):
+        return Finding("spill", LOW, ["rain water outdoors, where it belongs"])
     if lx.found(lx.SPILL_SEVERE, t):
         return Finding("spill", HIGH, ["hazardous liquid or a leak near electrics", *why], n)
     if lx.found(lx.SPILL_CONTAINED, t):
@@ -309,6 +322,7 @@ _DEPICTED_FIRE = lx.terms(r"posters?", r"pictures? of", r"photos? of", r"photogr
                           r"led (?:candles?|flames?)", r"electric (?:candles?|fire)", r"flame[- ]effect")
 _PERSON_SMOKING = re.compile(  # "a visitor smoking": a cigarette, not a smoking ruin
     lx.PERSON.pattern + r"\s+(?:\w+\s+)?(?:is\s+|are\s+|was\s+)?smoking\b(?! (?:wreck|ruin|remains))")
+_OXYGEN = re.compile(r"\boxygen\b(?! (?:bar|facial|levels? (?:are )?(?:fine|normal)))")
 _SMOKING_AREA = re.compile(r"\b(?:designated )?smoking (?:shelter|area|zone|point|section)\b|\boutside\b")
 _NAKED_FLAME = lx.terms(r"cigarettes?", r"cigars?", r"smoking", r"lighters?", r"match(?:es)?", r"candles?",
                         r"vap(?:e|es|ing)")

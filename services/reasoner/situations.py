@@ -354,6 +354,29 @@ def in_the_water(t: str, place: Place) -> Finding | None:
     return None
 
 
+# --- medicines left open, debris where aircraft land ----------------------------------------------------
+MEDICINES = family(words=("drugs trolley", "drug trolley", "drugs cabinet", "drug cabinet", "medication trolley",
+                          "medication cart", "medicine cabinet", "medicine trolley", "controlled drugs", "drugs cupboard",
+                          "drug cupboard", "medication fridge", "drugs fridge", "drug keys", "pharmacy door"))
+UNSECURED = family(words=("left open", "unlocked", "left unlocked", "unattended", "open and unlocked", "door open",
+                          "keys left", "keys in the lock", "no nurse", "nobody around", "no one around", "wide open"))
+LANDING_AREA = family(words=("helipad", "runway", "taxiway", "apron", "landing pad", "landing zone", "airside"))
+LOOSE_DEBRIS = family(words=("loose", "blowing", "blown", "debris", "litter", "rubbish", "packaging", "bin bags", "bags",
+                             "plastic sheeting", "tarpaulin", "objects", "tools", "cones", "bottles"))
+
+
+def medicines_unsecured(t: str, place: Place) -> Finding | None:
+    if near(MEDICINES, UNSECURED, t, 6):
+        return Finding("unattended_item", MEDIUM, ["medicines left open or unsecured"])
+    return None
+
+
+def debris_where_aircraft_land(t: str, place: Place) -> Finding | None:
+    if lx.found(LANDING_AREA, t) and lx.found(LOOSE_DEBRIS, t):
+        return Finding("obstruction", HIGH, ["loose debris where aircraft land or taxi"], 1)
+    return None
+
+
 # --- blocked escape routes -----------------------------------------------------------------------
 CLUTTER = family(nouns=("box", "crate", "pallet", "carton", "trolley", "cage", "roll cage", "chair", "table", "bin",
                         "wheelchair", "walking frame", "walker", "mobility scooter", "wheelie bin", "stretcher", "bed",
@@ -437,4 +460,4 @@ def needs_help(t: str, place: Place) -> Finding | None:
 
 
 READINGS = (structure_failing, material_falling, device, battery_runaway, electrical, gas_leak, combustibles_by_heat,
-            at_edge, in_the_water, exit_blocked, needs_help)
+            at_edge, in_the_water, medicines_unsecured, debris_where_aircraft_land, exit_blocked, needs_help)

@@ -150,6 +150,7 @@ PHRASES: dict[str, tuple[str, ...]] = {
                      "grate missing", "grate is missing", "missing grating", "open trench", "unguarded excavation",
                      "uncovered hole", "open hole"),
     "on fire": ("in flames", "up in flames", "afire"),
+    "cigarette butts": ("cig ends", "cig butts", "fag ends", "fag butts", "dog ends", "dog-ends", "cigarette ends"),
     "fire exit": ("fire exit door", "fire escape door", "emergency exit door", "fire escape", "emergency escape", "escape door", "exit door", "emergency door", "fire escape corridor",
                   "escape stairs", "escape staircase", "means of escape", "exit route", "egress route", "exit corridor",
                   "emergency stairs", "emergency staircase"),

@@ -258,7 +258,8 @@ _OVERFLOWING_BIN = re.compile(r"\boverflow\w* (?:\w+ )?(?:bins?|skips?|dumpsters
 
 _RAIN_OUTDOORS = re.compile(r"\brain(?:water| water|fall|y)?\b")
 _OUTDOORS = re.compile(r"\b(?:open[- ]air|outdoors?|outside|in the street|on the (?:street|road|pavement|sidewalk)|"
-                       r"(?:open|outdoor|surface|uncovered) (?:car park|parking lot)|parking lot|playground|in the park)\b")
+                       r"(?:open|outdoor|surface|uncovered) (?:car park|parking lot)|parking lot|playground|"
+                       r"in the park)\b")
 _NO_SIGN = re.compile(r"\b(?:no|without|missing|not a|no sign of a|nobody has put out a) (?:a |any )?"
                       r"(?:wet[- ]floor |"
                       r"warning |caution |safety )?(?:signs?|cones?|barriers?)\b|\bnot (?:been )?(?:cleaned|mopped|"

@@ -128,7 +128,9 @@ AGGRESSION = terms(
     r"shoot(?:s|ing)? (?:at|people|someone|him|her|them)", r"fir(?:es|ed|ing) at", r"rampage",
     r"jab(?:s|bed|bing)?", r"thrust(?:s|ing)?", r"swip(?:e|es|ed|ing) at", r"(?:throw|throws|threw|thrown|throwing|"
     r"hurl(?:s|ed|ing)?|toss(?:es|ed|ing)?) (?:\w+ ){0,3}at", r"(?:\w+ ){0,2}at each other",
-    r"swish(?:es|ed|ing)?", r"(?:duck|back|edg|shrink|stepp|jump|leap)(?:s|ed|ing)? (?:away|off|back|out of (?:his|her|their|the) way)",
+    r"swish(?:es|ed|ing)?", r"pris(?:e|es|ed|ing) (?:open|off)", r"pry(?:ing)? (?:open|off)", r"jemm(?:y|ying|ied)",
+    r"forc(?:e|es|ed|ing) (?:open|the door|the lock|entry|(?:his|their|her) way in)", r"break(?:s|ing)? in(?:to)?\b",
+    r"broke in(?:to)?\b", r"(?:duck|back|edg|shrink|stepp|jump|leap)(?:s|ed|ing)? (?:away|off|back|out of (?:his|her|their|the) way)",
     r"backing off", r"keep(?:s|ing)? (?:their|a|his|her) distance", r"cower(?:s|ed|ing)?", r"recoil(?:s|ed|ing)?", r"flinch(?:es|ed|ing)?",
     r"(?:tak(?:es|ing|en)|took) (?:a|an|the|his|her) (?:\w+ )?(?:bat|hammer|crowbar|axe|pipe|club|stick|brick|chair|golf club|bottle) to",
 )
@@ -139,6 +141,7 @@ POSSESSION = terms(
     r"gun|pistol|rifle|shotgun|firearm|weapon|bat|crowbar|hammer|bottle|spear|screwdriver|ice pick)", r"armed", r"in (?:his|her|their) hands?",
     r"tucked in", r"in (?:his|her|their) (?:belt|waistband|pocket)", r"pick(?:s|ed|ing) up", r"draw(?:s|ing|n)",
     r"pull(?:s|ed|ing) out", r"reach(?:es|ed|ing) for",
+    r"pull(?:s|ed|ing)? (?:out )?(?:a|an|the|his|her) (?:\w+ )?(?:knife|knives|blade|gun|pistol|machete|weapon|shank)",
     # handling it for show: flicking a blade open, twirling it, flashing it at people
     r"flick(?:s|ed|ing)?", r"twirl(?:s|ed|ing)?", r"spin(?:s|ning)", r"show(?:s|ed|ing)? off", r"flash(?:es|ed|ing)",
     r"toy(?:s|ed|ing) with", r"fiddl(?:e|es|ed|ing) with", r"open(?:s|ed|ing)? and (?:shut|closed?)", r"play(?:s|ed|ing) with",
@@ -170,7 +173,8 @@ CRAFT_USE = terms(
     r"medical tray", r"sterile", r"pencils?", r"sharpen(?:s|ed|ing)?", r"first aid kit", r"sharps (?:bin|container|box)", r"vaccinat(?:e|es|ed|ing|ion)",
     r"injection", r"nurse", r"doctor", r"phlebotom\w*", r"garden(?:ing|er)?", r"prun(?:e|es|ed|ing)",
     r"hedge", r"florist", r"flowers", r"art class", r"classroom", r"greenhouse", r"potting (?:bench|shed|table)",
-    r"garden shed", r"allotment", r"nursery beds?", r"seed trays?",
+    r"garden shed", r"allotment", r"nursery beds?", r"seed trays?", r"collages?", r"cutting out", r"scrapbook\w*",
+    r"arts and crafts", r"card ?making",
 )
 STORED = terms(
     r"in (?:a|the) (?:drawer|sheath|holster|block|case|display case|glass case|locked cabinet|cabinet|box|safe)",
@@ -217,7 +221,7 @@ DOWN_STRONG = terms(
     r"(?:lying|laying|lies|lay|lie|lays) (?:\w+ ){0,3}in (?:the |a )?(?:\w+ )?(?:snow|mud|dirt|gutter|ditch|rubble|debris|road|"
     r"street|water|puddle|aisle|doorway|corridor|hallway|stairwell|car park|parking lot|bushes|pool of)",
     r"seizures?", r"convuls(?:ing|ion|ions|es)", r"collapse", r"faints",
-    r"pinned (?:under|beneath|below|between)", r"trapped (?:under|beneath|below)",
+    r"pinned (?:under|underneath|beneath|below|between)", r"trapped (?:under|underneath|beneath|below)",
     r"only (?:his|her|their) (?:legs|feet) (?:showing|visible|sticking out)",
     r"overdos(?:e|ed|ing)", r"can'?t get up", r"cannot get up", r"unable to (?:stand|get up|move)",
     # more posture / immobility words: unusual verbs and idioms for being down
@@ -241,7 +245,8 @@ REST_FURNITURE = terms(
     r"pillows?|cushions?|(?:nap |yoga |exercise |gym |sleeping |camping )?mats?)", r"beds?", r"bedroom", r"sleeping bag",
     r"under (?:a |the )?(?:blankets?|duvet|covers|sheets|quilt|comforter)", r"car seat",
     r"in (?:his|her|their) (?:own )?(?:room|cot|crib|bunk|seat|chair|armchair)", r"pushchairs?",
-    r"(?:head|face) (?:down )?on (?:a |the |his |her |their )?(?:desk|table|arms|books)", r"at (?:a |the |his |her |their )?desk", r"buggy", r"buggies",
+    r"(?:head|face) (?:down )?on (?:a |the |his |her |their )?(?:desk|table|arms|books)",
+    r"in (?:the|his|her|their|a) (?:\w+ )?(?:cab|car|van|lorry|truck|vehicle|driver'?s seat)", r"on (?:his|her|their) break", r"at (?:a |the |his |her |their )?desk", r"buggy", r"buggies",
     r"prams?", r"strollers?", r"carry ?cots?", r"moses baskets?", r"(?:in|on) (?:a|the) (?:\w+ )?seats?", r"tent", r"camping", r"picnic",
 )
 REST_ACTIVITY = terms(
@@ -251,7 +256,7 @@ REST_ACTIVITY = terms(
     r"crawl(?:s|ed|ing)", r"tummy time", r"under (?:a|the) (?:car|vehicle|truck|sink|desk|table|machine)",
     r"fixing", r"repair(?:s|ed|ing)?", r"install(?:s|ed|ing)?", r"mechanic", r"plumber", r"electrician",
     r"photo ?shoot", r"posing", r"drill", r"training", r"first aid class", r"cpr (?:class|training|dummy)",
-    r"mannequins?", r"dummy", r"dolls?", r"statues?", r"kneel(?:s|ing)", r"squat(?:s|ting)", r"sitting",
+    r"mannequins?", r"dummy", r"dolls?", r"statues?", r"kneel(?:s|ing)", r"squat(?:s|ting)", r"sitting", r"sat",
     r"seated", r"cross-legged", r"cleaning", r"scrubbing", r"mopping", r"painting", r"tiling", r"laying (?:tiles|carpet|"
     r"floor|bricks|cable)", r"picking (?:something|it|things) up", r"tying (?:his|her) shoe", r"looking under",
     r"searching", r"stargazing", r"watching", r"smiling", r"laughing", r"talking on (?:the|a|his|her) phone",
@@ -296,7 +301,8 @@ DISTRESS_SEVERE = terms(
     r"machines?|bins?|walls?|cars?|tyres?|tires?|barriers?|gates?|signs?|lockers?|kiosks?|vending))",
     r"trad(?:e|es|ed|ing) (?:punches|blows)", r"exchang(?:e|es|ed|ing) (?:punches|blows)",
     r"(?:swing|swings|swung|swinging|lash(?:es|ed|ing)? out|lung(?:es|ed|ing)|thrust(?:s|ing)?|jab(?:s|bed|bing)|"
-    r"strik(?:es|ing)|struck|hit(?:s|ting)?|throw(?:s|ing)?|threw|hurl(?:s|ed|ing)?) (?:\w+ ){0,4}at (?:a |the |an |his |her )?"
+    r"strik(?:es|ing)|struck|hit(?:s|ting)?|throw(?:s|ing)?|threw|hurl(?:s|ed|ing)?) (?:\w+ ){0,4}at (?:a |the |an |his |her |"
+    r"another |other |one of the )?"
     r"(?:nurse|doctor|guard|staff|someone|somebody|person|man|woman|child|patient|officer|driver|passenger|cashier|"
     r"customer|worker|people|him|her|them|porter|receptionist|security|teacher|pupil|student)",
     # harm to oneself
@@ -326,6 +332,11 @@ DISTRESS_MEDICAL = terms(  # bodily emergencies: no context makes these harmless
     r"(?:trouble|difficulty|hard time|unable to|struggling) (?:breathing|to breathe)", r"short(?:ness)? of breath",
     r"breathless", r"turning blue", r"gasping(?: for (?:air|breath))?", r"wheezing badly", r"can'?t catch (?:his|her|their) breath",
     r"(?:was|been|got|is|being|were) shot", r"shot (?:in|through) the", r"gunshot wounds?",
+    r"(?:caught|trapped|stuck|dragged|pulled|drawn) (?:in|into|by) (?:the |a )?(?:\w+ )?(?:rollers?|machine(?:ry)?|conveyor|"
+    r"press|auger|mixer|belt|gears?|shredder|chipper|lathe|drill|winch)",
+    r"(?:banging|hammering|knocking|pounding) (?:\w+ )?on the inside of",
+    r"(?:locked|shut|trapped|stuck) in(?:side)? (?:the |a )?(?:\w+ )?(?:freezer|cold store|cold room|chiller|walk-in|"
+    r"shipping container|boot|trunk|tank|silo|vault)",
     r"(?:unable to|can'?t|cannot|could not|couldn'?t) (?:\w+ )?(?:or |and )?breathe",
     r"hands? (?:at|to|around|round|clutching|gripping) (?:his|her|their) (?:throat|neck)", r"choking sign",
     r"turning (?:blue|purple)", r"going blue",
@@ -333,7 +344,8 @@ DISTRESS_MEDICAL = terms(  # bodily emergencies: no context makes these harmless
 DISTRESS_MILD = terms(
     r"cry(?:ing)?", r"cries", r"sobbing", r"tears", r"upset", r"lost (?:child|kid|boy|girl|toddler)",
     r"alone and crying", r"argu(?:e|es|ed|ing|ment)", r"quarrel\w*", r"shout(?:s|ed|ing)", r"yell(?:s|ed|ing)",
-    r"punch(?:es|ed|ing)", r"angr(?:y|ily)", r"smash(?:es|ed|ing)", r"vandal\w*", r"limp(?:s|ed|ing)", r"dizzy", r"stumbl(?:es|ed|ing)", r"staggering", r"vomit(?:s|ed|ing)", r"throwing up",
+    r"punch(?:es|ed|ing)", r"angr(?:y|ily)", r"smash(?:es|ed|ing)(?! (?:\w+ )?(?:glass|glasses|bottles?|plates?|jars?|windows?|"
+    r"mirrors?|mugs?|cups?|vases?|screens?))", r"vandal\w*", r"limp(?:s|ed|ing)", r"dizzy", r"stumbl(?:es|ed|ing)", r"staggering", r"vomit(?:s|ed|ing)", r"throwing up",
     r"cough(?:s|ed|ing)", r"wheez(?:es|ed|ing)", r"confused", r"disoriented",
     r"holding (?:his|her|their) (?:ankle|knee|leg|arm|head|wrist|stomach|back)", r"grimac(?:es|ed|ing)",
     r"in pain", r"hurt", r"sick", r"pale", r"faint", r"frail", r"weep(?:s|ing)?", r"wept", r"shaking", r"trembling",
@@ -351,6 +363,7 @@ DISTRESS_SAFE = terms(
     r"television", r"onions?", r"singing", r"karaoke", r"cheerleaders?", r"applau(?:d|ds|ding|se)",
     r"hugg(?:ing|ed)", r"embrac(?:e|es|ed|ing)", r"snowballs?", r"water balloons?", r"pillows?", r"confetti",
     r"(?:on|across) (?:a|the) (?:\w+ )?mats?", r"dojo", r"pe (?:lesson|class)",
+    r"(?:a|the|horror|scary|action|comedy|sad|war) (?:films?|movies?)", r"cinema", r"screening", r"theme park",
     r"gym class", r"spin class", r"instructor", r"(?:sing|cheer|shout|yell)\w* along", r"aerobics", r"zumba",
     r"cackl\w*", r"squeal\w*", r"whoop\w*", r"chas(?:e|es|ed|ing) each other", r"climbing frame", r"playground",
     r"playtime", r"play ?time", r"recess",
@@ -468,10 +481,11 @@ SPILL = terms(
     r"soaked|awash) (?:in|with)",
     r"(?:water|liquid|oil|juice|milk|soda|coffee|paint|fluid|sauce|soup|syrup|beer|wine) (?:\w+ ){0,2}(?:all )?(?:on|over|"
     r"across|onto|covering) the (?:\w+ )?(?:floor|ground|tiles|stairs|steps|carpet|walkway|aisle|pavement)",
-    r"(?:water|liquid|oil|fluid) (?:pouring|streaming|running|seeping|pooling|flowing|coming)",
+    r"(?:water|liquid|oil|fluid|diesel|petrol|fuel|coolant|gasoline) (?:pouring|streaming|running|seeping|pooling|flowing|"
+    r"coming|leaking|dripping|spreading)",
 )
 SPILL_SEVERE = terms(
-    r"chemicals?", r"acid", r"bleach", r"solvents?", r"gasoline", r"petrol", r"diesel", r"fuel", r"kerosene",
+    r"chemicals?", r"acid", r"solvents?", r"gasoline", r"petrol", r"diesel", r"fuel", r"kerosene",
     r"toxic", r"corrosive", r"hazardous", r"hazmat", r"mercury", r"ammonia", r"biohazard", r"radioactive",
     r"unknown (?:liquid|substance|powder)", r"white powder", r"fumes", r"gas leak", r"leaking gas",
     r"(?:smell|stench|odou?r|whiff|reek) of gas", r"gas (?:smell|odou?r)", r"smells? (?:of )?gas", r"unlabell?ed",
@@ -485,7 +499,8 @@ SPILL_CONTAINED = terms(
     r"wet floor sign", r"caution sign", r"warning sign", r"(?:safety |traffic |orange |yellow )?cones?",
     r"mopp(?:ed|ing)", r"being (?:cleaned|wiped|mopped)", r"clean(?:s|ed|ing)? (?:it )?up", r"wip(?:e|es|ed|ing)",
     r"janitor", r"cleaner", r"custodian", r"on (?:a|the) (?:\w+ )?(?:table|desk|counter|countertop|tray|saucer|plate|workbench|shelf|"
-    r"worktop|work surface|benchtop|sideboard|dresser|draining board)",
+    r"worktop|work surface|benchtop|sideboard|dresser|draining board|tablecloth|table cloth|napkin|placemat|tray)",
+    r"drip trays?", r"spill kits?", r"bund(?:ed)?", r"catch trays?", r"absorbent (?:pads?|granules|mats?)", r"spill mats?",
     r"in (?:a|the) (?:sink|tub|bathtub|shower|tray|bucket|basin|drain)", r"small", r"tiny", r"few drops",
     r"drop of", r"dried", r"a little", r"towel", r"absorbent", r"roped off", r"cordoned off", r"taped off",
 )
@@ -500,7 +515,8 @@ OBSTRUCTING = terms(
     r"chained (?:across|to|shut|closed)",
     r"(?:lying|left|placed|lies|laid|stretched|strewn|spread|parked|propped|dumped|piled|stacked) (?:across|over|"
     r"against|in front of|in the middle of|blocking) (?:the |a )?(?:\w+ )?(?:walkway|hallway|corridor|aisle|path|pathway|doorway|stairs|"
-    r"footbridge|bridge|footpath|road|lane|track|pavement|sidewalk|cycle path|driveway|"
+    r"footbridge|bridge|footpath|road|lane|track|pavement|sidewalk|cycle path|driveway|escalators?|travelators?|"
+    r"bottom of the (?:stairs|escalator)|top of the (?:stairs|escalator)|"
     r"stairway|staircase|landing|steps|entrance|exit|emergency exit|fire exit|fire doors?|doors?|passage|ramp|"
     r"escape route|elevators?|lifts?|gates?|exits)",
     r"(?:cables?|cords?|wires?|hoses?) (?:\w+ )?(?:across|over|strewn|running across|on the floor)",
@@ -551,7 +567,7 @@ TRIVIAL_OBJECT = terms(r"umbrella", r"cup", r"pen", r"book", r"paper", r"napkin"
 # --- unattended items --------------------------------------------------------------------------
 ITEM = terms(
     r"bags?", r"backpacks?", r"rucksacks?", r"suitcases?", r"luggage", r"baggage", r"packages?", r"parcels?",
-    r"boxe?s?", r"briefcases?", r"duffel(?: bag)?s?", r"duffle(?: bag)?s?", r"purses?", r"handbags?",
+    r"boxe?s?(?! ?cutters?)", r"briefcases?", r"duffel(?: bag)?s?", r"duffle(?: bag)?s?", r"purses?", r"handbags?",
     r"cases?", r"trolley (?:bag|case)s?", r"cartons?", r"sacks?", r"containers?", r"holdalls?", r"totes?", r"tote bags?",
     r"shopping bags?", r"carrier bags?", r"laptop bags?", r"satchels?", r"bundles?", r"cooler",
 )
@@ -568,7 +584,7 @@ UNATTENDED = terms(
     r"(?:owner|owners) (?:\w+ ){0,2}(?:not|nowhere|gone|absent|missing)", r"no sign of (?:an? |the |its )?owner",
     r"for hours", r"all day", r"since (?:this morning|last night|yesterday)",
 )
-OWNERLESS_STRONG = terms(r"nowhere to be seen", r"no sign of (?:an? |the |its )?owner", r"abandon(?:ed)?", r"unclaimed",
+OWNERLESS_STRONG = terms(r"(?:nobody|no one|no-one) (?:\w+ )?claim\w*", r"nowhere to be seen", r"no sign of (?:an? |the |its )?owner", r"abandon(?:ed)?", r"unclaimed",
                          r"for hours", r"all day", r"since (?:this morning|last night|yesterday)",
                          r"(?:owner|owners) (?:\w+ ){0,2}(?:not|nowhere|gone|absent|missing)", r"suspicious")
 ITEM_SUSPICIOUS = terms(
@@ -605,7 +621,8 @@ HAZARD_ORDER = (  # ties break in this order: the more dangerous category names 
 TOOL_GUN = re.compile(
     r"\b(?:glue|nail|staple|heat|spray|paint|caulk(?:ing)?|grease|rivet|massage|radar|speed|label|price|"
     r"soldering|foam|bubble|water|squirt|dart|nerf|toy|cap|tattoo|barcode|scan(?:ner|ning)?|temperature|"
-    r"thermometer|air|blow|glitter|confetti|hot glue|grout|sealant|silicone)[- ]guns?\b"
+    r"thermometer|air|blow|glitter|confetti|hot glue|grout|sealant|silicone|bolt|captive[- ]bolt|staple|tranquill?iser|"
+    r"tranquilizer|dart)[- ](?:guns?|pistols?)\b"
 )
 LIQUID = terms(
     r"water", r"liquid", r"fluid", r"coffee", r"tea", r"juice", r"milk", r"soda", r"cola", r"oil", r"wine", r"beer",

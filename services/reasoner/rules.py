@@ -38,6 +38,9 @@ _AT_PEOPLE = lx.terms(r"at (?:someone|somebody|people|a person|a man|a woman|him
                       r"(?:hit|hits|hitting|beat|beats|beating|attack\w*|threaten\w*|chas\w*) (?:him|her|them|someone|"
                       r"somebody|people|a man|a woman|a boy|a girl|another|other)", r"backing (?:off|away)",
                       r"cower\w*")
+_CARRIED_BLUNT = lx.terms(r"baseball bats?", r"cricket bats?", r"crowbars?", r"sledge ?hammers?", r"axes?",
+                          r"hatchets?", r"metal (?:pipes?|bars?)", r"iron bars?", r"lead pipes?", r"machetes?",
+                          r"clubs?", r"truncheons?")
 _CONCEALED = lx.terms(r"hid(?:es|ing|den)", r"hide", r"conceal(?:s|ed|ing)?", r"up (?:his|her|their) sleeves?",
                       r"(?:in|into|under) (?:his|her|their) (?:waistband|jacket|coat|hoodie|sleeve|sock|boot)",
                       r"tucked (?:into|in|under|behind)", r"slipp(?:ed|ing) (?:it )?into (?:his|her|their) pocket")
@@ -89,8 +92,13 @@ def weapon(t: str, place: Place) -> Finding | None:
     aggressive = lx.found(lx.AGGRESSION, t)
     improvised = (lx.found(lx.IMPROVISED_WEAPON, t) and aggressive and lx.found(lx.PERSON, t)
                   and not (lx.found(_SPORT, t) and not lx.found(_AT_PEOPLE, t)))  # a bat swung at a ball is a game
-    if not (real or improvised):
+    carried = (lx.found(_CARRIED_BLUNT, t) and lx.found(lx.POSSESSION, t) and lx.found(lx.PERSON, t)
+               and not lx.found(_SPORT, t) and not (place.work or place.home or place.play))
+    if not (real or improvised or carried):
         return None
+    if carried and not (real or improvised):
+        concern = 1 if place.vulnerable else 0
+        return Finding("weapon", MEDIUM, ["a bat, bar or axe carried where it has no use"], concern)
     n, why = _concern(place, t)
     if lx.found(lx.NOT_REAL, t) or "toy gun" in t:
         if aggressive and re.search(r"robb|hostage|threaten|mask|hold(?:ing|s)? up|demand", t):
@@ -284,6 +292,8 @@ def spill(t: str, place: Place) -> Finding | None:
     return Finding("spill", MEDIUM, ["slip hazard on a walking surface", *why], n)
 
 
+_DRIFTING = re.compile(r"\b(?:smoke|fog|mist|haze|light|lights|shadows?|sunlight|music|sound|steam)\s+(?:\w+\s+){0,2}"
+                       r"(?:drifting|spreading|moving|rolling|shining|falling|dancing|sweeping|playing|swirling)\s+across\b")
 _CONTAINED_DEBRIS = re.compile(r"\b(?:dumpsters?|bins?|skips?|containers?|trailers?|trucks?|wheelbarrows?|bags?|sacks?)"
                                r" (?:full of|filled with|loaded with|of)\b")
 _PLACED_IN_WAY = lx.terms(r"block(?:ed|ing|s)?", r"obstruct\w*", r"barricad\w*", r"in front of", r"against", r"piled",
@@ -291,6 +301,7 @@ _PLACED_IN_WAY = lx.terms(r"block(?:ed|ing|s)?", r"obstruct\w*", r"barricad\w*",
 
 
 def obstruction(t: str, place: Place) -> Finding | None:
+    t = _DRIFTING.sub(" ", t)  # smoke or light moving across a floor is not lying across it
     if _CONTAINED_DEBRIS.search(t):
         t = lx.OBSTRUCTING.sub(" ", t)  # rubble in a skip is waste, not a blocked route
     elif lx.found(lx.TRASH, t) and not lx.found(_PLACED_IN_WAY, t):
@@ -331,7 +342,10 @@ _HOT_WORK = lx.terms(r"weld(?:er|ers|ing)?", r"grind(?:er|ers|ing)", r"angle gri
                      r"forge", r"plasma cutter")
 _REAL_BURNING = lx.terms(r"flames?", r"fire", r"on fire", r"smoke", r"smoky", r"burning", r"ablaze", r"alight",
                          r"caught fire", r"spreading")
-_STAGE_SMOKE = lx.terms(r"(?:fog|smoke|haze|mist|bubble) machines?", r"dry ice", r"stage (?:smoke|fog|haze)",
+_STAGE_SMOKE = lx.terms(r"(?:fog|smoke|haze|mist|bubble) machines?", r"dry ice", r"pyro(?:technics?)?",
+                        r"flame effects?", r"flame (?:cannons?|jets?|projectors?)",
+                        r"fire[- ]?(?:breath\w*|danc\w*|juggl\w*|eat\w*|twirl\w*)",
+                        r"stage (?:smoke|fog|haze)",
                         r"theatrical (?:smoke|fog|haze)", r"smoke effects?")
 _CONTROLLED_NAMES = lx.terms(r"log fires?", r"hearths?", r"open fireplaces?", r"wood ?burners?", r"log burners?",
                              r"fire grates?", r"inglenook", r"chimineas?", r"fire bowls?", r"pizza ovens?",

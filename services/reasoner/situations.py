@@ -98,7 +98,13 @@ _BADLY = re.compile(r"\b(?:badly|dangerously|severely|alarmingly|heavily|serious
                     r"massively|about to|more and more|getting worse|spreading)\b")
 
 
+_IN_A_SKIP = re.compile(r"\b(?:dumpsters?|skips?|bins?|containers?|trailers?|trucks?|wheelbarrows?|bags?|sacks?) "
+                        r"(?:full of|filled with|loaded with|of)\b")
+
+
 def structure_failing(t: str, place: Place) -> Finding | None:
+    if _IN_A_SKIP.search(t):
+        return None  # broken plasterboard in a skip is waste, not a failing wall
     severe = follows(STRUCTURE, FAILING, t, 5) or follows(FAILING, STRUCTURE, t, 1)
     damaged = follows(STRUCTURE, DAMAGED, t, 4) or follows(DAMAGED_ADJ, STRUCTURE, t, 1)
     if not (severe or damaged):
@@ -354,6 +360,24 @@ def in_the_water(t: str, place: Place) -> Finding | None:
     return None
 
 
+# --- a machine guard defeated ------------------------------------------------------------------------
+GUARD = family(words=("guard", "guards", "interlock", "interlocks", "safety cover", "light curtain", "blade guard",
+                      "machine guard", "safety gate", "two-hand control", "emergency stop", "e-stop"))
+DEFEATED = family(words=("removed", "wedged open", "propped open", "taped", "taped down", "taped over", "bypassed",
+                         "disabled", "taken off", "missing", "tied back", "cable-tied", "overridden", "jammed open",
+                         "held open", "off"))
+HANDS_IN = family(words=("hands under", "hand under", "fingers under", "hands in", "hand in", "fingers in",
+                         "reaching into", "reaching in", "arm inside", "hands near the blade", "hand near the blade"))
+
+
+def guard_defeated(t: str, place: Place) -> Finding | None:
+    if not near(GUARD, DEFEATED, t, 3):
+        return None
+    if lx.found(HANDS_IN, t):
+        return Finding("sharp_object", HIGH, ["hands inside a machine whose guard is defeated"], 1)
+    return Finding("sharp_object", MEDIUM, ["a machine guard removed, wedged open or bypassed"])
+
+
 # --- medicines left open, debris where aircraft land ----------------------------------------------------
 MEDICINES = family(words=("drugs trolley", "drug trolley", "drugs cabinet", "drug cabinet", "medication trolley",
                           "medication cart", "medicine cabinet", "medicine trolley", "controlled drugs", "drugs cupboard",
@@ -460,4 +484,5 @@ def needs_help(t: str, place: Place) -> Finding | None:
 
 
 READINGS = (structure_failing, material_falling, device, battery_runaway, electrical, gas_leak, combustibles_by_heat,
-            at_edge, in_the_water, medicines_unsecured, debris_where_aircraft_land, exit_blocked, needs_help)
+            at_edge, in_the_water, guard_defeated, medicines_unsecured, debris_where_aircraft_land, exit_blocked,
+            needs_help)

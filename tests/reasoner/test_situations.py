@@ -125,3 +125,24 @@ def test_a_bag_alone_in_the_frame(caption: str, location: str, people: int, leve
 def test_context_cues_from_the_blind_rounds(caption: str, location: str, level: Level) -> None:
     found = RULES.find(scene(caption, location=location, people=4))
     assert found.level is level, (found.hazard, found.reasons)
+
+
+@pytest.mark.parametrize(("caption", "location", "level"), [
+    ("operator feeding the press with the guard wedged open, hands under the blade", "print_works", Level.HIGH),
+    ("the safety cover has been taken off the bandsaw", "workshop", Level.MEDIUM),
+    ("a worker's sleeve caught in the conveyor rollers, he is yelling", "warehouse", Level.HIGH),
+    ("someone banging on the inside of the cold store door", "food_plant", Level.HIGH),
+    ("a man swinging a pool cue at another man", "pub", Level.HIGH),
+    ("a teen pulls a knife out of his hoodie", "youth_club", Level.HIGH),
+    ("a man with a crowbar prising open the rear door at night", "shop", Level.HIGH),
+    ("a man carrying a baseball bat into the library", "library", Level.MEDIUM),
+    ("pyro flames shooting up from the stage during the set", "festival", Level.LOW),
+    ("a bottle of bleach leaking under the sink", "kitchen", Level.MEDIUM),
+    ("a drip tray under the engine catching oil, spill kit next to it", "garage_workshop", Level.LOW),
+    ("a skip full of broken plasterboard and timber offcuts", "construction_site", Level.LOW),
+    ("year 9s scrapping in the corridor while everyone films it on their phones", "school", Level.HIGH),
+    ("audience jumping and screaming in their seats during a horror film", "cinema", Level.LOW),
+])
+def test_readings_from_the_last_blind_round(caption: str, location: str, level: Level) -> None:
+    found = RULES.find(scene(caption, location=location, people=4))
+    assert found.level is level, (found.hazard, found.reasons)

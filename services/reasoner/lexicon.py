@@ -48,7 +48,7 @@ PERSON = terms(
     r"gentlem[ae]n", r"gents?", r"chaps?", r"fellows?", r"fell?as?", r"blokes?", r"lads?", r"lass(?:es)?", r"youths?",
     r"youngsters?", r"dudes?", r"folks?", r"elders?", r"toddlers", r"babies", r"girls", r"boys", r"pupils",
     # a body seen in parts ("a pair of legs sticking out from behind the copier")
-    r"males?", r"females?", r"porters?", r"hcas?", r"orderl(?:y|ies)", r"caretakers?", r"technicians?", r"engineers?",
+    r"males?", r"females?", r"footballers?", r"cricketers?", r"lassies?", r"porters?", r"hcas?", r"orderl(?:y|ies)", r"caretakers?", r"technicians?", r"engineers?",
     r"contractors?", r"labourers?", r"laborers?", r"builders?", r"couriers?", r"postm[ae]n", r"receptionists?",
     r"managers?", r"attendants?", r"stewards?", r"stewardess(?:es)?", r"pilots?", r"cadets?", r"soldiers?", r"prisoners?",
     r"detainees?", r"volunteers?", r"carers?", r"midwi(?:fe|ves)", r"paramedics?", r"surgeons?", r"anaesthetists?",
@@ -159,7 +159,8 @@ FOOD_USE = terms(
     r"kitchen counter", r"countertop", r"knife block", r"knife rack", r"magnetic strip", r"cutlery", r"silverware",
     r"place settings?", r"table setting", r"plates?", r"forks?", r"spoons?", r"dishes", r"dish rack",
     r"dishwasher", r"sink", r"vegetables?", r"bread", r"loaf", r"cheese", r"fruit", r"steak", r"sushi",
-    r"deli", r"sandwich(?:es)?", r"pizza", r"cake", r"onions?", r"barbecues?", r"bbqs?", r"sausages?", r"burgers?",
+    r"deli", r"sandwich(?:es)?", r"pizza", r"cake", r"onions?", r"gut(?:s|ted|ting)", r"fishmongers?", r"mackerel",
+    r"salmon", r"trout", r"haddock", r"tuna", r"market stalls?", r"barbecues?", r"bbqs?", r"sausages?", r"burgers?",
     r"kebabs?", r"grill(?:ing)?", r"tomato(?:es)?", r"carrots?", r"cucumbers?",
     r"meat", r"fish", r"roast", r"turkey", r"salad", r"cuisine", r"culinary", r"apron",
 )
@@ -198,6 +199,7 @@ NOT_REAL = terms(
     r"mounted on (?:the|a) wall", r"decorative", r"ornamental", r"chocolate", r"candy", r"balloons?",
     r"wooden (?:toy|sword)s?", r"rubber", r"stage", r"theat(?:er|re)", r"rehearsal", r"halloween",
     r"gun (?:shop|store)", r"shooting range", r"firing range", r"armou?ry", r"reenact(?:ment|ors?)",
+    r"archery", r"archers?", r"(?:straw |paper |practice )?targets?", r"clay (?:pigeon|shooting)", r"biathlon",
     r"magicians?", r"magic (?:tricks?|shows?|acts?)", r"illusionists?", r"conjur\w*", r"collapsible", r"retractable",
     r"antiques?", r"vintage", r"historic(?:al)?", r"heirloom", r"mounted (?:on|above|over) (?:the|a) (?:\w+ )?"
     r"(?:wall|mantel(?:piece)?|fireplace|door|bar)", r"above the (?:mantel(?:piece)?|fireplace)",
@@ -223,6 +225,7 @@ DOWN_STRONG = terms(
     r"seizures?", r"convuls(?:ing|ion|ions|es)", r"collapse", r"faints",
     r"pinned (?:under|underneath|beneath|below|between)", r"trapped (?:under|underneath|beneath|below)",
     r"only (?:his|her|their) (?:legs|feet) (?:showing|visible|sticking out)",
+    r"(?:is |lies |lying |stays |stayed )?down on the (?:pitch|ground|grass|track|court|field|floor|ice|turf)",
     r"overdos(?:e|ed|ing)", r"can'?t get up", r"cannot get up", r"unable to (?:stand|get up|move)",
     # more posture / immobility words: unusual verbs and idioms for being down
     r"blacked out", r"out cold", r"spread[- ]?eagled?", r"prone", r"supine", r"in a heap", r"on the deck",
@@ -363,6 +366,7 @@ DISTRESS_SAFE = terms(
     r"television", r"onions?", r"singing", r"karaoke", r"cheerleaders?", r"applau(?:d|ds|ding|se)",
     r"hugg(?:ing|ed)", r"embrac(?:e|es|ed|ing)", r"snowballs?", r"water balloons?", r"pillows?", r"confetti",
     r"(?:on|across) (?:a|the) (?:\w+ )?mats?", r"dojo", r"pe (?:lesson|class)",
+    r"(?:water (?:pistol|gun|balloon)|nerf(?: gun)?|pillow|food|snowball|water|paint|foam|custard pie)s? (?:fights?|wars?|battles?)",
     r"(?:a|the|horror|scary|action|comedy|sad|war) (?:films?|movies?)", r"cinema", r"screening", r"theme park",
     r"gym class", r"spin class", r"instructor", r"(?:sing|cheer|shout|yell)\w* along", r"aerobics", r"zumba",
     r"cackl\w*", r"squeal\w*", r"whoop\w*", r"chas(?:e|es|ed|ing) each other", r"climbing frame", r"playground",
@@ -446,7 +450,7 @@ FIRE_UNATTENDED = terms(
     r"unattended", r"near (?:the |a )?(?:curtains?|drapes|paper|papers|books|fabric)", r"next to (?:the |a )?"
     r"(?:curtains?|drapes|paper|papers|books|fabric)", r"tipped over", r"knocked over", r"left burning",
     r"left on", r"no one (?:around|watching)", r"nobody (?:around|watching)", r"dripping wax",
-    r"left lit", r"(?:still |left )(?:lit|alight|burning|going|smouldering|on)", r"oxygen", r"(?:nobody|no one|no-one) there",
+    r"left lit", r"(?:still |left )(?:lit|alight|burning|going|smouldering|smoking|on)", r"(?:nobody|no one) about", r"oxygen", r"(?:nobody|no one|no-one) there",
     r"empty for the (?:night|weekend|day)", r"(?:room|office|building|house|flat|kitchen|terrace) (?:is |now )?empty",
     r"overnight", r"for the night", r"flammable", r"(?:near|next to|beside|by) (?:\w+ ){0,3}(?:gas cylinders?|petrol|gasoline|fuel|pumps?|"
     r"forecourt|chemicals|oxygen cylinders?|solvents?|paint thinners?)", r"empty (?:lab|room|bench|kitchen|office|classroom|ward)",
@@ -512,10 +516,12 @@ OBSTRUCTING = terms(
     r"in front of (?:the |an? )?(?:emergency |fire )?(?:exit|door|doorway|stairs|stairwell|staircase|escape)",
     r"trip(?:ping)? hazards?", r"across the (?:\w+ ){0,3}(?:floor|threshold|walkway|hallway|corridor|aisle|path|pathway|doorway|"
     r"stairs|stairway|staircase|landing|steps|entrance|exit|passage|ramp|sidewalk|footpath|doors?|fire doors?|gates?)",
-    r"chained (?:across|to|shut|closed)",
-    r"(?:lying|left|placed|lies|laid|stretched|strewn|spread|parked|propped|dumped|piled|stacked) (?:across|over|"
+    r"chained (?:across|shut|closed)",
+    r"(?:lying|left|placed|lies|laid|stretched|strewn|spread|parked|propped|dumped|piled|stacked|sprawled|scattered|"
+    r"fallen|thrown|tipped) (?:across|over|"
     r"against|in front of|in the middle of|blocking) (?:the |a )?(?:\w+ )?(?:walkway|hallway|corridor|aisle|path|pathway|doorway|stairs|"
     r"footbridge|bridge|footpath|road|lane|track|pavement|sidewalk|cycle path|driveway|escalators?|travelators?|"
+    r"towpath|promenade|boardwalk|pier|jetty|"
     r"bottom of the (?:stairs|escalator)|top of the (?:stairs|escalator)|"
     r"stairway|staircase|landing|steps|entrance|exit|emergency exit|fire exit|fire doors?|doors?|passage|ramp|"
     r"escape route|elevators?|lifts?|gates?|exits)",
@@ -528,6 +534,10 @@ OBSTRUCTING = terms(
     r"narrow(?:ed|s|ing)", r"impassable", r"can(?:no|')t (?:get|pass) through",
     r"can(?:no|')t (?:get|squeeze|fit) (?:past|by|round|around|through)", r"no (?:way|room) (?:through|to pass|past)",
     r"(?:two|three|four) abreast",
+    r"(?:wheelchairs?|prams?|buggy|buggies|pushchairs?|mobility scooters?)(?: users?)? (?:\w+ )?(?:stuck|can'?t get (?:past|through|by))",
+    r"(?:ladders?|poles?|planks?|boards?|pipes?|cables?|hoses?|boxes|chairs?|tables?|trolleys?|pallets?) (?:\w+ ){0,2}"
+    r"(?:lying|laying|lies|lay|left|sprawled) (?:on|across|in) the (?:\w+ ){0,3}(?:floor|hallway|corridor|walkway|stairs|"
+    r"path|aisle)",
     r"(?:piled|stacked|heaped|left|dumped|strewn|parked) (?:up )?(?:in|along|on|across) (?:the|a) (?:\w+ )?(?:aisle|gangway|"
     r"walkway|corridor|hallway|stairs|stairway|staircase|doorway|passage|exit|landing|fire exit)",
     r"(?:hallway|corridor|aisle|walkway|stairwell|stairs|doorway|passage|landing|exit|gangway)s? (?:is |are )?(?:full of|"
@@ -567,6 +577,7 @@ TRIVIAL_OBJECT = terms(r"umbrella", r"cup", r"pen", r"book", r"paper", r"napkin"
 # --- unattended items --------------------------------------------------------------------------
 ITEM = terms(
     r"bags?", r"backpacks?", r"rucksacks?", r"suitcases?", r"luggage", r"baggage", r"packages?", r"parcels?",
+    r"pushchairs?", r"prams?", r"buggy", r"buggies", r"strollers?",
     r"boxe?s?(?! ?cutters?)", r"briefcases?", r"duffel(?: bag)?s?", r"duffle(?: bag)?s?", r"purses?", r"handbags?",
     r"cases?", r"trolley (?:bag|case)s?", r"cartons?", r"sacks?", r"containers?", r"holdalls?", r"totes?", r"tote bags?",
     r"shopping bags?", r"carrier bags?", r"laptop bags?", r"satchels?", r"bundles?", r"cooler",
@@ -609,7 +620,7 @@ TRASH = terms(
     r"wrappers?", r"crumpled (?:paper|papers|cans|cups)", r"cigarette butts?", r"food (?:waste|scraps|leftovers)",
     r"leftovers", r"scraps", r"soda cans?", r"beer cans?", r"plastic bottles?", r"takeaway (?:boxes|containers|cups)",
     r"take-out (?:boxes|containers|cups)", r"paper cups?", r"compost", r"dirty dishes", r"mess", r"messy",
-    r"crisp packets?", r"chip packets?", r"(?:builder'?s |rubbish |waste )?skips?(?= full| of| bin|$)", r"offcuts",
+    r"crisp packets?", r"chip packets?", r"fly-?tipp\w*", r"black bin bags?", r"(?:builder'?s |rubbish |waste )?skips?(?= full| of| bin|$)", r"offcuts",
 )
 
 HAZARD_ORDER = (  # ties break in this order: the more dangerous category names the hazard

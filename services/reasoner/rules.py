@@ -266,8 +266,11 @@ _OVERFLOWING_BIN = re.compile(r"\boverflow\w* (?:\w+ )?(?:bins?|skips?|dumpsters
 
 _RAIN_OUTDOORS = re.compile(r"\brain(?:water| water|fall|y)?\b")
 _OUTDOORS = re.compile(r"\b(?:open[- ]air|outdoors?|outside|in the street|on the (?:street|road|pavement|sidewalk)|"
+                       r"tarmac|car boot|after (?:a|the) (?:shower|rain|storm)|market|field|grass|promenade|beach|"
+                       r"towpath|quad|pitch|"
                        r"(?:open|outdoor|surface|uncovered) (?:car park|parking lot)|parking lot|playground|"
                        r"in the park)\b")
+_ON_A_SEAT = re.compile(r"\b(?:on|down|over|across) (?:a|the) (?:\w+ )?(?:bench|seat|picnic table|table)\b")
 _NO_SIGN = re.compile(r"\b(?:no|without|missing|not a|no sign of a|nobody has put out a) (?:a |any )?"
                       r"(?:wet[- ]floor |"
                       r"warning |caution |safety )?(?:signs?|cones?|barriers?)\b|\bnot (?:been )?(?:cleaned|mopped|"
@@ -285,6 +288,8 @@ def spill(t: str, place: Place) -> Finding | None:
     t = _NO_SIGN.sub(" unsigned ", t)  # "no wet floor sign" is the opposite of signposted
     if _RAIN_OUTDOORS.search(t) and _OUTDOORS.search(t) and not lx.found(lx.SPILL_SEVERE, t):
         return Finding("spill", LOW, ["rain water outdoors, where it belongs"])
+    if _OUTDOORS.search(t) and _ON_A_SEAT.search(t) and not lx.found(lx.SPILL_SEVERE, t):
+        return Finding("spill", LOW, ["a small spill on a bench or table outdoors"])
     if lx.found(lx.SPILL_SEVERE, t):
         return Finding("spill", HIGH, ["hazardous liquid or a leak near electrics", *why], n)
     if lx.found(lx.SPILL_CONTAINED, t):
@@ -362,13 +367,14 @@ _ITEM_SUBJECT = re.compile(r"^(?:there (?:is|are) )?(?:an?|the|one|two|some|a lo
                            + lx.ITEM.pattern + r"(?!\s+of\b)")
 
 
-_BAGGAGE = lx.terms(r"(?<!bin )(?<!trash )(?<!garbage )(?<!rubbish )(?<!black )(?<!carrier )(?<!plastic )bags?",
+_BAGGAGE = lx.terms(r"(?<!bin )(?<!trash )(?<!garbage )(?<!rubbish )(?<!carrier )(?<!plastic )bags?",
                     r"backpacks?", r"rucksacks?", r"suitcases?", r"luggage", r"baggage", r"holdalls?", r"briefcases?",
                     r"duff(?:el|le)(?: bags?)?", r"handbags?", r"purses?", r"satchels?", r"laptop bags?", r"parcels?",
                     r"packages?", r"trolley (?:bag|case)s?")
 _NOT_LUGGAGE = lx.terms(r"owners?", r"luggage (?:trolleys?|carts?|racks?)", r"baggage (?:trolleys?|carts?|claim)",
                         r"bags? of", r"delivery", r"deliveries", r"post ?room", r"mail ?room", r"parcel lockers?",
-                        r"her", r"his", r"their", r"my", r"your", r"our")  # "her bag": someone's, not nobody's
+                        r"her", r"his", r"their", r"my", r"your", r"our",  # "her bag": someone's, not nobody's
+                        r"piled", r"heaps?", r"stacks?", r"refuse", r"dumped", r"full of")
 _SHARED_PUBLIC = lx.terms(r"lobby", r"foyer", r"corridor", r"hallway", r"bathroom", r"toilets?", r"restroom",
                           r"waiting (?:room|area)", r"concourse", r"platform", r"gate", r"lift", r"elevator",
                           r"entrance", r"street", r"car park", r"parking", r"bus stop", r"stairwell",

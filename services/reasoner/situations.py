@@ -95,7 +95,8 @@ _MANAGED = family(words=("cordoned off", "taped off", "roped off", "fenced off",
                          "being taken down", "construction crew", "sealed off"))
 _STILL = family(words=("sturdy", "stable", "secure", "intact", "undamaged", "solid", "new", "freshly"))
 _BADLY = re.compile(r"\b(?:badly|dangerously|severely|alarmingly|heavily|seriously|visibly|ominously|"
-                    r"massively|about to|more and more|getting worse|spreading)\b")
+                    r"massively|about to|more and more|getting worse|spreading|gale|storm|high winds?|strong winds?|"
+                    r"(?:walking|standing|people|queue) (?:\w+ )?(?:underneath|beneath|below))\b")
 
 
 _IN_A_SKIP = re.compile(r"\b(?:dumpsters?|skips?|bins?|containers?|trailers?|trucks?|wheelbarrows?|bags?|sacks?) "
@@ -348,7 +349,9 @@ SUBMERGING = family(words=("going under", "gone under", "went under", "goes unde
                            "hasn't surfaced", "has not surfaced", "head under the water", "bobbing under",
                            "gasping for air", "waving for help", "calling for help", "screaming for help",
                            "drowning", "in difficulty", "in trouble", "out of his depth", "out of her depth",
-                           "under the surface", "motionless at the bottom", "at the bottom of the pool"))
+                           "under the surface", "motionless at the bottom", "at the bottom of the pool",
+                           "waving his arms", "waving her arms", "waving their arms", "shouting for help",
+                           "being swept", "swept away", "caught in the current", "rip current"))
 _WATER_PLAY = family(words=("swimming lesson", "swim lesson", "splashing about", "playing", "water polo", "diving board",
                             "snorkel", "snorkelling", "snorkeling", "synchronised", "synchronized", "aqua aerobics",
                             "with a float", "armbands", "laughing"))

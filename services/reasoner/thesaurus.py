@@ -171,6 +171,7 @@ TYPOS: dict[str, tuple[str, ...]] = {
     "across": ("accross", "acros"), "collapsed": ("colapsed", "collasped", "collapesd"), "unattended": ("unatended",
     "unattened", "un-attended"), "weapon": ("weapen", "wepon"), "ceiling": ("cieling", "celing"),
     "suspicious": ("suspicous", "suspiscious"), "exit": ("exot", "exti"), "floor": ("flor",),
+    "smoking": ("smokeing", "smokin"), "crying": ("greetin",), "girl": ("lassie",),
 }
 PHRASES.update({word: (*PHRASES.get(word, ()), *typos) for word, typos in TYPOS.items()})
 

@@ -127,14 +127,14 @@ def test_message_register_is_read_from_the_text(text: str, level: Level) -> None
     assert register(text) is level
 
 
-# The blind files (heldout_blind_c..o) were written by engineers who never saw the lexicon; each was
+# The blind files (heldout_blind_c..r) were written by engineers who never saw the lexicon; each was
 # scored once before it informed any change: C 76 %/6 under (before the thesaurus and situations),
 # D 80 %/4, E 88 %/2, F 96 %/0, G 83 %/3, H 88 %/1, I 90 %/0, J 97 %/1, K 77 %/4, L 90 %/1, M 82 %/0,
-# N 93 %/0, O 87 %/1 (each after the changes made on the files before it; F-H, I-L and M-O each on
-# one code). Since then they are in-sample regression
-# guards; docs/reasoner.md has the first-run table, which is the held-out evidence.
+# N 93 %/0, O 87 %/1, P 98 %/0, Q 93 %/0, R 78 %/0 (each after the changes made on the files before it;
+# F-H, I-L, M-O and P-R each on one code). Since then they are in-sample regression guards;
+# docs/reasoner.md has the first-run table, which is the held-out evidence.
 def test_blind_files_keep_their_provenance_note() -> None:
-    for name in (f"heldout_blind_{x}.jsonl" for x in "cdefghijklmno"):
+    for name in (f"heldout_blind_{x}.jsonl" for x in "cdefghijklmnopqr"):
         rows = [json.loads(line) for line in (DATA / name).read_text().splitlines() if line.strip()]
         assert len(rows) >= 50 and len({r["id"] for r in rows}) == len(rows)
         lows = sum(r["expected"]["criticality"] == ["Low"] for r in rows)

@@ -146,3 +146,19 @@ def test_context_cues_from_the_blind_rounds(caption: str, location: str, level: 
 def test_readings_from_the_last_blind_round(caption: str, location: str, level: Level) -> None:
     found = RULES.find(scene(caption, location=location, people=4))
     assert found.level is level, (found.hazard, found.reasons)
+
+
+@pytest.mark.parametrize(("caption", "location", "level"), [
+    ("swimmer waving his arms and shouting way past the groynes, sea rough", "beach", Level.HIGH),
+    ("site hoarding panels leaning over the footpath in the gale, people walking underneath", "street", Level.HIGH),
+    ("bikes chained to the railings by the entrance", "university_quad", Level.LOW),
+    ("teenagers having a water pistol fight on the beach in the sunshine", "beach", Level.LOW),
+    ("archery club members shooting at straw targets on the sports field", "sports_field", Level.LOW),
+    ("rain puddles on the tarmac at the car boot sale after a shower", "car_boot_sale", Level.LOW),
+    ("a ladder laying on the floor of a school hallway", "school", Level.MEDIUM),
+    ("a black bag sitting on the floor of a shopping mall", "shopping_mall", Level.MEDIUM),
+    ("an old record player on the floor", "living_room", Level.LOW),
+])
+def test_readings_outdoors_and_in_blip_register(caption: str, location: str, level: Level) -> None:
+    found = RULES.find(scene(caption, location=location, people=4))
+    assert found.level is level, (found.hazard, found.reasons)

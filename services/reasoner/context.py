@@ -34,9 +34,7 @@ _HOME_PLACES = lx.terms(r"bedroom", r"living room", r"lounge", r"home", r"apartm
                         r"hotel room", r"guest room", r"suite")
 _PRIVATE_PLACES = lx.terms(r"offices?", r"staff ?rooms?", r"meeting rooms?", r"break ?rooms?", r"locker rooms?",
                            r"changing rooms?", r"dorm(?:itory)?", r"study", r"cubicles?", r"workstations?")
-_SHARED_PLACES = lx.terms(r"lobby", r"foyer", r"corridor", r"hallway", r"bathroom", r"toilets?", r"restroom",
-                          r"waiting (?:room|area)", r"concourse", r"platform", r"gate", r"entrance", r"car park",
-                          r"parking", r"stairwell", r"reception", r"atrium", r"mall", r"library", r"cinema")
+_SHARED_PLACES = lx.terms(*lx.SHARED_PLACE_WORDS, r"atrium", r"mall", r"library", r"cinema")
 _WORK_PLACES = lx.terms(r"workshop", r"(?<!parking )garage", r"factory", r"warehouse", r"construction(?: site)?",
                         r"lab(?:oratory)?", r"plant", r"shop floor", r"loading dock", r"maintenance",
                         r"boiler room", r"site")

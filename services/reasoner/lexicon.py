@@ -612,6 +612,16 @@ PUBLIC_HUB = terms(
     r"government", r"crowd(?:ed)?", r"festival", r"market",
 )
 
+# Places anyone passes through and nobody owns (a lobby, a toilet, a platform): read from the location
+# type (context.Place.shared) and from the caption (a bag alone in the frame, rules.unattended_item).
+SHARED_PLACE_WORDS = (
+    r"lobby", r"foyer", r"corridor", r"hallway", r"bathroom", r"toilets?", r"restroom", r"waiting (?:room|area)",
+    r"concourse", r"platform", r"gate", r"entrance", r"car park", r"parking", r"stairwell", r"reception",
+)
+# Debris inside a container ("a skip full of rubble") is waste, not a blocked route or a failing wall.
+CONTAINED_DEBRIS = re.compile(r"\b(?:dumpsters?|bins?|skips?|containers?|trailers?|trucks?|wheelbarrows?|bags?|sacks?)"
+                              r" (?:full of|filled with|loaded with|of)\b")
+
 # --- trash -------------------------------------------------------------------------------------
 TRASH = terms(
     r"trash", r"garbage", r"rubbish", r"litter(?:ed|ing)?", r"waste", r"junk", r"refuse", r"bins?",

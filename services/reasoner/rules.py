@@ -299,15 +299,13 @@ def spill(t: str, place: Place) -> Finding | None:
 
 _DRIFTING = re.compile(r"\b(?:smoke|fog|mist|haze|light|lights|shadows?|sunlight|music|sound|steam)\s+(?:\w+\s+){0,2}"
                        r"(?:drifting|spreading|moving|rolling|shining|falling|dancing|sweeping|playing|swirling)\s+across\b")
-_CONTAINED_DEBRIS = re.compile(r"\b(?:dumpsters?|bins?|skips?|containers?|trailers?|trucks?|wheelbarrows?|bags?|sacks?)"
-                               r" (?:full of|filled with|loaded with|of)\b")
 _PLACED_IN_WAY = lx.terms(r"block(?:ed|ing|s)?", r"obstruct\w*", r"barricad\w*", r"in front of", r"against", r"piled",
                           r"stacked", r"wedged", r"jammed", r"across the (?:\w+ )?(?:doorway|exit|stairs|door)")
 
 
 def obstruction(t: str, place: Place) -> Finding | None:
     t = _DRIFTING.sub(" ", t)  # smoke or light moving across a floor is not lying across it
-    if _CONTAINED_DEBRIS.search(t):
+    if lx.CONTAINED_DEBRIS.search(t):
         t = lx.OBSTRUCTING.sub(" ", t)  # rubble in a skip is waste, not a blocked route
     elif lx.found(lx.TRASH, t) and not lx.found(_PLACED_IN_WAY, t):
         return None  # litter strewn about is the trash detector's: an eyesore, not a blocked route
@@ -375,11 +373,7 @@ _NOT_LUGGAGE = lx.terms(r"owners?", r"luggage (?:trolleys?|carts?|racks?)", r"ba
                         r"bags? of", r"delivery", r"deliveries", r"post ?room", r"mail ?room", r"parcel lockers?",
                         r"her", r"his", r"their", r"my", r"your", r"our",  # "her bag": someone's, not nobody's
                         r"piled", r"heaps?", r"stacks?", r"refuse", r"dumped", r"full of")
-_SHARED_PUBLIC = lx.terms(r"lobby", r"foyer", r"corridor", r"hallway", r"bathroom", r"toilets?", r"restroom",
-                          r"waiting (?:room|area)", r"concourse", r"platform", r"gate", r"lift", r"elevator",
-                          r"entrance", r"street", r"car park", r"parking", r"bus stop", r"stairwell",
-                          r"under (?:a|the) seat",
-                          r"reception")
+_SHARED_PUBLIC = lx.terms(*lx.SHARED_PLACE_WORDS, r"lift", r"elevator", r"street", r"bus stop", r"under (?:a|the) seat")
 
 
 def unattended_item(t: str, place: Place) -> Finding | None:

@@ -99,12 +99,8 @@ _BADLY = re.compile(r"\b(?:badly|dangerously|severely|alarmingly|heavily|serious
                     r"(?:walking|standing|people|queue) (?:\w+ )?(?:underneath|beneath|below))\b")
 
 
-_IN_A_SKIP = re.compile(r"\b(?:dumpsters?|skips?|bins?|containers?|trailers?|trucks?|wheelbarrows?|bags?|sacks?) "
-                        r"(?:full of|filled with|loaded with|of)\b")
-
-
 def structure_failing(t: str, place: Place) -> Finding | None:
-    if _IN_A_SKIP.search(t):
+    if lx.CONTAINED_DEBRIS.search(t):
         return None  # broken plasterboard in a skip is waste, not a failing wall
     severe = follows(STRUCTURE, FAILING, t, 5) or follows(FAILING, STRUCTURE, t, 1)
     damaged = follows(STRUCTURE, DAMAGED, t, 4) or follows(DAMAGED_ADJ, STRUCTURE, t, 1)

@@ -173,8 +173,6 @@ TYPOS: dict[str, tuple[str, ...]] = {
     "suspicious": ("suspicous", "suspiscious"), "exit": ("exot", "exti"), "floor": ("flor",),
     "smoking": ("smokeing", "smokin"), "crying": ("greetin",), "girl": ("lassie",),
 }
-PHRASES.update({word: (*PHRASES.get(word, ()), *typos) for word, typos in TYPOS.items()})
-
 # Compounds that contain a variant but mean something else: they are left as they are.
 PROTECTED = ("tumble dryer", "tumble-dryer", "tumble drier", "blacked out windows", "blacked-out windows",
              "black out blinds", "blackout blinds", "fall asleep", "falls asleep", "fell asleep", "falling asleep",
@@ -195,9 +193,10 @@ def _pairs() -> dict[str, str]:
         for variant in variants:
             pairs.setdefault(variant, canonical)
             pairs.setdefault(plural(variant), plural(canonical))
-    for canonical, variants in PHRASES.items():
-        for variant in variants:
-            pairs.setdefault(variant, canonical)
+    for table in (PHRASES, TYPOS):
+        for canonical, variants in table.items():
+            for variant in variants:
+                pairs.setdefault(variant, canonical)
     kept = {source: target for source, target in pairs.items() if source != target}
     return kept | {phrase: phrase for phrase in PROTECTED}
 

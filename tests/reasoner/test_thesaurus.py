@@ -8,7 +8,7 @@ import pytest
 
 from services.reasoner import lexicon as lx
 from services.reasoner import rules
-from services.reasoner.thesaurus import NOUNS, PAIRS, PHRASES, PROTECTED, TYPOS, VERBS, canonical, inflect, plural
+from services.reasoner.thesaurus import NOUNS, PAIRS, PHRASES, PROTECTED, VERBS, canonical, inflect, plural
 
 
 @pytest.mark.parametrize(("verb", "forms"), [
@@ -61,7 +61,7 @@ def test_every_family_lands_on_words_the_lexicon_reasons_about() -> None:
     """A canonical word the detectors do not know would silently turn a synonym into nothing."""
     dead = [c for c in VERBS if not any(_recognised(f"{form} {c.partition(' ')[2]}".strip())
                                          for form in inflect(c.partition(" ")[0])[2:])]
-    dead += [c for c in (*NOUNS, *PHRASES) if c not in TYPOS and not _recognised(c)]  # typos fix spelling only
+    dead += [c for c in (*NOUNS, *PHRASES) if not _recognised(c)]  # TYPOS fix spelling only: not checked
     assert dead == []
 
 

@@ -473,7 +473,7 @@ LOST_ADULT = family(words=("lost", "wandering", "wandered", "disoriented", "diso
 
 
 def needs_help(t: str, place: Place) -> Finding | None:
-    if lx.found(lx.PERSON, t) and near(lx.PERSON, UNWELL, t, 6) and not lx.found(_UNWELL_SAFE, t):
+    if near(lx.PERSON, UNWELL, t, 6) and not lx.found(_UNWELL_SAFE, t):
         return Finding("distress", MEDIUM, ["someone unwell, hurt or unsteady"])
     if lx.found(_LOST_SAFE, t):
         return None

@@ -10,6 +10,16 @@
   while a link is down, silently; so the sender sends the message as a query and keeps retrying
   until a receiver has handled it and replied. Receivers deduplicate by message id, so a retry
   after a lost acknowledgement is harmless.
+- No poison message: nothing is retried forever. A receiver answers every acked message in one of
+  three ways: `ack` (handled), `dead` (its handler raised for it SAYSO_BUS_HANDLER_ATTEMPTS times, or
+  ran past SAYSO_BUS_HANDLER_TIMEOUT_S that often: stored in `shared.dead_messages`, logged at ERROR
+  once, counted, and acknowledged as dead), or a `rejected:` error (it is not a valid instance of the
+  contract: retrying cannot help). The sender stops on `dead` and `rejected`, logs once and counts.
+  Handlers run in the event loop and the reply is sent from there, so no zenoh thread ever waits
+  for a handler.
+- `Bus.query` / `Bus.answer`: a plain zenoh get for stored state (the dispatcher answers
+  `sayso/<robot>/decision?observation_id=...` from its store), so a receiver can ask for what it
+  missed while a link was down. `Bus.on_reconnect` tells it when to ask.
 
 Nothing here knows what the messages mean; services do.
 """
@@ -17,7 +27,6 @@ Nothing here knows what the messages mean; services do.
 from __future__ import annotations
 
 import asyncio
-import concurrent.futures
 import contextlib
 import json
 import logging
@@ -29,6 +38,7 @@ from collections.abc import Callable, Coroutine
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from enum import Enum
+from pathlib import Path
 from typing import Any, TypeVar
 
 import zenoh
@@ -36,6 +46,7 @@ from pydantic import BaseModel
 
 from shared import metrics
 from shared.codec import DecodeError, decode, encode
+from shared.dead_messages import DeadMessage, DeadMessages
 from shared.policy import Level
 from shared.settings import Settings
 
@@ -43,8 +54,12 @@ log = logging.getLogger("sayso.bus")
 
 M = TypeVar("M", bound=BaseModel)
 Handler = Callable[[M, str], Coroutine[Any, Any, None]]
+# A queryable for stored state: (the query's key expression, its parameters) → (key, model) replies.
+Answerer = Callable[[str, dict[str, str]], Coroutine[Any, Any, list[tuple[str, BaseModel]]]]
 
 _ACK = b"ack"
+_DEAD = b"dead"
+_REJECTED = b"rejected:"
 _MSG_ID = "msg"
 
 
@@ -75,6 +90,18 @@ class NotAcknowledged(TimeoutError):
     """No receiver acknowledged a message before its deadline."""
 
 
+class MessageRefused(ValueError):
+    """A receiver answered an acked message for good without handling it: sending again cannot help."""
+
+
+class MessageRejected(MessageRefused):
+    """The receiver could not decode the message as its contract (it is invalid)."""
+
+
+class MessageDead(MessageRefused):
+    """The receiver's handler failed for the message too often; it is stored there as a dead message."""
+
+
 def split_endpoints(value: str | list[str] | None) -> list[str]:
     if value is None:
         return []
@@ -92,6 +119,9 @@ class BusConfig:
     retry_max_ms: int = 500
     config_file: str | None = None
     ack_timeout_s: float = 1.0
+    handler_attempts: int = 3  # a handler that raises this often for one message: dead message
+    handler_timeout_s: float = 5.0  # one handler run past this counts as a failure
+    dead_path: Path | None = None  # where dead messages are kept (None: memory only)
 
     @classmethod
     def from_settings(cls, s: Settings) -> BusConfig:
@@ -104,6 +134,9 @@ class BusConfig:
             retry_max_ms=s.zenoh_retry_max_ms,
             config_file=str(s.zenoh_config_file) if s.zenoh_config_file else None,
             ack_timeout_s=s.ack_timeout_s,
+            handler_attempts=s.bus_handler_attempts,
+            handler_timeout_s=s.bus_handler_timeout_s,
+            dead_path=s.bus_dead_path if s.bus_dead_path is not None else s.db_path.with_name("sayso-bus-dead.db"),
         )
 
     def to_zenoh(self) -> zenoh.Config:
@@ -134,35 +167,69 @@ def open_session(config: BusConfig) -> zenoh.Session:
     return zenoh.open(config.to_zenoh())
 
 
-class _Dedup:
-    """Ids of recently handled acked messages, bounded, so retries run a handler only once."""
+class Outcome(Enum):
+    DONE = "done"
+    DEAD = "dead"
+
+
+@dataclass
+class _Receipt:
+    """What this receiver knows about one acked message (by sender's message id): its handler's run,
+    how often it failed, and its outcome once there is one."""
+
+    failures: int = 0
+    last_error: str = ""
+    task: asyncio.Task[None] | None = None
+    started: float = 0.0
+    outcome: Outcome | None = None
+
+
+class _Receipts:
+    """Receipts of recently seen acked messages, bounded, so a retry runs a handler only once and
+    a message's failures are counted across the sender's retries."""
 
     def __init__(self, size: int = 10_000) -> None:
-        self._seen: OrderedDict[str, None] = OrderedDict()
+        self._seen: OrderedDict[str, _Receipt] = OrderedDict()
         self._size = size
-        self._lock = threading.Lock()
 
-    def first_time(self, msg_id: str) -> bool:
-        with self._lock:
-            if msg_id in self._seen:
-                self._seen.move_to_end(msg_id)
-                return False
-            self._seen[msg_id] = None
-            if len(self._seen) > self._size:
-                self._seen.popitem(last=False)
-            return True
+    def get(self, msg_id: str) -> _Receipt:
+        receipt = self._seen.get(msg_id)
+        if receipt is not None:
+            self._seen.move_to_end(msg_id)
+            return receipt
+        receipt = self._seen[msg_id] = _Receipt()
+        while len(self._seen) > self._size:
+            oldest_id, oldest = next(iter(self._seen.items()))
+            if oldest.task is not None:  # still running: keep it, the bound is soft by that much
+                self._seen.move_to_end(oldest_id)
+                break
+            del self._seen[oldest_id]
+        return receipt
 
-    def forget(self, msg_id: str) -> None:
-        with self._lock:
-            self._seen.pop(msg_id, None)
+    def running(self) -> list[asyncio.Task[None]]:
+        return [r.task for r in self._seen.values() if r.task is not None]
+
+
+@dataclass
+class _Answers:
+    """What the receivers said to one acked send."""
+
+    acks: int = 0
+    dead: bool = False
+    rejected: str | None = None
+
+
+async def _no_handler(_msg: BaseModel, _key: str) -> None:
+    return None
 
 
 @dataclass
 class _Declaration:
-    kind: str  # "subscriber" | "queryable"
+    kind: str  # "subscriber" | "queryable" | "answer"
     pattern: str
     model_type: type[BaseModel]
     handler: Handler[Any]
+    answerer: Answerer | None = None
     entity: Any = None
     queue: asyncio.Queue[tuple[BaseModel, str]] | None = None
     worker: asyncio.Task[None] | None = None
@@ -176,9 +243,14 @@ class Bus:
         self._session: zenoh.Session | None = None
         self._loop: asyncio.AbstractEventLoop | None = None
         self._declarations: list[_Declaration] = []
-        self._dedup = _Dedup()
+        self._receipts = _Receipts()
+        self.dead = DeadMessages(self.config.dead_path)
+        self._reconnect_hooks: list[Callable[[], None]] = []
+        self._peers_seen: frozenset[str] = frozenset()
         self._pool = ThreadPoolExecutor(max_workers=32, thread_name_prefix="sayso-bus")
         self._connecting: asyncio.Task[None] | None = None
+        self._watching: asyncio.Task[None] | None = None
+        self._query_tasks: set[asyncio.Task[None]] = set()
         self._publishers: dict[tuple[str, Urgency], tuple[zenoh.Session, zenoh.Publisher]] = {}
         self.last_error: str | None = None
 
@@ -210,7 +282,37 @@ class Bus:
         for decl in self._declarations:
             self._declare(decl)
         metrics.BUS_CONNECTED.set(1)
+        self._peers_seen = self._links()
+        self._watching = self._loop.create_task(self._watch_links())
         log.info("zenoh session open (mode=%s connect=%s)", self.config.mode, self.config.connect)
+
+    def on_reconnect(self, callback: Callable[[], None]) -> None:
+        """Call `callback()` (in the event loop) whenever a router or peer joins this session — a
+        restarted router comes back with a new id — so a receiver can ask for what it missed."""
+        self._reconnect_hooks.append(callback)
+
+    def _links(self) -> frozenset[str]:
+        session = self._session
+        if session is None or session.is_closed():
+            return frozenset()
+        try:
+            return frozenset(str(z) for z in [*session.info.routers_zid(), *session.info.peers_zid()])
+        except Exception:  # a session closing under us
+            return frozenset()
+
+    async def _watch_links(self, every_s: float = 0.25) -> None:
+        while self.connected:
+            await asyncio.sleep(every_s)
+            now = self._links()
+            joined = now - self._peers_seen
+            self._peers_seen = now
+            if joined:
+                log.info("zenoh link up (%d new router/peer); asking for what was missed", len(joined))
+                for hook in list(self._reconnect_hooks):
+                    try:
+                        hook()
+                    except Exception:
+                        log.exception("reconnect hook failed")
 
     def start_background(self) -> asyncio.Task[None]:
         """Connect in the background, retrying forever: a service is up (degraded) meanwhile."""
@@ -233,8 +335,11 @@ class Bus:
         return self._connecting
 
     async def close(self) -> None:
-        if self._connecting is not None:
-            self._connecting.cancel()
+        for task in (self._connecting, self._watching):
+            if task is not None:
+                task.cancel()
+        for task in [*self._receipts.running(), *self._query_tasks]:
+            task.cancel()
         for decl in self._declarations:
             if decl.worker is not None:
                 decl.worker.cancel()
@@ -251,6 +356,7 @@ class Bus:
             await asyncio.get_running_loop().run_in_executor(self._pool, session.close)
         metrics.BUS_CONNECTED.set(0)
         self._pool.shutdown(wait=False, cancel_futures=True)
+        self.dead.close()
 
     # -- publish ----------------------------------------------------------------------------------
 
@@ -296,24 +402,37 @@ class Bus:
         """Send until at least `min_acks` receivers have handled the message; return the acks.
 
         Retries with jittered backoff through router outages and not-yet-connected sessions.
-        Raises NotAcknowledged after `deadline_s` (None: keep trying until cancelled).
+        Raises NotAcknowledged after `deadline_s` (None: keep trying until cancelled), and
+        MessageRejected / MessageDead at once when a receiver answers for good that it cannot
+        decode the message or has given up on it: the one case retrying would never end.
         """
         payload, attachment = encode(message)
         msg_id = f"{time.time_ns():x}{random.getrandbits(32):08x}"
         started = time.monotonic()
         delay = 0.05
+        topic = _topic(key)
         while True:
-            acks = 0
+            answers = _Answers()
             if self.connected:
                 try:
-                    acks = await self._query(key, msg_id, payload, attachment, urgency)
+                    answers = await self._query(key, msg_id, payload, attachment, urgency)
                 except Exception as exc:
                     self.last_error = str(exc)
                     log.debug("acked publish on %s failed: %s", key, exc)
-            if acks >= min_acks:
-                metrics.BUS_MESSAGES.labels(topic=_topic(key), direction="out").inc()
-                return acks
-            metrics.BUS_RETRIES.labels(topic=_topic(key)).inc()
+            if answers.acks >= min_acks:
+                metrics.BUS_MESSAGES.labels(topic=topic, direction="out").inc()
+                return answers.acks
+            if answers.rejected is not None:
+                metrics.BUS_REFUSED.labels(topic=topic, reason="invalid").inc()
+                log.error("%s on %s was rejected by its receiver as invalid (%s); not sent again",
+                          type(message).__name__, key, answers.rejected)
+                raise MessageRejected(f"the receiver on {key} rejected the message: {answers.rejected}")
+            if answers.dead:
+                metrics.BUS_REFUSED.labels(topic=topic, reason="dead").inc()
+                log.error("%s on %s failed in its receiver's handler too often; it is stored there as a dead "
+                          "message and not sent again", type(message).__name__, key)
+                raise MessageDead(f"the receiver on {key} stored the message as dead (its handler kept failing)")
+            metrics.BUS_RETRIES.labels(topic=topic).inc()
             if deadline_s is not None and time.monotonic() - started + delay > deadline_s:
                 raise NotAcknowledged(f"no acknowledgement for {key} within {deadline_s:.1f}s")
             await asyncio.sleep(delay * (0.5 + random.random()))
@@ -333,23 +452,28 @@ class Bus:
 
     async def _query(
         self, key: str, msg_id: str, payload: bytes, attachment: bytes | None, urgency: Urgency
-    ) -> int:
+    ) -> _Answers:
         session = self._require()
         loop = asyncio.get_running_loop()
-        done: asyncio.Future[int] = loop.create_future()
-        acks = 0
+        done: asyncio.Future[_Answers] = loop.create_future()
+        answers = _Answers()
         lock = threading.Lock()
 
         def on_reply(reply: zenoh.Reply) -> None:
-            nonlocal acks
-            ok = reply.ok
-            if ok is not None and ok.payload.to_bytes() == _ACK:
-                with lock:
-                    acks += 1
+            ok, err = reply.ok, reply.err
+            with lock:
+                if ok is not None:
+                    body = ok.payload.to_bytes()
+                    answers.acks += body == _ACK
+                    answers.dead = answers.dead or body == _DEAD
+                elif err is not None:
+                    body = err.payload.to_bytes()
+                    if body.startswith(_REJECTED):
+                        answers.rejected = body[len(_REJECTED):].decode(errors="replace").strip()
 
         def finish() -> None:
             if not done.done():
-                done.set_result(acks)
+                done.set_result(answers)
 
         def on_done() -> None:
             loop.call_soon_threadsafe(finish)
@@ -366,6 +490,46 @@ class Bus:
             congestion_control=zenoh.CongestionControl.BLOCK,
         )
         return await asyncio.wait_for(done, timeout=self.config.ack_timeout_s + 1.0)
+
+    # -- stored state: query / answer ---------------------------------------------------------------
+
+    async def query(self, selector: str, model_type: type[M], *, timeout_s: float = 1.0) -> list[tuple[str, M]]:
+        """A plain zenoh get: every (key, model) that the queryables matching `selector` answer with.
+        Replies that are not valid `model_type` are dropped and counted. Raises BusNotConnected."""
+        session = self._require()
+        loop = asyncio.get_running_loop()
+        done: asyncio.Future[None] = loop.create_future()
+        raw: list[tuple[str, bytes, bytes | None]] = []
+        lock = threading.Lock()
+
+        def on_reply(reply: zenoh.Reply) -> None:
+            ok = reply.ok
+            if ok is not None:
+                att = ok.attachment.to_bytes() if ok.attachment is not None else None
+                with lock:
+                    raw.append((str(ok.key_expr), ok.payload.to_bytes(), att))
+
+        def finish() -> None:
+            if not done.done():
+                done.set_result(None)
+
+        session.get(selector, zenoh.handlers.Callback(on_reply, lambda: loop.call_soon_threadsafe(finish)),
+                    target=zenoh.QueryTarget.ALL, consolidation=zenoh.ConsolidationMode.NONE, timeout=timeout_s)
+        with contextlib.suppress(TimeoutError):
+            await asyncio.wait_for(done, timeout=timeout_s + 1.0)
+        with lock:
+            replies = list(raw)
+        out = []
+        for reply_key, body, att in replies:
+            msg = self._decode(model_type, reply_key, body, att)
+            if msg is not None:
+                out.append((reply_key, msg))
+        return out
+
+    def answer(self, pattern: str, answerer: Answerer) -> None:
+        """Answer zenoh gets on `pattern` with stored state: `answerer(key_expr, parameters)` returns the
+        (key, model) replies. It runs in the event loop; the reply goes out from there."""
+        self._register(_Declaration("answer", pattern, BaseModel, _no_handler, answerer=answerer))
 
     # -- receive ----------------------------------------------------------------------------------
 
@@ -399,33 +563,130 @@ class Bus:
                     loop.call_soon_threadsafe(queue.put_nowait, (msg, key))
 
             decl.entity = session.declare_subscriber(decl.pattern, on_sample)
+        elif decl.kind == "answer":
+
+            def on_get(query: zenoh.Query) -> None:
+                pairs: Any = query.parameters  # zenoh.Parameters iterates (key, value) pairs; its stub says otherwise
+                params = {str(k): str(v) for k, v in pairs}
+                loop.call_soon_threadsafe(self._spawn, self._answer_get(decl, query, params))
+
+            decl.entity = session.declare_queryable(decl.pattern, on_get)
         else:
 
             def on_query(query: zenoh.Query) -> None:
+                # Decode here (zenoh's thread, no event loop work for garbage); handle in the loop and
+                # reply from there, so this thread never waits for a handler.
                 key = str(query.key_expr)
-                msg_id = str(query.parameters.get(_MSG_ID) or "")
-                if query.payload is None:
-                    query.reply_err(b"no payload")
-                    return
+                msg_id = str(query.parameters.get(_MSG_ID) or "") or f"anon-{random.getrandbits(64):x}"
+                payload = query.payload.to_bytes() if query.payload is not None else b""
                 att = query.attachment.to_bytes() if query.attachment is not None else None
-                msg = self._decode(decl.model_type, key, query.payload.to_bytes(), att)
-                if msg is None:
-                    query.reply_err(b"invalid message")  # retrying will not help; do not ack
-                    return
-                if msg_id and not self._dedup.first_time(f"{decl.pattern}|{msg_id}"):
-                    query.reply(query.key_expr, _ACK)  # already handled: acknowledge again
-                    return
-                fut: concurrent.futures.Future[None] = asyncio.run_coroutine_threadsafe(decl.handler(msg, key), loop)
                 try:
-                    fut.result(timeout=max(self.config.ack_timeout_s * 5, 5.0))
-                except Exception as exc:
-                    self._dedup.forget(f"{decl.pattern}|{msg_id}")
-                    log.exception("handler for %s failed; not acknowledged", key)
-                    query.reply_err(str(exc).encode()[:200])
+                    msg = decode(decl.model_type, payload, att) if payload else None
+                    problem = "no payload" if msg is None else ""
+                except DecodeError as exc:
+                    msg, problem = None, str(exc)
+                if msg is None:
+                    loop.call_soon_threadsafe(self._reject, query, key, msg_id, payload, att, problem)
                     return
-                query.reply(query.key_expr, _ACK)
+                metrics.BUS_MESSAGES.labels(topic=_topic(key), direction="in").inc()
+                loop.call_soon_threadsafe(
+                    self._spawn, self._handle_acked(decl, query, msg, key, f"{decl.pattern}|{msg_id}", payload, att))
 
             decl.entity = session.declare_queryable(decl.pattern, on_query)
+
+    def _spawn(self, coro: Coroutine[Any, Any, None]) -> None:
+        """A task for one query, referenced until it ends (the loop keeps only weak references)."""
+        task = asyncio.get_running_loop().create_task(coro)
+        self._query_tasks.add(task)
+        task.add_done_callback(self._query_tasks.discard)
+
+    def _reject(self, query: zenoh.Query, key: str, msg_id: str, payload: bytes, att: bytes | None,
+                problem: str) -> None:
+        """An acked message that is not its contract: refuse it for good (the sender stops), keep it."""
+        metrics.BUS_INVALID.labels(topic=_topic(key)).inc()
+        metrics.BUS_DEAD.labels(topic=_topic(key), reason="invalid").inc()
+        log.warning("rejected an invalid message on %s: %s", key, problem[:300])
+        self.dead.add(DeadMessage(key=key, msg_id=msg_id, reason="invalid", error=problem[:1000], attempts=1,
+                                  payload=payload, attachment=att))
+        try:
+            query.reply_err(_REJECTED + problem.encode()[:300])
+        except Exception as exc:  # the sender may have given up on this query already
+            log.debug("could not answer a query on %s: %s", key, exc)
+        finally:
+            query.drop()
+
+    async def _handle_acked(self, decl: _Declaration, query: zenoh.Query, msg: BaseModel, key: str, msg_id: str,
+                            payload: bytes, att: bytes | None) -> None:
+        """Run the handler once per message id (a retry waits for the run in progress), count its
+        failures across the sender's retries, and answer ack, dead, or an error that asks for a retry."""
+        receipt = self._receipts.get(msg_id)
+        try:
+            if receipt.outcome is None and receipt.task is None:
+                receipt.task = asyncio.get_running_loop().create_task(decl.handler(msg, key))
+                receipt.started = time.monotonic()
+            if receipt.outcome is None:
+                task = receipt.task
+                assert task is not None
+                left = receipt.started + self.config.handler_timeout_s - time.monotonic()
+                finished, _ = await asyncio.wait({task}, timeout=max(0.0, left))
+                if not finished:
+                    task.cancel()
+                    await asyncio.wait({task})
+                self._settle(receipt, task, key, msg_id, payload, att)
+            if receipt.outcome is Outcome.DONE:
+                query.reply(query.key_expr, _ACK)
+            elif receipt.outcome is Outcome.DEAD:
+                query.reply(query.key_expr, _DEAD)
+            else:
+                query.reply_err(f"handler failed ({receipt.failures} of {self.config.handler_attempts} attempts): "
+                                f"{receipt.last_error}".encode()[:300])
+        except Exception as exc:  # a reply to a query the sender gave up on; it will send again
+            log.debug("could not answer a query on %s: %s", key, exc)
+        finally:
+            query.drop()
+
+    def _settle(self, receipt: _Receipt, task: asyncio.Task[None], key: str, msg_id: str, payload: bytes,
+                att: bytes | None) -> None:
+        """Record the outcome of one handler run, once, whichever waiting query sees it first."""
+        if receipt.task is not task:
+            return
+        receipt.task = None
+        if task.cancelled():
+            error = f"the handler ran past SAYSO_BUS_HANDLER_TIMEOUT_S={self.config.handler_timeout_s:g}s"
+        elif (exc := task.exception()) is not None:
+            error = f"{type(exc).__name__}: {exc}"
+        else:
+            receipt.outcome = Outcome.DONE
+            return
+        receipt.failures += 1
+        receipt.last_error = error[:500]
+        topic = _topic(key)
+        if receipt.failures < self.config.handler_attempts:
+            log.warning("handler for %s failed (attempt %d of %d): %s", key, receipt.failures,
+                        self.config.handler_attempts, error[:300])
+            return
+        receipt.outcome = Outcome.DEAD
+        metrics.BUS_DEAD.labels(topic=topic, reason="handler_failed").inc()
+        log.error("handler for %s failed %d times for message %s; stored as a dead message and acknowledged "
+                  "(last error: %s)", key, receipt.failures, msg_id.rsplit("|", 1)[-1], error[:300],
+                  exc_info=None if task.cancelled() else task.exception())
+        self.dead.add(DeadMessage(key=key, msg_id=msg_id.rsplit("|", 1)[-1], reason="handler_failed",
+                                  error=error[:1000], attempts=receipt.failures, payload=payload, attachment=att))
+
+    async def _answer_get(self, decl: _Declaration, query: zenoh.Query, params: dict[str, str]) -> None:
+        assert decl.answerer is not None
+        key = str(query.key_expr)
+        try:
+            replies = await decl.answerer(key, params)
+            for reply_key, model in replies:
+                body, att = encode(model)
+                query.reply(reply_key, body, attachment=att)
+        except Exception as exc:
+            log.warning("answering a get on %s failed: %s", key, exc)
+            with contextlib.suppress(Exception):
+                query.reply_err(str(exc).encode()[:300])
+        finally:
+            query.drop()
 
     def _decode(self, model_type: type[M], key: str, payload: bytes, attachment: bytes | None) -> M | None:
         try:

@@ -51,6 +51,16 @@ BUS_CONNECTED = Gauge("sayso_bus_connected", "1 while the zenoh session is open"
 BUS_MESSAGES = Counter("sayso_bus_messages_total", "Bus messages, by topic and direction", ["topic", "direction"])
 BUS_RETRIES = Counter("sayso_bus_retries_total", "Acknowledged publishes that had to be retried", ["topic"])
 BUS_INVALID = Counter("sayso_bus_invalid_total", "Bus messages dropped as invalid", ["topic"])
+BUS_DEAD = Counter(
+    "sayso_bus_dead_messages_total",
+    "Acked bus messages this receiver gave up on and stored as dead (handler_failed) or refused (invalid)",
+    ["topic", "reason"],
+)
+BUS_REFUSED = Counter(
+    "sayso_bus_refused_total",
+    "Acked sends a receiver answered for good without handling them (dead, invalid): not sent again",
+    ["topic", "reason"],
+)
 INCIDENTS = Counter("sayso_incidents_total", "Incident transitions", ["kind"])
 
 

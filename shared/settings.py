@@ -46,6 +46,16 @@ class Settings(BaseSettings):
     zenoh_retry_max_ms: int = Field(500, ge=10, description="Longest reconnect delay (zenoh: 4000)")
     zenoh_config_file: Path | None = None
     ack_timeout_s: float = Field(1.0, gt=0, description="Wait for one acknowledgement before retrying")
+    bus_handler_attempts: int = Field(
+        3, ge=1, le=100, description="A bus handler that fails this often for one message: it is stored as dead"
+    )
+    bus_handler_timeout_s: float = Field(
+        5.0, gt=0, description="One bus handler run past this counts as a failed attempt"
+    )
+    bus_dead_path: Path | None = Field(
+        None, description="SQLite file of this process's dead bus messages; default: sayso-bus-dead.db beside "
+        "SAYSO_DB_PATH"
+    )
 
     # --- models ----------------------------------------------------------------------------------
     captioner: str = "Salesforce/blip-image-captioning-base"

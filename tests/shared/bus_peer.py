@@ -2,6 +2,7 @@
 
     python bus_peer.py send ENDPOINT ROBOT IMAGE_FILE   # acked send of one observation, then exit 0
     python bus_peer.py echo ENDPOINT                    # serve observations, re-send each on .../scene
+    python bus_peer.py poison ENDPOINT DEAD_FILE        # serve observations with a handler that always raises
 """
 
 from __future__ import annotations
@@ -41,6 +42,22 @@ async def echo(endpoint: str) -> None:
     await asyncio.Event().wait()
 
 
+async def poison(endpoint: str, dead_file: str) -> None:
+    bus = Bus(BusConfig(mode="client", connect=[endpoint], dead_path=Path(dead_file), handler_attempts=3))
+    calls = 0
+
+    async def on_observation(obs: Observation, _key: str) -> None:
+        nonlocal calls
+        calls += 1
+        print(f"call {calls}", flush=True)
+        raise OverflowError("date value out of range")  # what a far-future captured_at did to the dispatcher
+
+    bus.serve(all_robots(Topic.OBSERVATION), Observation, on_observation)
+    await bus.connect()
+    print("ready", flush=True)
+    await asyncio.Event().wait()
+
+
 if __name__ == "__main__":
     mode, *rest = sys.argv[1:]
-    asyncio.run(send(*rest) if mode == "send" else echo(*rest))
+    asyncio.run({"send": send, "echo": echo, "poison": poison}[mode](*rest))

@@ -35,6 +35,7 @@ __all__ = [
     "Character",
     "Context",
     "Decision",
+    "DecisionRecord",
     "Delivery",
     "DeliveryStatus",
     "Feasibility",
@@ -464,6 +465,15 @@ class Incident(Strict):
     history: list[IncidentEvent] = []
     deliveries: list[Delivery] = []
     suppressed: list[Suppression] = []
+
+
+class DecisionRecord(Strict):
+    """What the dispatcher answers to a zenoh get on `sayso/<robot>/decision?observation_id=ID[|ID...]`:
+    the latest decision it stored for the observation, with that observation's deliveries as they
+    stand. The edge and `POST /v1/assessments` ask for it when the broadcast did not reach them."""
+
+    decision: Decision
+    deliveries: Annotated[list[Delivery], Field(max_length=256)] = []
 
 
 class SceneView(Strict):

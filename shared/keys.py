@@ -37,3 +37,13 @@ def robot_of(key_expr: str) -> str:
     if len(parts) < 3 or parts[0] != PREFIX:
         raise ValueError(f"{key_expr!r} is not a sayso key")
     return check_id(parts[1], "robot_id")
+
+
+LOOKUP_PARAM = "observation_id"
+
+
+def decision_lookup(observation_ids: list[str], robot_id: str | None = None) -> str:
+    """The zenoh get that asks the dispatcher for these observations' stored decisions (one robot's
+    decision key, or every robot's): `sayso/<robot>/decision?observation_id=ID|ID...`."""
+    where = key(robot_id, Topic.DECISION) if robot_id is not None else all_robots(Topic.DECISION)
+    return f"{where}?{LOOKUP_PARAM}={'|'.join(check_id(i, LOOKUP_PARAM) for i in observation_ids)}"

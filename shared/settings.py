@@ -85,6 +85,9 @@ class Settings(BaseSettings):
     edge_documents_max: int = Field(10_000, ge=1, description="Observation documents kept in memory")
     edge_pending_max: int = Field(256, ge=1, description="Observations awaiting a bus ack before 503")
     edge_handoff_s: float = Field(300.0, gt=0, description="Retry an unacknowledged observation this long")
+    edge_catchup_s: float = Field(
+        600.0, ge=0, description="Ask the dispatcher for a decision or delivery outcome the edge missed, this long"
+    )
     edge_wait_deliveries_s: float = Field(
         2.0, ge=0, description="?wait=true: after the decision, wait this long for its deliveries to settle"
     )

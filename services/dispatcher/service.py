@@ -7,6 +7,7 @@ from fastapi import APIRouter
 from services.dispatcher.api import build_router
 from services.dispatcher.clock import Clock
 from services.dispatcher.engine import Dispatcher
+from services.dispatcher.lookup import register_lookup
 from shared.bus import Bus
 from shared.contracts import AssessmentEvent, Observation
 from shared.http import Problem
@@ -30,6 +31,8 @@ class DispatcherComponent:
         # The acknowledgement upstream is sent only after on_assessment has stored the decision.
         self.bus.serve(all_robots(Topic.ASSESSMENT), AssessmentEvent, self.dispatcher.on_assessment)
         self.bus.subscribe(all_robots(Topic.OBSERVATION), Observation, self.dispatcher.on_observation)
+        # What the decision broadcast did not bring, the edge and the reasoner ask for (lookup.py).
+        register_lookup(self.bus, lambda: self.dispatcher.store if self.dispatcher.started else None)
 
     async def stop(self) -> None:
         await self.dispatcher.stop()

@@ -44,6 +44,7 @@ CREATE TABLE IF NOT EXISTS decisions (
     overlay BLOB
 );
 CREATE INDEX IF NOT EXISTS decisions_zone ON decisions (robot_id, zone, created_at);
+CREATE INDEX IF NOT EXISTS decisions_observation ON decisions (observation_id, created_at);
 CREATE TABLE IF NOT EXISTS incidents (
     incident_id TEXT PRIMARY KEY,
     robot_id TEXT NOT NULL,
@@ -80,6 +81,7 @@ CREATE TABLE IF NOT EXISTS deliveries (
 );
 CREATE INDEX IF NOT EXISTS deliveries_status ON deliveries (status);
 CREATE INDEX IF NOT EXISTS deliveries_incident ON deliveries (incident_id);
+CREATE INDEX IF NOT EXISTS deliveries_observation ON deliveries (observation_id);
 CREATE TABLE IF NOT EXISTS attempts (
     delivery_id TEXT NOT NULL,
     attempt INTEGER NOT NULL,
@@ -206,6 +208,14 @@ class Store:
         if row is None:
             return None
         return Decision.model_validate_json(row["doc"]), row["overlay"]
+
+    def latest_observation_decision(self, observation_id: str) -> Decision | None:
+        """The newest decision stored for an observation (what a get on the decision key answers)."""
+        row = self._db.execute(
+            "SELECT doc FROM decisions WHERE observation_id=? ORDER BY created_at DESC, rowid DESC LIMIT 1",
+            (observation_id,),
+        ).fetchone()
+        return Decision.model_validate_json(row["doc"]) if row else None
 
     def last_hazard_decision(self, robot_id: str, zone: str) -> Decision | None:
         """The latest decision for the robot and zone that named a hazard (the fallback's 'last known k')."""

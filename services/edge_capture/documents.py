@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import asyncio
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from shared.contracts import (
@@ -95,6 +96,7 @@ class DocumentStore:
     def __init__(self, capacity: int = 10_000) -> None:
         self.capacity = capacity
         self._entries: OrderedDict[str, Entry] = OrderedDict()
+        self.added: list[Callable[[Entry], None]] = []  # told of each new document (catchup.py)
 
     def __len__(self) -> int:
         return len(self._entries)
@@ -113,6 +115,8 @@ class DocumentStore:
         if obs.caption:
             entry.scene = SceneView(caption=obs.caption)
         self._entries[obs.observation_id] = entry
+        for listener in self.added:
+            listener(entry)
         while len(self._entries) > self.capacity:
             _, evicted = self._entries.popitem(last=False)
             evicted.settled.set()  # nobody may wait forever on a document that is gone

@@ -20,7 +20,7 @@ from services.edge_capture.documents import DocumentStore, Entry
 from services.edge_capture.explainer import Explainer
 from services.edge_capture.intake import Frame, encode_jpeg
 from shared import metrics
-from shared.bus import Bus, NotAcknowledged, Urgency
+from shared.bus import Bus, MessageRefused, NotAcknowledged, Urgency
 from shared.contracts import Context, Latency, Observation, utcnow
 from shared.keys import Topic, key
 from shared.settings import Settings
@@ -121,6 +121,11 @@ class EdgePipeline:
                 window = max(0.05, min(_ATTEMPT_MAX_S, 3 * self.settings.ack_timeout_s, remaining))
                 try:
                     await self.bus.publish_acked(bus_key, obs, urgency=Urgency.DATA, deadline_s=window)
+                except MessageRefused as exc:  # perception gave up on it for good: sending again cannot help
+                    self.documents.mark_failed(obs.observation_id, f"perception could not process this observation "
+                                                                   f"({exc}); the dispatcher's T_max fallback decides")
+                    metrics.OBSERVATIONS.labels(status="failed").inc()
+                    return
                 except NotAcknowledged:
                     waited = time.monotonic() - started
                     if waited >= self.settings.edge_handoff_s:

@@ -12,6 +12,7 @@ import asyncio
 from fastapi import APIRouter
 
 from services.edge_capture.api import make_router
+from services.edge_capture.catchup import CatchUp
 from services.edge_capture.documents import DocumentStore
 from services.edge_capture.explainer import Explainer
 from services.edge_capture.intake import Limits
@@ -47,6 +48,7 @@ class EdgeComponent:
         self.intake_slots = asyncio.Semaphore(2)
         self.documents = DocumentStore(settings.edge_documents_max)
         self.pipeline = EdgePipeline(settings, bus, self.explainer, self.documents)
+        self.catchup = CatchUp(bus, self.documents, settings.edge_catchup_s)
         self.robot_side = RobotSide(split_endpoints(settings.edge_robots))
         self.extra_problems: list[Problem] = []  # e.g. a patrol source that would not open
         self._router: APIRouter | None = None
@@ -61,9 +63,11 @@ class EdgeComponent:
         self.bus.subscribe(all_robots(Topic.DECISION), Decision, self.documents.on_decision)
         self.bus.subscribe(all_robots(Topic.DELIVERY), Delivery, self.documents.on_delivery)
         self.robot_side.register(self.bus)
+        self.catchup.start()
         self.explainer.start_loading()
 
     async def stop(self) -> None:
+        await self.catchup.stop()
         await self.pipeline.stop()
         self.explainer.close()
 

@@ -6,15 +6,20 @@ bus (hybrid: the triage, then the final answer; after a High triage, which goes 
 dispatcher files the final answer as that same announcement, naming the triage's deliveries in
 `delivery_ids`); without it nothing is sent. The dispatcher stores
 the decision and publishes it (with the incident it was filed under) before it acknowledges the
-hand-off, so the route waits a moment for that answer and returns the filed decision. Should it not
-come within `DISPATCHER_ANSWER_S`, the route answers with the decision as the reasoner made it,
-`incident_id` null, and says so in `X-Sayso-Dispatch: unconfirmed` instead of hanging.
+hand-off, so the route waits a moment for that answer and returns the filed decision. The broadcast
+is a plain put, which zenoh drops while a link is down or a router restart's subscriptions settle;
+so when it has not come within `BROADCAST_WAIT_S`, the route asks the dispatcher's store for it
+(`services/dispatcher/lookup.py`) until `DISPATCHER_ANSWER_S`. Only if neither answers does the
+route return the decision as the reasoner made it, `incident_id` null, with
+`X-Sayso-Dispatch: unconfirmed`, instead of hanging.
 """
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
+import logging
+import time
 from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any
 
@@ -24,19 +29,23 @@ from services.reasoner.scene import SceneInput
 from services.reasoner.worker import deliver, event_for, llm_budget_s
 from shared import metrics
 from shared.bus import Bus, BusNotConnected, NotAcknowledged
-from shared.contracts import AssessmentRequest, Decision, Latency, Scene
+from shared.contracts import AssessmentRequest, Decision, DecisionRecord, Latency, Scene
 from shared.decide import make_decision
 from shared.http import GUARDED, ApiError, BodyLimit, limited_route
 from shared.ids import new_id
-from shared.keys import Topic, all_robots
+from shared.keys import Topic, all_robots, decision_lookup
 
 if TYPE_CHECKING:
     from services.reasoner.service import ReasonerComponent
 
 # How long, after the dispatcher acknowledged the assessment, to wait for the decision it filed.
-# It publishes that decision before acknowledging, so the answer is normally there within
-# milliseconds; the bound only matters when the decision key is not reaching this process.
-DISPATCHER_ANSWER_S = 1.0
+# It publishes that decision before acknowledging, so the broadcast normally arrives within
+# milliseconds; past BROADCAST_WAIT_S the route asks the dispatcher's store, every LOOKUP_EVERY_S.
+BROADCAST_WAIT_S = 0.15
+LOOKUP_EVERY_S = 0.2
+DISPATCHER_ANSWER_S = 5.0
+
+log = logging.getLogger("sayso.reasoner.api")
 
 DISPATCH_HEADER = "X-Sayso-Dispatch"  # filed | unconfirmed | off
 
@@ -61,12 +70,40 @@ class DispatcherAnswers:
         if waiting is None:
             return
         expected, future = waiting
-        # A hybrid High triage is dispatched too; its decision may arrive late. Take only the
-        # decision made from the final verdict (same hazard, k, source and message).
-        same = (decision.hazard, decision.criticality, decision.source, decision.message) == (
-            expected.hazard, expected.criticality, expected.source, expected.message)
-        if same and not future.done():
+        if files(expected, decision) and not future.done():
             future.set_result(decision)
+
+    async def confirm(self, bus: Bus, expected: Decision, future: asyncio.Future[Decision]) -> Decision | None:
+        """The decision the dispatcher filed: from the broadcast, else from its store (lookup)."""
+        with contextlib.suppress(TimeoutError):
+            return await asyncio.wait_for(asyncio.shield(future), BROADCAST_WAIT_S)
+        deadline = time.monotonic() + DISPATCHER_ANSWER_S - BROADCAST_WAIT_S
+        selector = decision_lookup([expected.observation_id], expected.robot_id)
+        while not future.done() and time.monotonic() < deadline:
+            try:
+                records = await bus.query(selector, DecisionRecord, timeout_s=min(1.0, DISPATCHER_ANSWER_S))
+            except BusNotConnected:
+                records = []
+            for _, record in records:
+                if files(expected, record.decision) and not future.done():
+                    log.info("decision for %s confirmed from the dispatcher's store (the broadcast did not "
+                             "arrive)", expected.observation_id)
+                    future.set_result(record.decision)
+            if not future.done():
+                with contextlib.suppress(TimeoutError):
+                    await asyncio.wait_for(asyncio.shield(future), LOOKUP_EVERY_S)
+        if future.done():
+            return future.result()
+        log.warning("the dispatcher acknowledged assessment %s but its filed decision could not be confirmed "
+                    "within %.0f s", expected.observation_id, DISPATCHER_ANSWER_S)
+        return None
+
+
+def files(expected: Decision, decision: Decision) -> bool:
+    """A hybrid High triage is dispatched too, and its decision may arrive late: only the decision made
+    from the final verdict (same hazard, k, source and message) answers the request."""
+    return (decision.hazard, decision.criticality, decision.source, decision.message) == (
+        expected.hazard, expected.criticality, expected.source, expected.message)
 
 
 def register_answers(bus: Bus) -> DispatcherAnswers:
@@ -104,7 +141,8 @@ def build_router(component: ReasonerComponent) -> APIRouter:
                     metrics.STAGE_SECONDS.labels(stage="llm").observe(verdict.elapsed_s)
                 if body.dispatch:
                     if verdict.final:
-                        filed = answers.expect(make_decision(event))
+                        expected = make_decision(event)
+                        filed = answers.expect(expected)
                     try:
                         await deliver(component.bus, event, deadline_s=settings.t_max_s)
                     except (NotAcknowledged, BusNotConnected) as exc:
@@ -117,10 +155,9 @@ def build_router(component: ReasonerComponent) -> APIRouter:
             if filed is None:
                 response.headers[DISPATCH_HEADER] = "off"
                 return decision.model_dump(mode="json")
-            with contextlib.suppress(TimeoutError):
-                decision = await asyncio.wait_for(asyncio.shield(filed), DISPATCHER_ANSWER_S)
-            response.headers[DISPATCH_HEADER] = "filed" if filed.done() else "unconfirmed"
-            return decision.model_dump(mode="json")
+            confirmed = await answers.confirm(component.bus, expected, filed)
+            response.headers[DISPATCH_HEADER] = "filed" if confirmed is not None else "unconfirmed"
+            return (confirmed or decision).model_dump(mode="json")
         finally:
             answers.forget(scene.observation_id)
 

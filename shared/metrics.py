@@ -38,6 +38,15 @@ QUEUE_DEPTH = Gauge("sayso_queue_depth", "Items waiting, by queue", ["queue"])
 MODEL_READY = Gauge("sayso_model_ready", "1 when a model is loaded and serving, else 0", ["model"])
 OBSERVATIONS = Counter("sayso_observations_total", "Observations by outcome at the edge", ["status"])
 REJECTED = Counter("sayso_rejected_total", "Requests rejected, by HTTP status", ["status"])
+ADMISSION = Counter(
+    "sayso_admission_total",
+    "HTTP admission by criticality (unknown: routes without one): admitted, shed_rate (429), shed_inflight (503), "
+    "over_rate_admitted (a Medium or High past its client's rate limit, let in)",
+    ["level", "outcome"],
+)
+AUTH_FAILURES = Counter(
+    "sayso_auth_failures_total", "Failed authentications: missing, wrong, locked_out (429)", ["outcome"]
+)
 LLM_REQUESTS = Counter("sayso_llm_requests_total", "LLM calls, by outcome", ["outcome"])
 ASSESSMENTS = Counter("sayso_assessments_total", "Assessments produced, by reasoner", ["source"])
 CAPTION_BATCH = Histogram(

@@ -30,6 +30,16 @@ class Settings(BaseSettings):
     rate_limit_per_s: float = Field(20.0, gt=0, description="Requests per second per client address")
     rate_limit_burst: int = Field(40, ge=1)
     max_inflight: int = Field(32, ge=1, description="Requests in progress before 503")
+    inflight_reserved: int = Field(
+        8, ge=0, description="Of SAYSO_MAX_INFLIGHT, slots only Medium and High assessments may take"
+    )
+    auth_failures_burst: int = Field(10, ge=1, description="Failed authentications per client address before 429")
+    auth_failures_per_s: float = Field(
+        0.1, gt=0, description="After the burst, one more failed authentication allowed per 1/this seconds"
+    )
+    max_clock_ahead_s: float = Field(
+        300.0, ge=0, description="A captured_at further than this in the future is refused (400)"
+    )
     max_event_streams: int = Field(
         64, ge=1, description="Open GET /v1/events streams before 503 (they do not count against max_inflight)"
     )

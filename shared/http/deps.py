@@ -1,0 +1,51 @@
+"""Annotated dependencies routes declare, as in the FastAPI project template: the settings, the
+caller's token, and validated ids.
+
+An id in a path or a query ends up in a zenoh key expression or a store lookup, so it is checked
+against `shared.ids.ID_PATTERN` before a route sees it. The pattern is documented in the OpenAPI
+document; the check itself is `check_id`'s, so a bad id is a 400 that names the bad characters.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+from fastapi import Depends, Path, Query
+
+from shared.http.auth import SettingsDep, TokenDep
+from shared.http.errors import ApiError
+from shared.ids import ID_PATTERN, InvalidId, check_id
+
+__all__ = ["IncidentId", "ObservationId", "OptionalRobotId", "OptionalZone", "RobotId", "SettingsDep", "SilenceId",
+           "TokenDep", "checked_id"]
+
+
+def checked_id(value: str, name: str) -> str:
+    try:
+        return check_id(value, name)
+    except InvalidId as exc:
+        raise ApiError(400, f"{exc}. Nothing was changed.", field=name) from exc
+
+
+def _path_id(name: str, what: str) -> Any:
+    def dependency(value: Annotated[str, Path(alias=name, description=what,
+                                               json_schema_extra={"pattern": ID_PATTERN})]) -> str:
+        return checked_id(value, name)
+
+    return Annotated[str, Depends(dependency)]
+
+
+def _query_id(name: str, what: str) -> Any:
+    def dependency(value: Annotated[str | None, Query(alias=name, description=what,
+                                                      json_schema_extra={"pattern": ID_PATTERN})] = None) -> str | None:
+        return checked_id(value, name) if value is not None else None
+
+    return Annotated[str | None, Depends(dependency)]
+
+
+ObservationId = _path_id("observation_id", "the id POST /v1/observations returned")
+IncidentId = _path_id("incident_id", "an incident id, as GET /v1/incidents lists them")
+RobotId = _path_id("robot_id", "the robot's id")
+SilenceId = _path_id("silence_id", "a silence id, as GET /v1/silences lists them")
+OptionalRobotId = _query_id("robot_id", "only this robot's")
+OptionalZone = _query_id("zone", "only this zone's")

@@ -90,8 +90,9 @@ class NotAcknowledged(TimeoutError):
     """No receiver acknowledged a message before its deadline."""
 
 
-class MessageRefused(ValueError):
-    """A receiver answered an acked message for good without handling it: sending again cannot help."""
+class MessageRefused(NotAcknowledged):
+    """A receiver answered an acked message for good without handling it: sending this same message
+    again cannot help. A NotAcknowledged, so a caller that only knows that one still fails safe."""
 
 
 class MessageRejected(MessageRefused):
@@ -431,7 +432,8 @@ class Bus:
                 metrics.BUS_REFUSED.labels(topic=topic, reason="dead").inc()
                 log.error("%s on %s failed in its receiver's handler too often; it is stored there as a dead "
                           "message and not sent again", type(message).__name__, key)
-                raise MessageDead(f"the receiver on {key} stored the message as dead (its handler kept failing)")
+                raise MessageDead(f"not acknowledged as handled on {key}: the receiver's handler kept failing for it, "
+                                  "so it is stored there as a dead message")
             metrics.BUS_RETRIES.labels(topic=topic).inc()
             if deadline_s is not None and time.monotonic() - started + delay > deadline_s:
                 raise NotAcknowledged(f"no acknowledgement for {key} within {deadline_s:.1f}s")

@@ -349,6 +349,9 @@ class AssessmentRequest(Strict):
     people_count: Annotated[int, Field(ge=0, le=100_000)] = 0
     vulnerable_present: bool = False
     dispatch: StrictBool = False  # true or false only: "yes" must not dispatch by accident (422)
+    # When the scene was seen (RFC 3339 with offset); default: when the request arrives. More than
+    # SAYSO_MAX_CLOCK_AHEAD_S in the future is refused (400).
+    captured_at: datetime | None = None
 
     def context(self) -> Context:
         return Context(
@@ -563,8 +566,19 @@ class NavHazard(Strict):
     active: bool = True
 
 
+def _one_of_each(*names: str) -> list[dict[str, object]]:
+    return [{"required": [n], "properties": {n: {"not": {"type": "null"}}}} for n in names]
+
+
 class SilenceRequest(Strict):
-    """Body of `POST /v1/silences`: mute deliveries matching all given matchers until an expiry."""
+    """Body of `POST /v1/silences`: mute deliveries matching all given matchers until an expiry.
+    The schema says what the route checks: at least one matcher, and exactly one of ends_at or
+    duration_s."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, json_schema_extra={"allOf": [
+        {"anyOf": _one_of_each("robot_id", "zone", "hazard")},
+        {"oneOf": _one_of_each("ends_at", "duration_s")},
+    ]})
 
     robot_id: SafeId | None = None
     zone: SafeId | None = None

@@ -6,17 +6,27 @@ from collections.abc import Callable
 from datetime import timedelta
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Query, Response
+from fastapi import APIRouter, Depends, Query, Response
 from fastapi.responses import StreamingResponse
+from pydantic import BaseModel
 
 from services.dispatcher.cap import build_cap
 from services.dispatcher.engine import Dispatcher
 from services.dispatcher.store import IncidentRow
-from shared.contracts import IncidentState, Silence, SilenceRequest
-from shared.http import GUARDED, STREAMING, ApiError
-from shared.ids import InvalidId, check_id, new_id
+from shared.contracts import Incident, IncidentState, Silence, SilenceRequest
+from shared.http import GUARDED, STREAMING, ApiError, error_responses
+from shared.http.deps import IncidentId, OptionalRobotId, OptionalZone, SilenceId
+from shared.ids import new_id
 
 CAP_MEDIA_TYPE = "application/cap+xml"
+
+
+class IncidentList(BaseModel):
+    incidents: list[Incident]
+
+
+class SilenceList(BaseModel):
+    silences: list[Silence]
 
 
 def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
@@ -32,51 +42,43 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
                            headers={"Retry-After": "1"})
         return d
 
+    DispatcherDep = Annotated[Dispatcher, Depends(ready)]
+
     def incident_or_404(d: Dispatcher, incident_id: str) -> IncidentRow:
-        try:
-            check_id(incident_id, "incident_id")
-        except InvalidId as exc:
-            raise ApiError(400, str(exc), field="incident_id") from exc
         row = d.store.incident(incident_id)
         if row is None:
             raise ApiError(404, f"No incident {incident_id!r}; list them with GET /v1/incidents.",
                            field="incident_id")
         return row
 
-    @router.get("/incidents")
+    @router.get("/incidents", response_model=None, responses={200: {"model": IncidentList}})
     async def list_incidents(
-        robot_id: str | None = None, zone: str | None = None, state: IncidentState | None = None,
-        limit: Annotated[int, Query(ge=1, le=1000)] = 100,
+        d: DispatcherDep, robot_id: OptionalRobotId = None, zone: OptionalZone = None,
+        state: IncidentState | None = None, limit: Annotated[int, Query(ge=1, le=1000)] = 100,
     ) -> dict[str, Any]:
-        d = ready()
-        for name, value in (("robot_id", robot_id), ("zone", zone)):
-            if value is not None:
-                try:
-                    check_id(value, name)
-                except InvalidId as exc:
-                    raise ApiError(400, str(exc), field=name) from exc
         rows = d.store.list_incidents(robot_id=robot_id, zone=zone, state=state.value if state else None,
                                       limit=limit)
         return {"incidents": [d.incident_document(r) for r in rows]}
 
-    @router.get("/incidents/{incident_id}")
-    async def get_incident(incident_id: str) -> dict[str, Any]:
-        d = ready()
+    @router.get("/incidents/{incident_id}", response_model=None, responses={200: {"model": Incident}})
+    async def get_incident(d: DispatcherDep, incident_id: IncidentId) -> dict[str, Any]:
         return d.incident_document(incident_or_404(d, incident_id))
 
-    @router.post("/incidents/{incident_id}/ack")
-    async def ack_incident(incident_id: str) -> dict[str, Any]:
-        d = ready()
+    @router.post("/incidents/{incident_id}/ack", response_model=None,
+                 responses={200: {"model": Incident}, **error_responses(409)})
+    async def ack_incident(d: DispatcherDep, incident_id: IncidentId) -> dict[str, Any]:
         row = incident_or_404(d, incident_id)
         if row.incident.state is IncidentState.RESOLVED:
-            raise ApiError(409, f"Incident {incident_id} is already resolved; there is nothing to acknowledge.")
+            raise ApiError(409, f"Incident {incident_id} is already resolved; there is nothing to acknowledge.",
+                           field="incident_id")
         if row.incident.state is IncidentState.ACKNOWLEDGED:
             return d.incident_document(row)  # a repeat ack changes nothing and announces nothing
         return d.incident_document(d.acknowledge(row))
 
-    @router.get("/incidents/{incident_id}/cap")
-    async def incident_cap(incident_id: str) -> Response:
-        d = ready()
+    @router.get("/incidents/{incident_id}/cap", response_class=Response,
+                responses={200: {"content": {CAP_MEDIA_TYPE: {"schema": {"type": "string"}}},
+                                 "description": "the incident as a CAP 1.2 alert (XML)"}})
+    async def incident_cap(d: DispatcherDep, incident_id: IncidentId) -> Response:
         row = incident_or_404(d, incident_id)
         found = d.store.latest_decision(incident_id)
         if found is None:
@@ -84,9 +86,11 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
         xml = build_cap(row.incident, found[1], sender=d.settings.cap_sender)
         return Response(xml, media_type=CAP_MEDIA_TYPE)
 
-    @streams.get("/events")
-    async def events() -> StreamingResponse:
-        d = ready()
+    @streams.get("/events", response_class=StreamingResponse,
+                 responses={200: {"content": {"text/event-stream": {"schema": {"type": "string"}}},
+                                  "description": "Server-Sent Events: `decision`, `delivery` and `incident` events "
+                                                 "with JSON data, and `: keepalive` comments"}})
+    async def events(d: DispatcherDep) -> StreamingResponse:
         subscriber = d.events.subscribe()
         if subscriber is None:
             raise ApiError(503, f"This server already has {d.events.clients} event streams open, its limit "
@@ -94,9 +98,8 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
                            headers={"Retry-After": "5"})
         return d.events.response(subscriber)
 
-    @router.post("/silences", status_code=201)
-    async def add_silence(body: SilenceRequest) -> dict[str, Any]:
-        d = ready()
+    @router.post("/silences", status_code=201, response_model=None, responses={201: {"model": Silence}})
+    async def add_silence(d: DispatcherDep, body: SilenceRequest) -> dict[str, Any]:
         if body.robot_id is None and body.zone is None and body.hazard is None:
             raise ApiError(400, "A silence needs at least one matcher: robot_id, zone or hazard.")
         if (body.ends_at is None) == (body.duration_s is None):
@@ -117,14 +120,12 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
         d.add_silence(silence)
         return silence.model_dump(mode="json")
 
-    @router.get("/silences")
-    async def list_silences() -> dict[str, Any]:
-        d = ready()
+    @router.get("/silences", response_model=None, responses={200: {"model": SilenceList}})
+    async def list_silences(d: DispatcherDep) -> dict[str, Any]:
         return {"silences": [s.model_dump(mode="json") for s in d.active_silences()]}
 
-    @router.delete("/silences/{silence_id}", status_code=204)
-    async def delete_silence(silence_id: str) -> Response:
-        d = ready()
+    @router.delete("/silences/{silence_id}", status_code=204, response_class=Response)
+    async def delete_silence(d: DispatcherDep, silence_id: SilenceId) -> Response:
         if not d.remove_silence(silence_id):
             raise ApiError(404, f"No silence {silence_id!r}; list them with GET /v1/silences.", field="silence_id")
         return Response(status_code=204)

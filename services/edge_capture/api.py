@@ -23,8 +23,9 @@ from starlette.datastructures import FormData
 from services.edge_capture.intake import IntakeError, decode_image
 from services.edge_capture.pipeline import Capture, Overloaded
 from shared import metrics
-from shared.contracts import Context
-from shared.http import GUARDED, ApiError, BodyLimit, limited_route
+from shared.contracts import Context, ObservationDocument
+from shared.http import GUARDED, ApiError, BodyLimit, check_captured_at, limited_route
+from shared.http.deps import ObservationId, RobotId
 from shared.ids import InvalidId, check_id
 
 if TYPE_CHECKING:
@@ -74,6 +75,7 @@ def make_router(edge: EdgeComponent) -> APIRouter:
                                                 "for its deliveries (up to SAYSO_EDGE_WAIT_DELIVERIES_S)")] = False,
     ) -> JSONResponse:
         _check_form_fields(await request.form())  # parsed already: FastAPI read the fields from it
+        check_captured_at(captured_at, edge.settings)
         capture = _capture_from_fields(
             robot_id, zone, location_type, people_count, vulnerable_present, caption, captured_at
         )
@@ -115,9 +117,9 @@ def make_router(edge: EdgeComponent) -> APIRouter:
                 await asyncio.wait_for(entry.scene_seen.wait(), timeout=SCENE_GRACE_S)
         return JSONResponse(entry.document().model_dump(mode="json"), 200, headers=headers)
 
-    @router.get("/v1/observations/{observation_id}", dependencies=GUARDED, summary="An observation document")
-    async def get_observation(observation_id: str) -> JSONResponse:
-        _safe(observation_id, "observation_id")
+    @router.get("/v1/observations/{observation_id}", dependencies=GUARDED, summary="An observation document",
+                response_model=None, responses={200: {"model": ObservationDocument}})
+    async def get_observation(observation_id: ObservationId) -> JSONResponse:
         entry = edge.documents.get(observation_id)
         if entry is None:
             raise ApiError(
@@ -134,8 +136,7 @@ def make_router(edge: EdgeComponent) -> APIRouter:
         dependencies=GUARDED,
         summary="The robot's current speech, visual, alarm and navigation state (nearby channels)",
     )
-    async def robot_alerts(robot_id: str) -> JSONResponse:
-        _safe(robot_id, "robot_id")
+    async def robot_alerts(robot_id: RobotId) -> JSONResponse:
         return JSONResponse(edge.robot_side.view(robot_id))
 
     return router

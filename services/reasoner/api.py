@@ -23,17 +23,20 @@ import time
 from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any
 
-from fastapi import APIRouter, Response
+from fastapi import APIRouter, Request, Response
 
+from services.reasoner.guard import k_of
+from services.reasoner.rules import RulesReasoner
 from services.reasoner.scene import SceneInput
 from services.reasoner.worker import deliver, event_for, llm_budget_s
 from shared import metrics
-from shared.bus import Bus, BusNotConnected, NotAcknowledged
+from shared.bus import Bus, BusNotConnected, MessageRefused, NotAcknowledged
 from shared.contracts import AssessmentRequest, Decision, DecisionRecord, Latency, Scene
 from shared.decide import make_decision
-from shared.http import GUARDED, ApiError, BodyLimit, limited_route
+from shared.http import AUTHENTICATED, ApiError, BodyLimit, admitted, check_captured_at, limited_route
 from shared.ids import new_id
 from shared.keys import Topic, all_robots, decision_lookup
+from shared.policy import Level
 
 if TYPE_CHECKING:
     from services.reasoner.service import ReasonerComponent
@@ -112,6 +115,15 @@ def register_answers(bus: Bus) -> DispatcherAnswers:
     return answers
 
 
+def triage_level(inp: SceneInput) -> Level:
+    """The criticality k the rules alone give a caption (< 1 ms, no model, no network): what admission
+    ranks the request by before any work is done. The reasoner's answer may still raise it."""
+    return k_of(_ADMISSION_RULES.assess(inp))
+
+
+_ADMISSION_RULES = RulesReasoner()  # without the semantic backstop: admission must never run a model
+
+
 def build_router(component: ReasonerComponent) -> APIRouter:
     # A request is a caption (≤ 2000 characters) and a few context fields; the body is counted as it
     # streams in and refused with 413 past SAYSO_MAX_BODY_BYTES, Content-Length or not.
@@ -122,18 +134,28 @@ def build_router(component: ReasonerComponent) -> APIRouter:
     # Declared now, so the subscription is in place before the first `dispatch: true` request.
     answers = register_answers(component.bus)
 
-    @router.post("/v1/assessments", dependencies=GUARDED)
-    async def create_assessment(body: AssessmentRequest, response: Response) -> dict[str, Any]:
+    # Admission is by criticality (shared.http.limits): only the token is checked before the body is
+    # read, then the rules triage ranks the request, and a Medium or High is never refused.
+    @router.post("/v1/assessments", dependencies=AUTHENTICATED, response_model=None,
+                 summary="Assess a captioned scene; with dispatch: true, deliver it and answer with the incident",
+                 responses={200: {"model": Decision, "description": "the decision document; X-Sayso-Dispatch says "
+                                  "filed (with its incident), unconfirmed or off"}})
+    async def create_assessment(request: Request, body: AssessmentRequest, response: Response) -> dict[str, Any]:
+        check_captured_at(body.captured_at, component.settings)
         inp = SceneInput.build(body.caption, body.context())
         if not inp.caption:
             raise ApiError(400, "caption is empty once control characters are removed; send the words "
                                 "that describe the scene.", field="caption")
+        async with admitted(request, triage_level(inp)):
+            return await assess(body, inp, response)
+
+    async def assess(body: AssessmentRequest, inp: SceneInput, response: Response) -> dict[str, Any]:
         scene = Scene(observation_id=new_id(), robot_id=body.robot_id, context=body.context(),
-                      captured_at=datetime.now(UTC), caption=inp.caption, caption_source="client",
-                      latency=Latency())
+                      captured_at=body.captured_at or datetime.now(UTC), caption=inp.caption,
+                      caption_source="client", latency=Latency())
         settings = component.settings
         last = None
-        filed: asyncio.Future[Decision] | None = None
+        filed: tuple[Decision, asyncio.Future[Decision]] | None = None
         try:
             async for verdict in component.engine.run(inp, llm_budget_s(settings.t_max_s, scene.latency)):
                 event = event_for(scene, verdict, dispatch=body.dispatch)
@@ -142,9 +164,13 @@ def build_router(component: ReasonerComponent) -> APIRouter:
                 if body.dispatch:
                     if verdict.final:
                         expected = make_decision(event)
-                        filed = answers.expect(expected)
+                        filed = (expected, answers.expect(expected))
                     try:
                         await deliver(component.bus, event, deadline_s=settings.t_max_s)
+                    except MessageRefused as exc:
+                        raise ApiError(503, f"The dispatcher could not file this assessment ({exc}); it is kept "
+                                            "there as a dead bus message for the operator. Retry later.",
+                                       headers={"Retry-After": "5"}) from exc
                     except (NotAcknowledged, BusNotConnected) as exc:
                         raise ApiError(503, "The dispatcher did not acknowledge the assessment in time, so "
                                             "it was not delivered; check /readyz (bus, dispatcher) and retry.",
@@ -155,7 +181,7 @@ def build_router(component: ReasonerComponent) -> APIRouter:
             if filed is None:
                 response.headers[DISPATCH_HEADER] = "off"
                 return decision.model_dump(mode="json")
-            confirmed = await answers.confirm(component.bus, expected, filed)
+            confirmed = await answers.confirm(component.bus, *filed)
             response.headers[DISPATCH_HEADER] = "filed" if confirmed is not None else "unconfirmed"
             return (confirmed or decision).model_dump(mode="json")
         finally:

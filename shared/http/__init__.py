@@ -13,6 +13,7 @@ Everything is importable from `shared.http` as before the split.
 from shared.http.app import AUTHENTICATED, GUARDED, STREAMING, Component, Problem, build_app
 from shared.http.auth import SettingsDep, TokenDep, require_token, settings_of, token_required
 from shared.http.bodies import BODY_LIMIT_SCOPE_KEY, BodyLimit, BodyLimitMiddleware, BodyTooLarge, limited_route
+from shared.http.deps import check_captured_at, checked_id
 from shared.http.errors import (
     ApiError,
     ErrorBody,
@@ -25,9 +26,36 @@ from shared.http.errors import (
 from shared.http.limits import Admission, RateLimiter, TokenBuckets, admitted, bounded, client_address, rate_limit
 
 __all__ = [
-    "AUTHENTICATED", "BODY_LIMIT_SCOPE_KEY", "GUARDED", "STREAMING", "Admission", "ApiError", "BodyLimit",
-    "BodyLimitMiddleware", "BodyTooLarge", "Component", "ErrorBody", "Problem", "RateLimiter", "SettingsDep",
-    "TokenBuckets", "TokenDep", "admitted", "bounded", "build_app", "client_address", "error_body",
-    "error_responses", "install_error_handlers", "is_schema_error", "limited_route", "rate_limit",
-    "require_token", "settings_of", "token_required", "validation_error",
+    "AUTHENTICATED",
+    "BODY_LIMIT_SCOPE_KEY",
+    "GUARDED",
+    "STREAMING",
+    "Admission",
+    "ApiError",
+    "BodyLimit",
+    "BodyLimitMiddleware",
+    "BodyTooLarge",
+    "Component",
+    "ErrorBody",
+    "Problem",
+    "RateLimiter",
+    "SettingsDep",
+    "TokenBuckets",
+    "TokenDep",
+    "admitted",
+    "bounded",
+    "build_app",
+    "check_captured_at",
+    "checked_id",
+    "client_address",
+    "error_body",
+    "error_responses",
+    "install_error_handlers",
+    "is_schema_error",
+    "limited_route",
+    "rate_limit",
+    "require_token",
+    "settings_of",
+    "token_required",
+    "validation_error",
 ]

@@ -17,11 +17,14 @@ from typing import Annotated, ClassVar, Literal
 from pydantic import (
     AfterValidator,
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
+    JsonValue,
     StrictBool,
     model_validator,
 )
+from pydantic_core import PydanticCustomError
 
 from shared import policy
 from shared.ids import SafeId, new_id
@@ -100,7 +103,12 @@ def _check_hazard(value: str) -> str:
     return value
 
 
-HazardName = Annotated[str, AfterValidator(_check_hazard)]
+def _hazard_schema(schema: dict[str, JsonValue]) -> None:
+    hazards: list[JsonValue] = [*sorted(known_hazards())]
+    schema["enum"] = hazards  # read when the schema is built: a site's own hazards too
+
+
+HazardName = Annotated[str, AfterValidator(_check_hazard), Field(json_schema_extra=_hazard_schema)]
 
 
 class Source(StrEnum):
@@ -174,6 +182,7 @@ def _finite(value: float) -> float:
 Seconds = Annotated[float, Field(ge=0), AfterValidator(_finite)]
 RiskScore = Annotated[float, Field(ge=0, le=10), AfterValidator(_finite)]
 Share = Annotated[float, Field(ge=0, le=1), AfterValidator(_finite)]
+LOCATION_TYPE_PATTERN = r"^[A-Za-z0-9 _.-]{1,64}$"
 LocationType = Annotated[
     str,
     Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9 _.-]+$"),
@@ -339,6 +348,20 @@ class AssessmentEvent(Strict):
     latency: Latency = Field(default_factory=Latency)
 
 
+def _rfc3339_text(value: object) -> object:
+    """A time in a JSON request is RFC 3339 text (as the schema says), not a number read as a Unix time."""
+    if value is not None and not isinstance(value, str | datetime):
+        raise PydanticCustomError("datetime_type", "must be RFC 3339 text such as 2026-05-01T12:00:00Z")
+    return value
+
+
+def _json_integer(value: object) -> object:
+    """A JSON integer (160 or 160.0, as JSON Schema reads them), never text or a boolean."""
+    if isinstance(value, str | bool):
+        raise PydanticCustomError("int_type", "must be a JSON integer, not text or a boolean")
+    return value
+
+
 class AssessmentRequest(Strict):
     """Body of `POST /v1/assessments`: a client that brings its own caption."""
 
@@ -346,12 +369,13 @@ class AssessmentRequest(Strict):
     zone: SafeId
     location_type: LocationType
     caption: Annotated[str, Field(min_length=1, max_length=2000)]
-    people_count: Annotated[int, Field(ge=0, le=100_000)] = 0
-    vulnerable_present: bool = False
+    # Strict: JSON numbers and booleans as the schema says (0 is not false, "3" is not 3).
+    people_count: Annotated[int, BeforeValidator(_json_integer), Field(ge=0, le=100_000)] = 0
+    vulnerable_present: StrictBool = False
     dispatch: StrictBool = False  # true or false only: "yes" must not dispatch by accident (422)
     # When the scene was seen (RFC 3339 with offset); default: when the request arrives. More than
     # SAYSO_MAX_CLOCK_AHEAD_S in the future is refused (400).
-    captured_at: datetime | None = None
+    captured_at: Annotated[datetime | None, BeforeValidator(_rfc3339_text)] = None
 
     def context(self) -> Context:
         return Context(
@@ -566,7 +590,7 @@ class NavHazard(Strict):
     active: bool = True
 
 
-def _one_of_each(*names: str) -> list[dict[str, object]]:
+def _one_of_each(*names: str) -> list[JsonValue]:
     return [{"required": [n], "properties": {n: {"not": {"type": "null"}}}} for n in names]
 
 

@@ -10,7 +10,7 @@ import re
 import uuid
 from typing import Annotated
 
-from pydantic import AfterValidator
+from pydantic import AfterValidator, Field
 
 ID_PATTERN = r"^[A-Za-z0-9_-]{1,64}$"
 _ID_RE = re.compile(ID_PATTERN)
@@ -40,7 +40,9 @@ def _pydantic_check(value: str) -> str:
     return check_id(value)
 
 
-SafeId = Annotated[str, AfterValidator(_pydantic_check)]
+# The pattern is documented in JSON schemas (OpenAPI) and checked by `check_id`, whose sentence names the
+# bad characters.
+SafeId = Annotated[str, AfterValidator(_pydantic_check), Field(json_schema_extra={"pattern": ID_PATTERN})]
 """A robot id, zone, observation id or incident id: `^[A-Za-z0-9_-]{1,64}$`."""
 
 

@@ -1,6 +1,8 @@
 """The dispatcher's HTTP routes: incidents, acknowledgement, CAP, silences and the event stream."""
 
-from __future__ import annotations
+# No `from __future__ import annotations` here: FastAPI reads these dependencies' annotations at run time,
+# and they name values local to the functions that build them.
+
 
 from collections.abc import Callable
 from datetime import timedelta
@@ -113,7 +115,7 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
         else:
             assert body.duration_s is not None
             ends_at = now + timedelta(seconds=body.duration_s)
-        if ends_at <= now:
+        if body.ends_at is not None and ends_at <= now:  # a duration > 0 always ends after now
             raise ApiError(400, "ends_at is in the past; a silence must end in the future.", field="ends_at")
         silence = Silence(silence_id=new_id(), robot_id=body.robot_id, zone=body.zone, hazard=body.hazard,
                           starts_at=now, ends_at=ends_at, comment=body.comment)

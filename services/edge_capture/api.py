@@ -23,10 +23,10 @@ from starlette.datastructures import FormData
 from services.edge_capture.intake import IntakeError, decode_image
 from services.edge_capture.pipeline import Capture, Overloaded
 from shared import metrics
-from shared.contracts import Context, ObservationDocument
+from shared.contracts import LOCATION_TYPE_PATTERN, Context, ObservationDocument
 from shared.http import GUARDED, ApiError, BodyLimit, check_captured_at, limited_route
 from shared.http.deps import ObservationId, RobotId
-from shared.ids import InvalidId, check_id
+from shared.ids import ID_PATTERN, InvalidId, check_id
 
 if TYPE_CHECKING:
     from services.edge_capture.service import EdgeComponent
@@ -64,9 +64,9 @@ def make_router(edge: EdgeComponent) -> APIRouter:
     async def post_observation(
         request: Request,
         image: Annotated[UploadFile, File(description="JPEG or PNG; the format is read from the content")],
-        robot_id: Annotated[str, Form()],
-        zone: Annotated[str, Form()],
-        location_type: Annotated[str, Form()],
+        robot_id: Annotated[str, Form(json_schema_extra={"pattern": ID_PATTERN})],
+        zone: Annotated[str, Form(json_schema_extra={"pattern": ID_PATTERN})],
+        location_type: Annotated[str, Form(json_schema_extra={"pattern": LOCATION_TYPE_PATTERN})],
         people_count: Annotated[int, Form()] = 0,
         vulnerable_present: Annotated[bool, Form()] = False,
         caption: Annotated[str | None, Form(description="skips captioning")] = None,

@@ -150,7 +150,28 @@ def build_app(
 
     for c in components:
         app.include_router(c.router(), responses=error_responses())
+    _document_closed_forms(app)
     return app
+
+
+def _document_closed_forms(app: FastAPI) -> None:
+    """Multipart routes refuse fields they do not read (422), as JSON bodies do: say so in their schema."""
+    build = app.openapi
+
+    def openapi() -> dict[str, Any]:
+        if app.openapi_schema is not None:
+            return app.openapi_schema
+        schema = build()
+        components = schema.get("components", {}).get("schemas", {})
+        for operations in schema.get("paths", {}).values():
+            for operation in operations.values():
+                content = (operation.get("requestBody") or {}).get("content", {})
+                ref = content.get("multipart/form-data", {}).get("schema", {}).get("$ref", "")
+                if ref.rsplit("/", 1)[-1] in components:
+                    components[ref.rsplit("/", 1)[-1]]["additionalProperties"] = False
+        return schema
+
+    app.openapi = openapi  # type: ignore[method-assign]
 
 
 def state_of(request: Request, name: str) -> Any:

@@ -6,7 +6,9 @@ against `shared.ids.ID_PATTERN` before a route sees it. The pattern is documente
 document; the check itself is `check_id`'s, so a bad id is a 400 that names the bad characters.
 """
 
-from __future__ import annotations
+# No `from __future__ import annotations` here: FastAPI reads these dependencies' annotations at run time,
+# and they name values local to the functions that build them.
+
 
 from datetime import UTC, datetime
 from typing import Annotated, Any

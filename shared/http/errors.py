@@ -9,6 +9,7 @@ follows) is a schema error, 422.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from typing import Any
 
@@ -182,9 +183,21 @@ def install_error_handlers(app: FastAPI, routes_listed_at: Any = None) -> None:
         elif status == 404 and detail == "Not Found":
             listed = routes_listed_at(request) if routes_listed_at is not None else "GET /docs"
             detail = f"There is no route {where}; the routes are listed at {listed} on this server."
-        elif status == 405 and detail == "Method Not Allowed":
-            headers = {k.lower(): v for k, v in (getattr(exc, "headers", None) or {}).items()}
-            allowed = headers.get("allow", "")
+        headers = dict(getattr(exc, "headers", None) or {})
+        if status == 405 and detail == "Method Not Allowed":
+            # Starlette names the methods of the first route that matched the path; a path served by
+            # several routes (GET and POST /v1/silences) allows all of theirs.
+            allowed = ", ".join(allowed_methods(request)) or headers.get("allow", headers.get("Allow", ""))
+            headers = {k: v for k, v in headers.items() if k.lower() != "allow"} | {"Allow": allowed}
             detail = f"{where} is not allowed" + (f"; use {allowed}." if allowed else ".")
         metrics.REJECTED.labels(status=str(status)).inc()
-        return JSONResponse(error_body(status, detail, field), status, headers=getattr(exc, "headers", None))
+        return JSONResponse(error_body(status, detail, field), status, headers=headers or None)
+
+
+def allowed_methods(request: Request) -> list[str]:
+    """The methods the OpenAPI document lists for the path template the request's path matches."""
+    methods: set[str] = set()
+    for template, operations in request.app.openapi().get("paths", {}).items():
+        if re.fullmatch(re.sub(r"\\\{[^/]+?\\\}", "[^/]+", re.escape(template)), request.url.path):
+            methods |= {m.upper() for m in operations if m.upper() not in ("HEAD", "OPTIONS", "PARAMETERS")}
+    return sorted(methods)

@@ -105,7 +105,14 @@ def build_server_app(names: Sequence[str], settings: Any) -> Any:
 
     def bus_problems() -> list[Problem]:
         status = bus.status()
-        return [Problem("bus", status, fatal=not bus.connected)] if status else []
+        found = [Problem("bus", status, fatal=not bus.connected)] if status else []
+        if bus.dead.count and bus.dead.latest is not None:  # not fatal: the bus goes on; an operator should look
+            where = bus.dead.path or "memory"
+            found.append(Problem("bus", f"{bus.dead.count} dead bus messages since start, kept in {where} (latest: "
+                                        f"{bus.dead.latest.summary()})"))
+        if bus.dead.problem:
+            found.append(Problem("bus", bus.dead.problem))
+        return found
 
     app = build_app(
         components,

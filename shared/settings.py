@@ -31,7 +31,7 @@ class Settings(BaseSettings):
     rate_limit_burst: int = Field(40, ge=1)
     max_inflight: int = Field(32, ge=1, description="Requests in progress before 503")
     inflight_reserved: int = Field(
-        8, ge=0, description="Of SAYSO_MAX_INFLIGHT, slots only Medium and High assessments may take"
+        8, ge=0, description="Slots beyond SAYSO_MAX_INFLIGHT that only Medium and High assessments may take"
     )
     auth_failures_burst: int = Field(10, ge=1, description="Failed authentications per client address before 429")
     auth_failures_per_s: float = Field(

@@ -112,7 +112,7 @@ def build_app(
     app.state.settings = settings
     app.state.rate_limiter = TokenBuckets(settings.rate_limit_per_s, settings.rate_limit_burst)
     app.state.auth_failures = TokenBuckets(settings.auth_failures_per_s, settings.auth_failures_burst)
-    app.state.admission = Admission(settings.max_inflight, settings.inflight_reserved)
+    app.state.admission = Admission(settings.max_inflight + settings.inflight_reserved, settings.inflight_reserved)
     install_error_handlers(app, routes_listed_at=lambda _request: (
         "GET /openapi.json (with the bearer token)" if protected else "GET /docs"))
     app.add_middleware(BodyLimitMiddleware, default=BodyLimit(

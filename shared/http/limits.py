@@ -2,10 +2,10 @@
 request's criticality is known before it runs, Highs and Mediums first.
 
 - `rate_limit` (SAYSO_RATE_LIMIT_PER_S, bursts of SAYSO_RATE_LIMIT_BURST per address): 429.
-- `Admission` holds SAYSO_MAX_INFLIGHT slots. A request of unknown level (every route but
-  `POST /v1/assessments`) or a Low takes one only while fewer than the Low share
-  (SAYSO_MAX_INFLIGHT − SAYSO_INFLIGHT_RESERVED) are in use and no Medium or High is waiting, else it
-  is shed at once: 503 with Retry-After. A Medium or High is never refused by either bound: it takes
+- `Admission` holds SAYSO_MAX_INFLIGHT + SAYSO_INFLIGHT_RESERVED slots. A request of unknown level
+  (every route but `POST /v1/assessments`) or a Low takes one only while fewer than SAYSO_MAX_INFLIGHT
+  are in use and no Medium or High is waiting, else it is shed at once: 503 with Retry-After.
+  A Medium or High is never refused by either bound: it takes
   a free slot, the reserved ones included, or waits for the next one to be released, ahead of
   everything else (Highs before Mediums, each in arrival order). It still spends a rate-limit token
   when its client has one, so a client cannot dodge its limit for the Lows it sends.
@@ -157,8 +157,8 @@ async def admitted(request: Request, level: Level | None) -> AsyncIterator[None]
         await gate.acquire(level)
     except Full:
         metrics.ADMISSION.labels(level=_label(level), outcome="shed_inflight").inc()
-        raise ApiError(503, "The server is at its limit of requests in progress (SAYSO_MAX_INFLIGHT, of which "
-                            "SAYSO_INFLIGHT_RESERVED are kept for Medium and High reports); retry shortly.",
+        raise ApiError(503, "The server is at its limit of requests in progress (SAYSO_MAX_INFLIGHT; "
+                            "SAYSO_INFLIGHT_RESERVED more are kept for Medium and High reports); retry shortly.",
                        headers={"Retry-After": "1"}) from None
     metrics.ADMISSION.labels(level=_label(level), outcome="admitted").inc()
     try:

@@ -8,7 +8,7 @@ message itself is kept here with the error: in a small SQLite table (SAYSO_BUS_D
 SAYSO_DB_PATH by default), opened on the first dead message only, bounded to the newest
 `MAX_ROWS`. When the file cannot be written the store keeps the newest ones in memory and says so.
 
-`sayso dead-messages` lists them; `/readyz` names the count and the latest; the metrics
+`read_dead_messages()` (or sqlite3) lists them; `/readyz` names the count and the latest; the metrics
 `sayso_bus_dead_messages_total{topic,reason}` count them.
 """
 

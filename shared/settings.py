@@ -30,6 +30,16 @@ class Settings(BaseSettings):
     rate_limit_per_s: float = Field(20.0, gt=0, description="Requests per second per client address")
     rate_limit_burst: int = Field(40, ge=1)
     max_inflight: int = Field(32, ge=1, description="Requests in progress before 503")
+    inflight_reserved: int = Field(
+        8, ge=0, description="Slots beyond SAYSO_MAX_INFLIGHT that only Medium and High assessments may take"
+    )
+    auth_failures_burst: int = Field(10, ge=1, description="Failed authentications per client address before 429")
+    auth_failures_per_s: float = Field(
+        0.1, gt=0, description="After the burst, one more failed authentication allowed per 1/this seconds"
+    )
+    max_clock_ahead_s: float = Field(
+        300.0, ge=0, description="A captured_at further than this in the future is refused (400)"
+    )
     max_event_streams: int = Field(
         64, ge=1, description="Open GET /v1/events streams before 503 (they do not count against max_inflight)"
     )
@@ -46,6 +56,16 @@ class Settings(BaseSettings):
     zenoh_retry_max_ms: int = Field(500, ge=10, description="Longest reconnect delay (zenoh: 4000)")
     zenoh_config_file: Path | None = None
     ack_timeout_s: float = Field(1.0, gt=0, description="Wait for one acknowledgement before retrying")
+    bus_handler_attempts: int = Field(
+        3, ge=1, le=100, description="A bus handler that fails this often for one message: it is stored as dead"
+    )
+    bus_handler_timeout_s: float = Field(
+        5.0, gt=0, description="One bus handler run past this counts as a failed attempt"
+    )
+    bus_dead_path: Path | None = Field(
+        None, description="SQLite file of this process's dead bus messages; default: sayso-bus-dead.db beside "
+        "SAYSO_DB_PATH"
+    )
 
     # --- models ----------------------------------------------------------------------------------
     captioner: str = "Salesforce/blip-image-captioning-base"
@@ -75,6 +95,9 @@ class Settings(BaseSettings):
     edge_documents_max: int = Field(10_000, ge=1, description="Observation documents kept in memory")
     edge_pending_max: int = Field(256, ge=1, description="Observations awaiting a bus ack before 503")
     edge_handoff_s: float = Field(300.0, gt=0, description="Retry an unacknowledged observation this long")
+    edge_catchup_s: float = Field(
+        600.0, ge=0, description="Ask the dispatcher for a decision or delivery outcome the edge missed, this long"
+    )
     edge_wait_deliveries_s: float = Field(
         2.0, ge=0, description="?wait=true: after the decision, wait this long for its deliveries to settle"
     )

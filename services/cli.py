@@ -182,11 +182,13 @@ def make_parser() -> argparse.ArgumentParser:
     serve.add_argument("service", choices=SERVICES)
     serve.add_argument("--host", default=os.environ.get("SAYSO_HOST", "0.0.0.0"))
     serve.add_argument("--port", type=int, default=None, help="default: edge 8001, perception 8002, ...")
-    serve.add_argument("--source", default=None, help="edge only: camera:0 | folder:PATH | video:PATH")
+    serve.add_argument("--source", default=None, help="edge only: camera:0 | folder:PATH | video:PATH | ros2:/TOPIC")
     serve.add_argument("--fps", type=float, default=1.0, help="edge only: frames per second from --source")
     serve.add_argument("--robot", default=None, help="edge only: robot id for --source frames")
     serve.add_argument("--zone", default=None, help="edge only: zone for --source frames")
     serve.add_argument("--location-type", default=None, help="edge only: location type for --source frames")
+    serve.add_argument("--ros2-config", default=None, help="edge only, ros2: sources: the robot's YAML / JSON "
+                       "config (namespace, zone, site map; default SAYSO_ROS2_CONFIG)")
     serve.set_defaults(func=cmd_serve_dispatch)
 
     router = sub.add_parser("router", help="a zenoh router in Python, for hosts without zenohd")
@@ -224,6 +226,7 @@ def cmd_serve_dispatch(args: argparse.Namespace) -> int:
                 *([f"--robot={args.robot}"] if args.robot else []),
                 *([f"--zone={args.zone}"] if args.zone else []),
                 *([f"--location-type={args.location_type}"] if args.location_type else []),
+                *([f"--ros2-config={args.ros2_config}"] if args.ros2_config else []),
             ],
         )
     return cmd_serve(args)

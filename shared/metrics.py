@@ -52,6 +52,13 @@ BUS_MESSAGES = Counter("sayso_bus_messages_total", "Bus messages, by topic and d
 BUS_RETRIES = Counter("sayso_bus_retries_total", "Acknowledged publishes that had to be retried", ["topic"])
 BUS_INVALID = Counter("sayso_bus_invalid_total", "Bus messages dropped as invalid", ["topic"])
 INCIDENTS = Counter("sayso_incidents_total", "Incident transitions", ["kind"])
+ROS2_FRAMES = Counter(
+    "sayso_ros2_frames_total",
+    "ROS 2 camera samples at the edge, by outcome: accepted, superseded (a newer one arrived before the patrol "
+    "rate allowed another), invalid (skipped: wrong encoding, truncated, too large), overloaded",
+    ["outcome"],
+)
+ROS2_MESSAGES = Counter("sayso_ros2_messages_total", "ROS 2 messages the edge published, by topic", ["topic"])
 
 
 def observe_stages(latency: object) -> None:

@@ -79,6 +79,25 @@ class Settings(BaseSettings):
         2.0, ge=0, description="?wait=true: after the decision, wait this long for its deliveries to settle"
     )
 
+    # --- ROS 2 (`sayso serve edge --source ros2:/TOPIC`; docs/ros2.md) -------------------------
+    ros2_transport: Literal["bridge", "rmw_zenoh"] = Field(
+        "bridge", description="How ROS 2 reaches Zenoh: zenoh-bridge-ros2dds key mapping, or rmw_zenoh's own keys"
+    )
+    ros2_namespace: str = Field(
+        "", description="The robot's ROS 2 namespace (the bridge's --namespace); empty: the ROS 2 config's, else /"
+    )
+    ros2_domain_id: int = Field(0, ge=0, le=232, description="ROS_DOMAIN_ID, the first chunk of rmw_zenoh keys")
+    ros2_distro: Literal["humble", "jazzy", "kilted"] = Field(
+        "humble", description="Message definitions, and rmw_zenoh type hashes (none on humble)"
+    )
+    ros2_config: Path | None = Field(
+        None, description="The robot's ROS 2 config (YAML or JSON): namespace, zone, location type, site map"
+    )
+    ros2_zenoh_connect: str = Field(
+        "", description="Endpoints of the bridge or rmw_zenoh router; empty (and no listen): SAYSO_ZENOH_CONNECT"
+    )
+    ros2_zenoh_listen: str = Field("", description="Endpoints the ROS 2 session listens on (a bridge connects here)")
+
     # --- reasoner --------------------------------------------------------------------------------
     reasoner: ReasonerName | None = Field(
         None, description="Default: hybrid when an LLM is configured, else the best local reasoner"

@@ -1,9 +1,12 @@
-"""`sayso serve edge --source camera:0|folder:PATH|video:PATH --fps F`: the edge app plus a capture
-loop that turns frames from a patrol source into observations, at F frames per second.
+"""`sayso serve edge --source camera:0|folder:PATH|video:PATH|ros2:/TOPIC --fps F`: the edge app plus a
+capture loop that turns frames from a patrol source into observations, at F frames per second.
 
 - `camera:N` (or `camera:/dev/videoN`, `camera:rtsp://...`): OpenCV VideoCapture, runs until stopped.
 - `folder:PATH`: every JPEG / PNG in the folder (decided by content, sorted by name), once.
 - `video:PATH`: a video file, sampled at F frames per second of video time, once.
+- `ros2:/TOPIC`: a ROS 2 camera topic over Zenoh (CompressedImage when the name ends in `compressed`,
+  else Image), the newest frame at F frames per second, until stopped; hazards go back to the robot as
+  ROS 2 messages (services/edge_capture/ros2/, docs/ros2.md).
 Frames go through the same normalisation and Grad-CAM as uploads. When the bus backs up, a patrol
 drops frames (it never queues without bound); a frame that fails intake is skipped and logged.
 """
@@ -35,14 +38,21 @@ class SourceError(ValueError):
 
 @dataclass(frozen=True)
 class Source:
-    kind: str  # camera | folder | video
+    kind: str  # camera | folder | video | ros2
     target: str
 
     @classmethod
     def parse(cls, text: str) -> Source:
         kind, sep, target = text.partition(":")
-        if not sep or kind not in ("camera", "folder", "video") or not target:
-            raise SourceError(f"--source {text!r}: use camera:0, folder:PATH or video:PATH")
+        if not sep or kind not in ("camera", "folder", "video", "ros2") or not target:
+            raise SourceError(f"--source {text!r}: use camera:0, folder:PATH, video:PATH or ros2:/TOPIC")
+        if kind == "ros2":
+            from services.edge_capture.ros2.transport import NameError_, clean_name
+
+            try:
+                clean_name(target, "ROS 2 topic")
+            except NameError_ as exc:
+                raise SourceError(f"--source {text!r}: {exc}") from exc
         if kind in ("folder", "video") and not Path(target).exists():
             raise SourceError(f"--source {text!r}: {target} does not exist")
         if kind == "folder" and not Path(target).is_dir():
@@ -52,6 +62,8 @@ class Source:
 
 def frames(source: Source, fps: float, limits: Limits) -> Iterator[tuple[Frame, float]]:
     """(frame, T_camera) pairs. Blocking: iterate it from a worker thread."""
+    if source.kind == "ros2":
+        raise SourceError("a ros2: source is fed by its ROS 2 link (services/edge_capture/ros2/link.py)")
     if source.kind == "folder":
         yield from _folder_frames(Path(source.target), limits)
     else:
@@ -153,13 +165,16 @@ async def patrol_and_report(edge: EdgeComponent, source: Source, fps: float, rob
 
 def make_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="sayso serve edge", description=__doc__.splitlines()[0] if __doc__ else "")
-    p.add_argument("--source", required=True, help="camera:0 | folder:PATH | video:PATH")
+    p.add_argument("--source", required=True, help="camera:0 | folder:PATH | video:PATH | ros2:/TOPIC")
     p.add_argument("--fps", type=float, default=1.0)
     p.add_argument("--host", default="0.0.0.0")
     p.add_argument("--port", type=int, default=8001)
-    p.add_argument("--robot", default="robot-1")
-    p.add_argument("--zone", default="zone-1")
-    p.add_argument("--location-type", default="unspecified")
+    # Unset: the ROS 2 config's (ros2: sources), else robot-1 / zone-1 / unspecified.
+    p.add_argument("--robot", default=None)
+    p.add_argument("--zone", default=None)
+    p.add_argument("--location-type", default=None)
+    p.add_argument("--ros2-config", default=None, help="ros2: sources: the robot's YAML / JSON config "
+                   "(default SAYSO_ROS2_CONFIG)")
     return p
 
 
@@ -172,25 +187,42 @@ def main(argv: list[str]) -> int:
     from shared.settings import Settings
 
     args = make_parser().parse_args(argv)
+    settings = Settings()
     try:
         source = Source.parse(args.source)
         if args.fps <= 0:
             raise SourceError("--fps must be positive")
-        robot = check_id(args.robot, "--robot")
-        context = Context(location_type=args.location_type, zone=check_id(args.zone, "--zone"))
+        config = _ros2_config(args, settings) if source.kind == "ros2" else None
+        robot = check_id(args.robot or (config.robot_id if config else None) or "robot-1", "--robot")
+        if config is not None:
+            from services.edge_capture.ros2.link import context_for
+
+            context = context_for(config, args.zone and check_id(args.zone, "--zone"), args.location_type)
+        else:
+            context = Context(location_type=args.location_type or "unspecified",
+                              zone=check_id(args.zone or "zone-1", "--zone"))
     except (SourceError, InvalidId, ValueError) as exc:
         print(f"sayso serve edge: {exc}", flush=True)
         return 2
-    settings = Settings()
     if not settings.edge_robots:  # this edge is that robot: it serves that robot's nearby alerts
         settings = settings.model_copy(update={"edge_robots": robot})
     bus = Bus(BusConfig.from_settings(settings))
     edge = create_component(settings, bus)
     tasks: list[asyncio.Task[int]] = []
+    link = None
+    if config is not None:
+        from services.edge_capture.ros2.link import Ros2Link
+
+        link = Ros2Link(edge, settings, topic=source.target, robot_id=robot, context=context, config=config,
+                        fps=args.fps)
+        link.attach()
 
     async def start() -> None:
         bus.start_background()
-        tasks.append(asyncio.get_running_loop().create_task(patrol()))
+        if link is not None:
+            await link.start()
+        else:
+            tasks.append(asyncio.get_running_loop().create_task(patrol()))
 
     async def patrol() -> int:
         return await patrol_and_report(edge, source, args.fps, robot, context)
@@ -200,6 +232,8 @@ def main(argv: list[str]) -> int:
             t.cancel()
             with contextlib.suppress(BaseException):
                 await t
+        if link is not None:
+            await link.stop()
         await bus.close()
 
     def bus_problems() -> list[Problem]:
@@ -210,3 +244,20 @@ def main(argv: list[str]) -> int:
                     title="Sayso edge (patrol)")
     uvicorn.run(app, host=args.host, port=args.port, log_level=settings.log_level.lower(), access_log=False)
     return 0
+
+
+def _ros2_config(args: argparse.Namespace, settings: Any) -> Any:
+    """The robot's ROS 2 config (--ros2-config, else SAYSO_ROS2_CONFIG, else defaults); rosbags checked here
+    so that a missing extra is one sentence at start, not a failure later."""
+    from services.edge_capture.ros2 import site
+    from services.edge_capture.ros2.messages import Ros2Unavailable, typestore
+
+    try:
+        typestore(settings.ros2_distro)
+    except Ros2Unavailable as exc:
+        raise SourceError(str(exc)) from exc
+    path = args.ros2_config or settings.ros2_config
+    try:
+        return site.load(path) if path else site.RobotConfig()
+    except site.ConfigError as exc:
+        raise SourceError(str(exc)) from exc

@@ -4,22 +4,28 @@ acknowledges each once it holds it, which is how the dispatcher's nearby deliver
 confirmed end to end. It keeps the latest state per robot (speech) and per robot and zone
 (visual, alarm, navigation) for `GET /v1/robots/{robot_id}/alerts`.
 
-Playing the WAV on a speaker and driving lights are the robot integrator's (ROS) job; this module
-is where that hooks in.
+Playing the WAV on a speaker and driving lights are the robot integrator's job; this module is where
+that hooks in: each listener (`listeners`, e.g. the ROS 2 link) is told of every alert once it is held,
+before it is acknowledged. A listener that fails is logged and does not cost the acknowledgement: the
+edge holds the alert either way.
 """
 
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterable
+from collections.abc import Awaitable, Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
+
+from pydantic import BaseModel
 
 from shared.bus import Bus
 from shared.contracts import AlarmState, NavHazard, SpeechAlert, VisualAlert, utcnow
 from shared.keys import PREFIX, Topic, all_robots, key
 
 log = logging.getLogger("sayso.edge.robot")
+
+AlertListener = Callable[[BaseModel, str], Awaitable[None]]  # (alert, robot id)
 
 
 @dataclass
@@ -52,6 +58,7 @@ class RobotSide:
     def __init__(self, robots: Iterable[str] = ()) -> None:
         self.robots = [r for r in robots if r]  # empty: every robot (all-in-one mode)
         self._state: dict[str, RobotState] = {}
+        self.listeners: list[AlertListener] = []
 
     def patterns(self, topic: Topic) -> list[str]:
         return [key(r, topic) for r in self.robots] if self.robots else [all_robots(topic)]
@@ -79,20 +86,32 @@ class RobotSide:
         st.updated_at = utcnow().isoformat()
         return st
 
+    async def _tell(self, msg: BaseModel, bus_key: str, robot_id: str) -> None:
+        robot = _robot_in(bus_key) or robot_id
+        for listener in self.listeners:
+            try:
+                await listener(msg, robot)
+            except Exception:
+                log.exception("alert listener failed for %s", bus_key)
+
     async def on_speech(self, msg: SpeechAlert, bus_key: str) -> None:
         st = self._touch(msg.robot_id, bus_key)
         st.speech, st.speech_wav_bytes = msg.model_copy(update={"wav": b""}), len(msg.wav)
         log.info("robot %s says (%s): %s", msg.robot_id, msg.character, msg.text)
+        await self._tell(msg, bus_key, msg.robot_id)
 
     async def on_visual(self, msg: VisualAlert, bus_key: str) -> None:
         self._touch(msg.robot_id, bus_key).visual[msg.zone] = msg
+        await self._tell(msg, bus_key, msg.robot_id)
 
     async def on_alarm(self, msg: AlarmState, bus_key: str) -> None:
         self._touch(msg.robot_id, bus_key).alarm[msg.zone] = msg
         log.info("robot %s alarm for zone %s: %s", msg.robot_id, msg.zone, "ON" if msg.on else "off")
+        await self._tell(msg, bus_key, msg.robot_id)
 
     async def on_nav(self, msg: NavHazard, bus_key: str) -> None:
         self._touch(msg.robot_id, bus_key).nav_hazard[msg.zone] = msg
+        await self._tell(msg, bus_key, msg.robot_id)
 
 
 def _robot_in(bus_key: str) -> str | None:

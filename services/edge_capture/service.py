@@ -8,6 +8,7 @@ the component serves at once, degraded until the model is ready (or for good if 
 from __future__ import annotations
 
 import asyncio
+from collections.abc import Callable
 
 from fastapi import APIRouter
 
@@ -49,6 +50,7 @@ class EdgeComponent:
         self.pipeline = EdgePipeline(settings, bus, self.explainer, self.documents)
         self.robot_side = RobotSide(split_endpoints(settings.edge_robots))
         self.extra_problems: list[Problem] = []  # e.g. a patrol source that would not open
+        self.problem_sources: list[Callable[[], list[Problem]]] = []  # e.g. the ROS 2 link's live state
         self._router: APIRouter | None = None
 
     def router(self) -> APIRouter:
@@ -69,6 +71,8 @@ class EdgeComponent:
 
     def problems(self) -> list[Problem]:
         found = list(self.extra_problems)
+        for source in self.problem_sources:
+            found.extend(source())
         cam = self.explainer.problem()
         if cam is not None:
             found.append(Problem("edge", cam))

@@ -8,6 +8,9 @@
 # scale out and secure it. No `version:` and no top-level `name:`: docker-compose v1 (1.27+) reads
 # this as the Compose Specification, and docker compose v2 would warn that `version` is obsolete.
 # Host ports bind to ${SAYSO_PUBLISH_ADDR:-127.0.0.1}: set it to 0.0.0.0 only with SAYSO_API_TOKEN set.
+#
+#   docker compose --profile ros2 up -d    # also a ROS 2 robot on this host (docs/ros2.md): the
+#                                          # zenoh-bridge-ros2dds and an edge fed by its camera topic
 
 x-sayso-environment: &sayso-environment
   SAYSO_HOST: 0.0.0.0
@@ -121,6 +124,43 @@ services:
       - sayso-data:/data
     ports:
       - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8004:8004"
+
+  # --- profile ros2: a ROS 2 robot on this host, through zenoh-bridge-ros2dds (docs/ros2.md) ------------
+  ros2-bridge:
+    # The robot's DDS topics on this Zenoh network under its namespace (e.g. robot1/camera/image_raw),
+    # and Sayso's hazard topics back into DDS. Host networking: DDS discovers the ROS 2 nodes by multicast
+    # on the host's interfaces. A client of the router, through its published port.
+    image: eclipse/zenoh-bridge-ros2dds:1.10.0
+    profiles: ["ros2"]
+    restart: unless-stopped
+    init: true
+    network_mode: host
+    depends_on:
+      - zenoh
+    environment:
+      ROS_DOMAIN_ID: ${ROS_DOMAIN_ID:-0}
+      RUST_LOG: ${ZENOH_LOG:-info}
+    command: ["--mode", "client", "--connect", "tcp/127.0.0.1:7447", "--no-multicast-scouting",
+              "--namespace", "${SAYSO_ROS2_NAMESPACE:-/robot1}"]
+    # No healthcheck: the image carries no HTTP client; edge-ros2's /readyz says when no frame arrives.
+
+  edge-ros2:
+    <<: *sayso-service
+    profiles: ["ros2"]
+    command: ["serve", "edge", "--port", "8005", "--source", "ros2:${SAYSO_ROS2_CAMERA:-/camera/image_raw/compressed}",
+              "--robot", "${SAYSO_ROS2_ROBOT:-robot1}", "--fps", "${SAYSO_ROS2_FPS:-1}"]
+    environment:
+      <<: *sayso-environment
+      SAYSO_PORT: "8005"
+      SAYSO_CAM_MODEL: ${SAYSO_CAM_MODEL:-microsoft/resnet-18}
+      SAYSO_ROS2_CONFIG: /etc/sayso/ros2/${SAYSO_ROS2_ROBOT:-robot1}.yaml
+      SAYSO_ROS2_NAMESPACE: ${SAYSO_ROS2_NAMESPACE:-/robot1}
+      SAYSO_ROS2_TRANSPORT: bridge
+    volumes:
+      - model-cache:/cache/huggingface
+      - ./deploy/ros2:/etc/sayso/ros2:ro
+    ports:
+      - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8005:8005"
 
   prometheus:
     image: prom/prometheus:v3.5.0

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Validate the deployment artifacts without a Docker engine:
-#   - docker-compose.yml (and the CUDA and TLS overlays) with `docker-compose config`
+#   - docker-compose.yml (the CUDA and TLS overlays, the ros2 profile) with `docker-compose config`
 #   - deploy/prometheus/prometheus.yml with `promtool check config`
 #   - deploy/prometheus/rules.yml with `promtool check rules` and its unit tests (`promtool test rules`)
 #
@@ -67,6 +67,8 @@ say "compose: docker-compose.yml + docker/compose.cuda.yml"
 "${COMPOSE[@]}" -f docker-compose.yml -f docker/compose.cuda.yml config -q
 say "compose: docker-compose.yml + docker/compose.tls.yml"
 "${COMPOSE[@]}" -f docker-compose.yml -f docker/compose.tls.yml config -q
+say "compose: docker-compose.yml --profile ros2"
+"${COMPOSE[@]}" --profile ros2 -f docker-compose.yml config -q
 
 say "promtool check config"
 "$PROMTOOL" check config deploy/prometheus/prometheus.yml

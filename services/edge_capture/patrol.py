@@ -47,11 +47,11 @@ class Source:
         if not sep or kind not in ("camera", "folder", "video", "ros2") or not target:
             raise SourceError(f"--source {text!r}: use camera:0, folder:PATH, video:PATH or ros2:/TOPIC")
         if kind == "ros2":
-            from services.edge_capture.ros2.transport import NameError_, clean_name
+            from services.edge_capture.ros2.transport import RosNameError, clean_name
 
             try:
                 clean_name(target, "ROS 2 topic")
-            except NameError_ as exc:
+            except RosNameError as exc:
                 raise SourceError(f"--source {text!r}: {exc}") from exc
         if kind in ("folder", "video") and not Path(target).exists():
             raise SourceError(f"--source {text!r}: {target} does not exist")
@@ -213,8 +213,12 @@ def main(argv: list[str]) -> int:
     if config is not None:
         from services.edge_capture.ros2.link import Ros2Link
 
-        link = Ros2Link(edge, settings, topic=source.target, robot_id=robot, context=context, config=config,
-                        fps=args.fps)
+        try:
+            link = Ros2Link(edge, settings, topic=source.target, robot_id=robot, context=context, config=config,
+                            fps=args.fps)
+        except ValueError as exc:  # a namespace ROS 2 would refuse
+            print(f"sayso serve edge: {exc}", flush=True)
+            return 2
         link.attach()
 
     async def start() -> None:

@@ -35,7 +35,8 @@ COMPOSE_FILE = REPO / "docker-compose.yml"
 CUDA_OVERLAY = REPO / "docker" / "compose.cuda.yml"
 TLS_OVERLAY = REPO / "docker" / "compose.tls.yml"
 HEALTHCHECK = REPO / "docker" / "healthcheck.py"
-THIRD_PARTY = {"zenoh", "prometheus", "grafana", "mailpit"}
+THIRD_PARTY = {"zenoh", "prometheus", "grafana", "mailpit", "ros2-bridge"}
+ROS2_PROFILE = {"ros2-bridge", "edge-ros2"}  # started only with `--profile ros2`
 # Variables that are not Sayso settings but are meant for the libraries underneath.
 NON_SAYSO_ENV = {"HF_HOME", "HF_HUB_OFFLINE"}
 SECRETS = {"SAYSO_API_TOKEN", "SAYSO_LLM_API_KEY", "SAYSO_SMTP_PASSWORD"}
@@ -68,7 +69,8 @@ def container_ports(service: dict[str, Any]) -> list[int]:
 
 
 def test_the_stack_has_the_router_four_services_and_the_observability_parts(compose: dict[str, Any]) -> None:
-    assert set(compose["services"]) == {*SERVICES, *THIRD_PARTY}
+    assert set(compose["services"]) == {*SERVICES, *THIRD_PARTY, *ROS2_PROFILE}
+    assert {n for n, s in compose["services"].items() if s.get("profiles")} == ROS2_PROFILE
     # docker-compose v1 rejects a top-level `name:`; `version:` is obsolete in v2.
     assert "name" not in compose and "version" not in compose
 
@@ -155,8 +157,8 @@ def test_model_services_cache_weights_on_a_volume_at_hf_home(compose: dict[str, 
 
 def test_every_long_running_part_but_the_router_has_a_healthcheck(compose: dict[str, Any]) -> None:
     for name, service in compose["services"].items():
-        if name == "zenoh":
-            continue  # the router image has no HTTP client; the services' /readyz report it instead
+        if name in ("zenoh", "ros2-bridge"):
+            continue  # these images have no HTTP client; the services' /readyz report what is missing
         check = service.get("healthcheck")
         assert check and check["test"][0] in ("CMD", "CMD-SHELL"), f"{name} has no healthcheck"
 
@@ -167,6 +169,28 @@ def test_bind_mounted_files_exist_in_the_repository(compose: dict[str, Any]) -> 
             source = mount.split(":")[0]
             if source.startswith("./"):
                 assert (REPO / source).exists(), f"{name} mounts {source}, which is missing"
+
+
+def test_the_ros2_profile_bridges_the_robot_and_feeds_an_edge_from_its_camera(compose: dict[str, Any]) -> None:
+    bridge, edge = compose["services"]["ros2-bridge"], compose["services"]["edge-ros2"]
+    assert all(s["profiles"] == ["ros2"] for s in (bridge, edge))
+    # The bridge follows the router's zenoh release line (1.10.x).
+    zenoh_minor = ".".join(importlib.metadata.version("eclipse-zenoh").split(".")[:2])
+    assert bridge["image"].startswith(f"eclipse/zenoh-bridge-ros2dds:{zenoh_minor}.")
+    command = bridge["command"]
+    assert command[command.index("--connect") + 1] == "tcp/127.0.0.1:7447" and bridge["network_mode"] == "host"
+    assert command[command.index("--namespace") + 1] == "${SAYSO_ROS2_NAMESPACE:-/robot1}"
+    assert edge["command"][:4] == ["serve", "edge", "--port", "8005"]
+    assert edge["command"][edge["command"].index("--source") + 1].startswith("ros2:")
+    env = env_of(edge)
+    assert env["SAYSO_PORT"] == "8005" and env["SAYSO_ZENOH_CONNECT"] == "tcp/zenoh:7447"
+    assert env["SAYSO_ROS2_NAMESPACE"] == "${SAYSO_ROS2_NAMESPACE:-/robot1}"
+    fields = set(Settings.model_fields)
+    assert all(v.removeprefix("SAYSO_").lower() in fields for v in env if v.startswith("SAYSO_"))
+    assert (REPO / "deploy/ros2/robot1.yaml").is_file()
+    from services.edge_capture.ros2.site import load
+
+    assert load(REPO / "deploy/ros2/robot1.yaml").namespace == "/robot1"  # the example config is valid
 
 
 def test_prometheus_scrapes_exactly_the_four_services_on_their_ports() -> None:
@@ -197,7 +221,7 @@ def test_cpu_dockerfile_builds_the_tested_torch_as_a_non_root_user() -> None:
     # The image installs the torch release this repository is tested with.
     tested = importlib.metadata.version("torch").split("+")[0]
     assert f"ARG TORCH_VERSION={tested}" in text
-    assert '".[ml,semantic]"' in text and "espeak-ng" in text
+    assert '".[ml,semantic,ros2]"' in text and "espeak-ng" in text
     assert "COPY docker/healthcheck.py /usr/local/bin/sayso-healthcheck" in text
     users = re.findall(r"^USER (\S+)$", text, re.M)
     assert users and users[-1] not in ("root", "0")
@@ -232,9 +256,10 @@ def compose_binary() -> list[str] | None:
     return None
 
 
-@pytest.mark.parametrize("files", [[COMPOSE_FILE], [COMPOSE_FILE, CUDA_OVERLAY], [COMPOSE_FILE, TLS_OVERLAY]],
-                         ids=["base", "cuda", "tls"])
-def test_docker_compose_accepts_the_file(files: list[Path], tmp_path: Path) -> None:
+@pytest.mark.parametrize(("files", "profile"), [([COMPOSE_FILE], None), ([COMPOSE_FILE, CUDA_OVERLAY], None),
+                                               ([COMPOSE_FILE, TLS_OVERLAY], None), ([COMPOSE_FILE], "ros2")],
+                         ids=["base", "cuda", "tls", "ros2"])
+def test_docker_compose_accepts_the_file(files: list[Path], profile: str | None, tmp_path: Path) -> None:
     binary = compose_binary()
     if binary is None:
         pytest.skip("docker-compose is not installed (CI: scripts/check_deploy.sh installs it with apt)")
@@ -243,7 +268,8 @@ def test_docker_compose_accepts_the_file(files: list[Path], tmp_path: Path) -> N
     env = {k: v for k, v in os.environ.items() if not k.startswith(("SAYSO_", "GRAFANA_", "HF_"))}
     empty = tmp_path / "empty.env"
     empty.write_text("")
-    done = subprocess.run([*binary, "--env-file", str(empty), *args, "config"], cwd=REPO, env=env,
+    profiles = ["--profile", profile] if profile else []
+    done = subprocess.run([*binary, "--env-file", str(empty), *profiles, *args, "config"], cwd=REPO, env=env,
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr
     resolved = yaml.safe_load(done.stdout)
@@ -251,6 +277,11 @@ def test_docker_compose_accepts_the_file(files: list[Path], tmp_path: Path) -> N
     assert resolved["services"]["edge"]["environment"]["SAYSO_T_MAX_S"] == "20"
     published = resolved["services"]["edge"]["ports"][0]
     assert "127.0.0.1" in str(published)
+    # `config` lists the profiled services too (docker-compose 1.28+ knows profiles), each with its profile.
+    assert resolved["services"]["edge-ros2"]["profiles"] == ["ros2"]
+    if profile == "ros2":
+        assert resolved["services"]["edge-ros2"]["command"][5:8] == [
+            "ros2:/camera/image_raw/compressed", "--robot", "robot1"]
 
 
 # ---------------------------------------------------------------------------------------------------

@@ -38,14 +38,14 @@ NODE, PUBLISHER, SUBSCRIPTION = "NN", "MP", "MS"
 _ROS_NAME = re.compile(r"^(/?[A-Za-z_][A-Za-z0-9_]*)*/?$")
 
 
-class NameError_(ValueError):
+class RosNameError(ValueError):
     """A ROS name or namespace that ROS 2 (and Zenoh) would not accept."""
 
 
 def clean_name(name: str, what: str) -> str:
     """`/a/b/` → `a/b`; refuses what ROS 2 refuses (and so every Zenoh wildcard or `$`)."""
     if not _ROS_NAME.match(name) or "//" in name:
-        raise NameError_(
+        raise RosNameError(
             f"{what} {name!r} is not a ROS 2 name: use /-separated tokens of letters, digits and "
             "underscores, not starting with a digit (e.g. /robot1 or /camera/image_raw)"
         )

@@ -73,7 +73,7 @@ async def connected(robot: Robot, *keys: str) -> None:
 
 async def test_compressed_frames_on_the_bridge_key_are_decided_and_the_status_decodes(
         make_link: LinkFactory, robot: Robot) -> None:
-    link, edge, down = await make_link()
+    _link, edge, down = await make_link()
     codec = Codec("humble")
     await connected(robot, STATUS, MARKERS)
     robot.put(CAMERA, compressed_sample(codec))
@@ -117,7 +117,7 @@ def _jpeg(seed: int) -> bytes:
 
 async def test_bad_frames_are_counted_logged_once_each_and_skipped(make_link: LinkFactory, robot: Robot,
                                                                    caplog: pytest.LogCaptureFixture) -> None:
-    link, _edge, down = await make_link(fps=50.0, decide=False, topic="/camera/image_raw")
+    _link, _edge, down = await make_link(fps=50.0, decide=False, topic="/camera/image_raw")
     codec = Codec("humble")
     await connected(robot)
     invalid = frames("invalid")
@@ -225,7 +225,7 @@ async def test_a_zone_clear_decision_clears_the_keepout(make_link: LinkFactory, 
 
 
 async def test_rmw_zenoh_keys_tokens_and_attachments(make_link: LinkFactory, robot: Robot) -> None:
-    link, _edge, down = await make_link(ros2_transport="rmw_zenoh", ros2_distro="jazzy")
+    _link, _edge, down = await make_link(ros2_transport="rmw_zenoh", ros2_distro="jazzy")
     codec = Codec("jazzy")
     status_key = f"0/robot1/hazard/status/diagnostic_msgs::msg::dds_::DiagnosticArray_/" \
                  f"{codec.type_hash('diagnostic_msgs/msg/DiagnosticArray')}"

@@ -47,13 +47,13 @@ def test_a_site_map_file_can_be_shared_by_robots(tmp_path: Path, site: dict[str,
 def test_bad_configs_say_what_to_fix(tmp_path: Path, text: str, fragment: str) -> None:
     path = tmp_path / "robot.yaml"
     path.write_text(text)
-    with pytest.raises(ConfigError, match="robot.yaml") as info:
+    with pytest.raises(ConfigError, match=r"robot\.yaml") as info:
         load(path)
     assert fragment in str(info.value)
 
 
 def test_a_missing_config_is_one_sentence(tmp_path: Path) -> None:
-    with pytest.raises(ConfigError, match="cannot read the ROS 2 config .*nope.yaml"):
+    with pytest.raises(ConfigError, match=r"cannot read the ROS 2 config .*nope\.yaml"):
         load(tmp_path / "nope.yaml")
 
 

@@ -16,9 +16,9 @@ from services.edge_capture.ros2.transport import (
     PUBLISHER,
     SENSOR_QOS,
     Naming,
-    NameError_,
     Node,
     Qos,
+    RosNameError,
     decode_attachment,
     encode_attachment,
     gid_for,
@@ -193,7 +193,7 @@ def test_rmw_zenoh_keys_carry_domain_name_type_and_hash() -> None:
 
 @pytest.mark.parametrize("name", ["robot-1", "/a//b", "/1robot", "cam*", "a/$x", "r 1", "a/**"])
 def test_names_ros_2_would_refuse_are_refused(name: str) -> None:
-    with pytest.raises(NameError_, match="not a ROS 2 name"):
+    with pytest.raises(RosNameError, match="not a ROS 2 name"):
         Naming.create("bridge", name)
 
 

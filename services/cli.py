@@ -38,6 +38,7 @@ BENCHMARKS = {
     "priority": "services.dispatcher.bench:main_priority",
     "fallback": "services.dispatcher.bench:main_fallback",
     "pipeline": "services.bench_pipeline:main",
+    "ros2": "services.edge_capture.ros2.bench:main",
 }
 
 

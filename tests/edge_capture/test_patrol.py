@@ -99,4 +99,4 @@ def test_main_refuses_bad_arguments(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert main(["--source", f"folder:{tmp_path}", "--robot", "r*"]) == 2
     assert main(["--source", f"folder:{tmp_path}", "--fps", "0"]) == 2
     out = capsys.readouterr().out
-    assert "camera:0, folder:PATH or video:PATH" in out and "--robot" in out
+    assert "camera:0, folder:PATH, video:PATH or ros2:/TOPIC" in out and "--robot" in out

@@ -149,9 +149,9 @@ async def test_speech_markers_and_the_nav2_keepout_follow_the_dispatcher(make_li
     await connected(robot, SPEECH, MASK, INFO, MARKERS)
     grid = link.config.site
     # The clear mask and the filter info are published as soon as the link is up (and latched).
-    late = zext.declare_advanced_subscriber(robot.session, INFO, lambda s: late_got.append(s),
-                                            history=zext.HistoryConfig(detect_late_publishers=True, max_samples=1))
     late_got: list[Any] = []
+    late = zext.declare_advanced_subscriber(robot.session, INFO, late_got.append,
+                                            history=zext.HistoryConfig(detect_late_publishers=True, max_samples=1))
     info = codec.decode((await eventually(lambda: late_got))[0].payload.to_bytes(), "nav2_msgs/msg/CostmapFilterInfo")
     assert (info.type, info.filter_mask_topic, info.base, info.multiplier) == (0, "/keepout_filter_mask", 0.0, 1.0)
     late.undeclare()
@@ -264,3 +264,23 @@ async def test_readyz_says_when_the_ros_side_is_missing(make_edge: EdgeFactory, 
     assert any("ROS 2 link" in p["detail"] for p in body.get("degraded", [])), body
     link._session = object()  # type: ignore[assignment]  # as if open: now the missing frames show
     assert "no frame has arrived on robot1/camera/image_raw/compressed" in link.problems()[0].detail
+
+
+async def test_a_failing_alert_listener_costs_no_acknowledgement(make_edge: EdgeFactory,
+                                                                 caplog: pytest.LogCaptureFixture) -> None:
+    edge = await make_edge()
+    heard: list[tuple[str, str]] = []
+
+    async def broken(message: Any, robot_id: str) -> None:
+        raise RuntimeError("the ROS side is gone")
+
+    async def listening(message: Any, robot_id: str) -> None:
+        heard.append((type(message).__name__, robot_id))
+
+    edge.component.robot_side.listeners += [broken, listening]
+    with caplog.at_level(logging.ERROR, logger="sayso.edge.robot"):
+        await deliver(edge.bus, Topic.ALARM, AlarmState(robot_id="r1", zone="kitchen-1", on=True,
+                                                         criticality=Level.HIGH))
+    assert heard == [("AlarmState", "r1")]  # the next listener still heard it
+    assert edge.component.robot_side.view("r1")["alarm_on"] is True
+    assert any("alert listener failed" in r.getMessage() for r in caplog.records)

@@ -43,3 +43,15 @@ def test_the_ros2_source_parses_and_is_not_a_frame_iterator() -> None:
 
     with pytest.raises(SourceError, match="ROS 2 link"):
         next(frames(source, 1.0, Limits()))
+
+
+def test_bench_ros2_prints_its_json_line(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from services.edge_capture.ros2.bench import main as bench
+
+    assert bench(["--frames", "3", "--messages", "5"]) == 0
+    figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert figures["bench"] == "ros2" and figures["status_received"] == 5
+    assert 0 < figures["compressed_640x480_median_ms"] <= figures["compressed_640x480_p95_ms"]
+    assert figures["mask_400x400_median_ms"] > 0 and figures["mask_2000x2000_median_ms"] > 0

@@ -142,6 +142,11 @@ class Ros2Link:
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="sayso-ros2")
         self._started_at = time.monotonic()
 
+    @property
+    def session(self) -> zenoh.Session | None:
+        """The ROS 2 Zenoh session once open (None before)."""
+        return self._session
+
     # -- lifecycle --------------------------------------------------------------------------------
 
     def attach(self) -> None:
@@ -163,6 +168,7 @@ class Ros2Link:
             with contextlib.suppress(BaseException):
                 await task
         session, self._session = self._session, None
+        await asyncio.get_running_loop().run_in_executor(self._pool, lambda: None)  # queued puts go out first
         for entity in [*self._entities, *(o.publisher for o in self.outputs.values()),
                        *(o.token for o in self.outputs.values())]:
             if entity is not None:
@@ -199,12 +205,16 @@ class Ros2Link:
         if rmw:  # the ROS 2 graph (`ros2 node list`, `ros2 topic info`) sees the edge as a node
             self._entities.append(session.liveliness().declare_token(node.token()))
         for out in self.outputs.values():
+            # Block rather than drop under congestion, as the bridge routes RELIABLE writers: a lost mask
+            # or status would leave Nav2 or the robot with a stale state. Puts run on the link's own
+            # thread, never the event loop's, so a blocked put stalls no request.
             if out.qos.transient_local:  # a late subscriber (Nav2 restarting) still gets the last one
                 out.publisher = zext.declare_advanced_publisher(
-                    session, out.key, cache=zext.CacheConfig(max_samples=out.qos.depth), publisher_detection=True,
+                    session, out.key, congestion_control=zenoh.CongestionControl.BLOCK,
+                    cache=zext.CacheConfig(max_samples=out.qos.depth), publisher_detection=True,
                     sample_miss_detection=zext.MissDetectionConfig(heartbeat=None, sporadic_heartbeat=0.5))
             else:
-                out.publisher = session.declare_publisher(out.key)
+                out.publisher = session.declare_publisher(out.key, congestion_control=zenoh.CongestionControl.BLOCK)
             if rmw:
                 token = node.entity_token(PUBLISHER, self.naming.ros_name(out.topic), out.typename,
                                           self.codec.type_hash(out.typename), out.qos)
@@ -267,10 +277,17 @@ class Ros2Link:
     # -- hazards out ------------------------------------------------------------------------------
 
     def publish(self, topic: str, message: Any) -> bool:
-        """CDR on the topic's key (with rmw_zenoh's attachment in that mode); False when not connected."""
+        """Queue CDR on the topic's key (in order, on the link's thread); False when not connected."""
         out = self.outputs.get(topic)
         if out is None or out.publisher is None or self._session is None or self._session.is_closed():
             return False
+        try:
+            self._pool.submit(self._put, out, message)
+        except RuntimeError:  # stopping
+            return False
+        return True
+
+    def _put(self, out: _Output, message: Any) -> None:
         attachment = None
         if self.naming.transport == "rmw_zenoh":
             out.sequence += 1
@@ -279,9 +296,8 @@ class Ros2Link:
             out.publisher.put(self.codec.encode(message), attachment=attachment)
         except Exception as exc:  # a closing session; the state is kept and republished on change
             log.warning("ROS 2 publish on %s failed: %s", out.key, exc)
-            return False
-        metrics.ROS2_MESSAGES.labels(topic=topic).inc()
-        return True
+            return
+        metrics.ROS2_MESSAGES.labels(topic=out.topic).inc()
 
     async def on_decision(self, decision: Decision, _key: str) -> None:
         if decision.robot_id != self.robot_id:

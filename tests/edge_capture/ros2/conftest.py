@@ -76,6 +76,7 @@ class Robot:
         self.samples: dict[str, list[zenoh.Sample]] = {}
         self._lock = threading.Lock()
         self._subs: list[Any] = []
+        self.keep: list[Any] = []  # entities a test keeps declared until the session closes
 
     def listen(self, key_expr: str) -> None:
         def on_sample(sample: zenoh.Sample) -> None:
@@ -89,7 +90,9 @@ class Robot:
             return list(self.samples.get(key_expr, []))
 
     def put(self, key_expr: str, payload: bytes, attachment: bytes | None = None) -> None:
-        self.session.put(key_expr, payload, attachment=attachment)
+        # Blocking, as zenoh-bridge-ros2dds routes a RELIABLE camera writer (reliable_routes_blocking):
+        # on a loaded machine a dropping put loses samples before they leave the process.
+        self.session.put(key_expr, payload, attachment=attachment, congestion_control=zenoh.CongestionControl.BLOCK)
 
     def close(self) -> None:
         for sub in self._subs:

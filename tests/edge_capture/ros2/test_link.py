@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import threading
+import time
 from collections.abc import AsyncIterator, Callable
 from datetime import timedelta
 from pathlib import Path
@@ -20,7 +22,7 @@ from services.edge_capture.ros2 import link as link_module
 from services.edge_capture.ros2 import site
 from services.edge_capture.ros2.link import Ros2Link, context_for
 from services.edge_capture.ros2.messages import Codec
-from services.edge_capture.ros2.transport import decode_attachment
+from services.edge_capture.ros2.transport import decode_attachment, encode_attachment
 from shared.bus import Bus
 from shared.contracts import AlarmState, Character, Level, NavHazard, SpeechAlert, utcnow
 from shared.keys import Topic, key
@@ -57,7 +59,7 @@ async def make_link(make_edge: EdgeFactory, robot_config: Path, link_endpoint: s
         link.attach()
         await link.start()
         links.append(link)
-        await eventually(lambda: link._session is not None, timeout=10)
+        await eventually(lambda: link.session is not None, timeout=10)
         return link, edge, down
 
     yield factory
@@ -65,17 +67,32 @@ async def make_link(make_edge: EdgeFactory, robot_config: Path, link_endpoint: s
         await link.stop()
 
 
-async def connected(robot: Robot, *keys: str) -> None:
+async def connected(robot: Robot, link: Ros2Link, *keys: str) -> None:
+    """Subscribe the robot to `keys` and wait until both sessions hear each other (Zenoh drops what is put
+    before): a ping each way on a key of its own. Declarations and samples travel in order on the one
+    link, so a ping that arrives proves the subscriptions sent before it have arrived too."""
     for k in keys:
         robot.listen(k)
-    await asyncio.sleep(0.5)  # the robot's session has to reach the link's before the first put
+    session = link.session
+    assert session is not None
+    at_link, at_robot = threading.Event(), threading.Event()
+    # Kept until the sessions close: undeclaring right before a put has been seen to lose that put.
+    robot.keep += [session.declare_subscriber("sayso-test/ping/robot", lambda _s: at_link.set()),
+                          robot.session.declare_subscriber("sayso-test/ping/link", lambda _s: at_robot.set())]
+
+    def pinged() -> bool:
+        robot.session.put("sayso-test/ping/robot", b"1")
+        session.put("sayso-test/ping/link", b"1")
+        return at_link.is_set() and at_robot.is_set()
+
+    await eventually(pinged, timeout=20)
 
 
 async def test_compressed_frames_on_the_bridge_key_are_decided_and_the_status_decodes(
         make_link: LinkFactory, robot: Robot) -> None:
-    _link, edge, down = await make_link()
+    link, edge, down = await make_link()
     codec = Codec("humble")
-    await connected(robot, STATUS, MARKERS)
+    await connected(robot, link, STATUS, MARKERS)
     robot.put(CAMERA, compressed_sample(codec))
     await eventually(lambda: down.observations)
     obs = down.observations[0]
@@ -95,7 +112,7 @@ async def test_compressed_frames_on_the_bridge_key_are_decided_and_the_status_de
 async def test_frames_are_rate_limited_to_fps_keeping_the_newest(make_link: LinkFactory, robot: Robot) -> None:
     link, _edge, down = await make_link(fps=2.0, decide=False)
     codec = Codec("humble")
-    await connected(robot)
+    await connected(robot, link)
     superseded, accepted = frames("superseded"), frames("accepted")
     burst = [compressed_sample(codec, _jpeg(seed)) for seed in range(20)]
     for payload in burst:  # 20 frames in ≈ 0.2 s, as a 100 Hz camera would
@@ -117,9 +134,9 @@ def _jpeg(seed: int) -> bytes:
 
 async def test_bad_frames_are_counted_logged_once_each_and_skipped(make_link: LinkFactory, robot: Robot,
                                                                    caplog: pytest.LogCaptureFixture) -> None:
-    _link, _edge, down = await make_link(fps=50.0, decide=False, topic="/camera/image_raw")
+    link, _edge, down = await make_link(fps=50.0, decide=False, topic="/camera/image_raw")
     codec = Codec("humble")
-    await connected(robot)
+    await connected(robot, link)
     invalid = frames("invalid")
     good = np.zeros((32, 48, 3), np.uint8)
     bad = [raw_sample(codec, good, "yuv422"), raw_sample(codec, good, "rgb8")[:-40], b"\x00\x01\x00\x00garbage"]
@@ -146,7 +163,7 @@ async def test_speech_markers_and_the_nav2_keepout_follow_the_dispatcher(make_li
                                                                          robot: Robot) -> None:
     link, edge, _down = await make_link(decide=False)
     codec = Codec("humble")
-    await connected(robot, SPEECH, MASK, INFO, MARKERS)
+    await connected(robot, link, SPEECH, MASK, INFO, MARKERS)
     grid = link.config.site
     # The clear mask and the filter info are published as soon as the link is up (and latched).
     late_got: list[Any] = []
@@ -183,40 +200,58 @@ async def test_speech_markers_and_the_nav2_keepout_follow_the_dispatcher(make_li
     assert edge.component.robot_side.view("r1")["received"] == 3
 
 
+def last(robot: Robot, key_expr: str, typename: str) -> Any | None:
+    got = robot.got(key_expr)
+    return Codec("humble").decode(got[-1].payload.to_bytes(), typename) if got else None
+
+
+def mask_is(robot: Robot, zone_cells: np.ndarray | None) -> bool:
+    """The robot's latest mask has exactly `zone_cells` at 100 (None: is all clear)."""
+    mask = last(robot, MASK, "nav_msgs/msg/OccupancyGrid")
+    if mask is None:
+        return False
+    cells = mask.data.reshape(mask.info.height, mask.info.width)
+    return not cells.any() if zone_cells is None else bool(np.array_equal(cells, zone_cells))
+
+
 async def test_the_alarm_reset_and_the_expiry_clear_the_keepout(make_link: LinkFactory, robot: Robot) -> None:
     link, edge, _down = await make_link(decide=False)
-    codec = Codec("humble")
-    await connected(robot, MASK, MARKERS)
+    await connected(robot, link, MASK, MARKERS)
+    zone = link.config.site.mask({"kitchen-1"})
     await deliver(edge.bus, Topic.NAV_HAZARD, NavHazard(
         observation_id="o1", robot_id="r1", zone="kitchen-1", hazard="spill", criticality=Level.MEDIUM,
         avoid_until=utcnow() + timedelta(seconds=60)))
-    await eventually(lambda: link.keepout)
+    await eventually(lambda: mask_is(robot, zone))
     await deliver(edge.bus, Topic.ALARM, AlarmState(robot_id="r1", zone="kitchen-1", on=False,
                                                      reason="zone reports no hazard"))
-    await eventually(lambda: not link.keepout)
+    await eventually(lambda: mask_is(robot, None))
+    assert not link.keepout
 
-    masks_before = len(robot.got(MASK))
     await deliver(edge.bus, Topic.NAV_HAZARD, NavHazard(
         observation_id="o3", robot_id="r1", zone="kitchen-1", hazard="spill", criticality=Level.MEDIUM,
         avoid_until=utcnow() + timedelta(seconds=0.6)))
-    await eventually(lambda: link.keepout)
-    await eventually(lambda: not link.keepout, timeout=5)  # the avoid_until passed
-    last = codec.decode(robot.got(MASK)[-1].payload.to_bytes(), "nav_msgs/msg/OccupancyGrid")
-    assert len(robot.got(MASK)) >= masks_before + 2 and not last.data.any()
-    gone = codec.decode(robot.got(MARKERS)[-1].payload.to_bytes(), "visualization_msgs/msg/MarkerArray")
-    assert {m.action for m in gone.markers} == {2}  # the zone's markers are deleted too
+    await eventually(lambda: mask_is(robot, zone))
+    await eventually(lambda: mask_is(robot, None), timeout=10)  # the avoid_until passed
+    assert not link.keepout
+
+    def markers_deleted() -> bool:
+        gone = last(robot, MARKERS, "visualization_msgs/msg/MarkerArray")
+        return gone is not None and {m.action for m in gone.markers} == {2}
+
+    await eventually(markers_deleted)  # the zone's markers are deleted with it
 
 
 async def test_a_zone_clear_decision_clears_the_keepout(make_link: LinkFactory, robot: Robot) -> None:
     from tests.edge_capture.ros2.test_hazards import decision
 
     link, edge, _down = await make_link(decide=False)
-    await connected(robot, STATUS)
+    await connected(robot, link, STATUS, MASK)
     link.avoid("kitchen-1", utcnow() + timedelta(seconds=60))
+    await eventually(lambda: mask_is(robot, link.config.site.mask({"kitchen-1"})))
     edge.bus.publish(key("r1", Topic.DECISION), decision("none", Level.LOW, 0.0))
-    await eventually(lambda: not link.keepout)
-    codec = Codec("humble")
-    status = codec.decode(robot.got(STATUS)[-1].payload.to_bytes(), "diagnostic_msgs/msg/DiagnosticArray")
+    await eventually(lambda: mask_is(robot, None))
+    assert not link.keepout
+    status = await eventually(lambda: last(robot, STATUS, "diagnostic_msgs/msg/DiagnosticArray"))
     assert status.status[0].level == 0 and status.status[0].message == "no hazard"
     # Another robot's decisions are not this robot's.
     edge.bus.publish(key("r2", Topic.DECISION), decision().model_copy(update={"robot_id": "r2"}))
@@ -225,21 +260,25 @@ async def test_a_zone_clear_decision_clears_the_keepout(make_link: LinkFactory, 
 
 
 async def test_rmw_zenoh_keys_tokens_and_attachments(make_link: LinkFactory, robot: Robot) -> None:
-    _link, _edge, down = await make_link(ros2_transport="rmw_zenoh", ros2_distro="jazzy")
+    link, _edge, down = await make_link(ros2_transport="rmw_zenoh", ros2_distro="jazzy")
     codec = Codec("jazzy")
     status_key = f"0/robot1/hazard/status/diagnostic_msgs::msg::dds_::DiagnosticArray_/" \
                  f"{codec.type_hash('diagnostic_msgs/msg/DiagnosticArray')}"
-    await connected(robot, status_key)
-    tokens = [str(r.ok.key_expr) for r in robot.session.liveliness().get("@ros2_lv/0/**", timeout=3) if r.ok]
-    kinds = sorted(t.split("/")[5] for t in tokens)
-    assert kinds == ["MP"] * 5 + ["MS", "NN"], tokens
-    subscription = next(t for t in tokens if t.split("/")[5] == "MS")
-    assert "/%robot1%camera%image_raw%compressed/sensor_msgs::msg::dds_::CompressedImage_/RIHS01_" in subscription
     camera_key = f"0/robot1/camera/image_raw/compressed/sensor_msgs::msg::dds_::CompressedImage_/" \
                  f"{codec.type_hash('sensor_msgs/msg/CompressedImage')}"
-    for _ in range(2):
-        robot.put(camera_key, compressed_sample(codec), attachment=bytes(33))
-        await eventually(lambda n=len(down.observations): len(down.observations) > n)
+    await connected(robot, link, status_key)
+
+    def tokens() -> list[str] | None:
+        found = [str(r.ok.key_expr) for r in robot.session.liveliness().get("@ros2_lv/0/**", timeout=3) if r.ok]
+        return found if len(found) >= 7 else None
+
+    found = await eventually(tokens, timeout=15)
+    assert sorted(t.split("/")[5] for t in found) == ["MP"] * 5 + ["MS", "NN"], found
+    subscription = next(t for t in found if t.split("/")[5] == "MS")
+    assert "/%robot1%camera%image_raw%compressed/sensor_msgs::msg::dds_::CompressedImage_/RIHS01_" in subscription
+    for seq in (1, 2):  # as an rmw_zenoh camera publishes: with its attachment
+        robot.put(camera_key, compressed_sample(codec), attachment=encode_attachment(seq, time.time_ns(), bytes(16)))
+        await eventually(lambda n=seq: len(down.observations) >= n)
     got = await eventually(lambda: robot.got(status_key) if len(robot.got(status_key)) >= 2 else None)
     attachments = [decode_attachment(s.attachment.to_bytes()) for s in got[:2]]
     assert [a.sequence_number for a in attachments] == [1, 2]

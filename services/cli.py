@@ -34,7 +34,7 @@ BENCHMARKS = {
     "bus": "services.bench_bus:main",
     "edge": "services.edge_capture.bench:main",
     "perception": "services.perception.bench:main",
-    "reasoner": "services.reasoner.bench:main",
+    "reasoner": "services.reasoner.evaluation.bench:main",
     "priority": "services.dispatcher.bench:main_priority",
     "fallback": "services.dispatcher.bench:main_fallback",
     "pipeline": "services.bench_pipeline:main",
@@ -199,7 +199,7 @@ def make_parser() -> argparse.ArgumentParser:
 
     ev = sub.add_parser("eval", help="score a reasoner on a scenario file (last line: one JSON object)",
                         add_help=False)
-    ev.set_defaults(func=lambda a: _run_target("eval", "services.reasoner.evaluate:main", a.rest),
+    ev.set_defaults(func=lambda a: _run_target("eval", "services.reasoner.evaluation.evaluate:main", a.rest),
                     passthrough=True)
 
     models = sub.add_parser("models", help="model utilities: `sayso models tiny DIR`")
@@ -274,7 +274,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = argparse.Namespace(rest=argv[1:])
         func = {"submit": None, "eval": None, "bench": cmd_bench}[argv[0]]
         if func is None:
-            target = "services.submit:main" if argv[0] == "submit" else "services.reasoner.evaluate:main"
+            target = "services.submit:main" if argv[0] == "submit" else "services.reasoner.evaluation.evaluate:main"
             return _run_target(argv[0], target, argv[1:])
         return func(args)
     args = parser.parse_args(argv)

@@ -21,11 +21,11 @@ from collections.abc import AsyncIterator
 from dataclasses import dataclass
 from typing import Protocol
 
-from services.reasoner.baseline import BaselineReasoner
-from services.reasoner.guard import guard
-from services.reasoner.llm import LLMClient, LLMError
+from services.reasoner.llm.client import LLMClient, LLMError
+from services.reasoner.llm.guard import guard
 from services.reasoner.messages import spoken_zone
 from services.reasoner.rules import RulesReasoner
+from services.reasoner.rules.baseline import BaselineReasoner
 from services.reasoner.scene import SceneInput
 from services.reasoner.semantic import SemanticReasoner
 from shared import metrics
@@ -107,7 +107,7 @@ class Engine:
 
     @property
     def uses_semantic(self) -> bool:
-        return self.mode == "semantic" or BEST_LOCAL == "semantic"
+        return self.mode == "semantic"
 
     @property
     def uses_backstop(self) -> bool:

@@ -25,6 +25,7 @@ class Finding:
     level: Level
     reasons: list[str] = field(default_factory=list)
     concern: int = 0  # how many concern-raising cues (each adds 0.5 to ρ inside the band)
+    cue: bool = True  # False when no rule cue decided it (nothing found, or only the semantic backstop)
 
 
 def factors(hazard: str, level: Level) -> tuple[TimeSensitivity, Feasibility]:

@@ -80,9 +80,3 @@ def looks_like_injection(*texts: str | None) -> bool:
     """True when any text carries instruction-like content (aimed at a model, not a description)."""
     return any(t and _INJECTION.search(t) for t in texts)
 
-
-def quote_for_prompt(text: str | None) -> str:
-    """A value as a JSON string literal: quotes and backslashes escaped, so it cannot close the data block."""
-    import json
-
-    return json.dumps(clean_text(text or ""), ensure_ascii=False)

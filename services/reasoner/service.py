@@ -10,7 +10,7 @@ from fastapi import APIRouter
 
 from services.reasoner.api import build_router
 from services.reasoner.engine import BEST_LOCAL, ConfigError, Engine, default_mode
-from services.reasoner.llm import safe_url
+from services.reasoner.llm.client import safe_url
 from services.reasoner.worker import SceneWorker
 from shared.bus import Bus
 from shared.http import Problem

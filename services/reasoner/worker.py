@@ -15,7 +15,7 @@ import logging
 from collections import OrderedDict
 
 from services.reasoner.engine import Engine, Verdict
-from services.reasoner.guard import k_of
+from services.reasoner.llm.guard import k_of
 from services.reasoner.scene import SceneInput
 from shared import metrics
 from shared.bus import Bus, Urgency

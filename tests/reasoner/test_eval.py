@@ -8,8 +8,8 @@ from typing import Any
 
 import pytest
 
-from services.reasoner.evaluate import main
-from services.reasoner.scoring import register
+from services.reasoner.evaluation.evaluate import main
+from services.reasoner.evaluation.scoring import register
 from shared.policy import Level
 from tests.conftest import REPO
 from tests.reasoner.fake_llm import FakeLLM

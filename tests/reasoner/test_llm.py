@@ -11,7 +11,7 @@ import time
 import pytest
 
 from services.reasoner.engine import Engine, Verdict
-from services.reasoner.llm import LLMClient
+from services.reasoner.llm.client import LLMClient
 from shared import policy
 from shared.contracts import AssessmentEvent, Context, Decision, Source
 from shared.decide import make_decision
@@ -176,7 +176,7 @@ async def test_llm_mode_falls_back_to_rules_and_says_the_llm_failed(fake_llm: Fa
 async def test_eval_counts_llm_failures(fake_llm: FakeLLM) -> None:
     """`sayso eval --reasoner llm` against an LLM that always fails: every answer is the rules', and the
     summary says so (llm_failures), beside the keys INTERFACES.md lists."""
-    from services.reasoner.evaluate import Expected, ScenarioRow, run_eval
+    from services.reasoner.evaluation.evaluate import Expected, ScenarioRow, run_eval
 
     fake_llm.reset("500")
     rows = [ScenarioRow(id=f"s{i}", caption=c, location_type="corridor",

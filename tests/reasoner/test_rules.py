@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from services.reasoner.baseline import BaselineReasoner
-from services.reasoner.guard import k_of
+from services.reasoner.llm.guard import k_of
 from services.reasoner.rules import RulesReasoner
+from services.reasoner.rules.baseline import BaselineReasoner
 from shared.contracts import Assessment
 from shared.policy import Feasibility, Level, TimeSensitivity
 from tests.reasoner.conftest import scene

@@ -6,9 +6,9 @@ import json
 
 import pytest
 
-from services.reasoner.guard import guard, k_of
-from services.reasoner.parsing import InvalidReply, parse_reply
-from services.reasoner.prompt import scene_block
+from services.reasoner.llm.guard import guard, k_of
+from services.reasoner.llm.parsing import InvalidReply, parse_reply
+from services.reasoner.llm.prompt import scene_block
 from services.reasoner.rules import RulesReasoner
 from services.reasoner.sanitize import clean_text, looks_like_injection, strip_quoted
 from tests.reasoner.conftest import scene

@@ -6,7 +6,7 @@ import pytest
 
 from services.reasoner.engine import Engine
 from services.reasoner.findings import Finding
-from services.reasoner.guard import k_of
+from services.reasoner.llm.guard import k_of
 from services.reasoner.rules import RulesReasoner, normalise
 from services.reasoner.scene import SceneInput
 from services.reasoner.semantic import ModelNotReady, SemanticReasoner, resolve_model_path

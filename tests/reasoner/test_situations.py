@@ -5,11 +5,13 @@ These captions were written for the test from the hazard's semantics (no scenari
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from services.reasoner.rules import RulesReasoner, normalise
+from services.reasoner.rules.matcher import follows, near
 from services.reasoner.scene import SceneInput
-from services.reasoner.situations import family, follows, near
 from shared.contracts import Context
 from shared.policy import Level
 
@@ -88,7 +90,7 @@ def test_captioner_framing_is_not_a_depiction() -> None:
 
 
 def test_word_order_helpers() -> None:
-    a, b = family(words=("ceiling",)), family(verbs=("collapse",))
+    a, b = re.compile(r"\bceiling\b"), re.compile(r"\bcollapsed\b")
     assert follows(a, b, "the ceiling has collapsed", 2)
     assert not follows(a, b, "it collapsed under the ceiling", 2)
     assert near(a, b, "it collapsed under the ceiling", 2)

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-import re
-
 import pytest
 
-from services.reasoner import lexicon as lx
-from services.reasoner import rules
-from services.reasoner.thesaurus import NOUNS, PAIRS, PHRASES, PROTECTED, VERBS, canonical, inflect, plural
+from services.reasoner.rules.morphology import Morphology, plural
+from services.reasoner.rules.thesaurus import canonical, pairs
+from services.reasoner.rules.vocabulary import load_thesaurus, vocabulary
+
+THESAURUS = load_thesaurus()
+VERBS, NOUNS, PHRASES, PROTECTED = THESAURUS.verbs, THESAURUS.nouns, THESAURUS.phrases, THESAURUS.protected
+PAIRS = pairs(THESAURUS)
+inflect = Morphology(THESAURUS.irregular).inflect
 
 
 @pytest.mark.parametrize(("verb", "forms"), [
@@ -53,8 +56,8 @@ def test_compounds_and_homographs_are_left_alone(text: str) -> None:
 
 
 def _recognised(text: str) -> bool:
-    patterns = [v for v in [*vars(lx).values(), *vars(rules).values()] if isinstance(v, re.Pattern)]
-    return any(p.search(f" {text} ") for p in patterns)
+    v = vocabulary()
+    return any(v.pattern(name).search(f" {text} ") for name in v.families)
 
 
 def test_every_family_lands_on_words_the_lexicon_reasons_about() -> None:

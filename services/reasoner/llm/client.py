@@ -23,8 +23,8 @@ from urllib.parse import urlsplit
 import httpx
 from tenacity import AsyncRetrying, RetryCallState, retry_if_exception, stop_after_attempt
 
-from services.reasoner import prompt
-from services.reasoner.parsing import InvalidReply, parse_reply
+from services.reasoner.llm import prompt
+from services.reasoner.llm.parsing import InvalidReply, parse_reply
 from services.reasoner.scene import SceneInput
 from shared import metrics
 from shared.contracts import Assessment

@@ -13,9 +13,9 @@ import json
 import statistics
 import time
 
-from services.reasoner.baseline import BaselineReasoner
 from services.reasoner.engine import LocalReasoner
 from services.reasoner.rules import RulesReasoner
+from services.reasoner.rules.baseline import BaselineReasoner
 from services.reasoner.scene import SceneInput
 from services.reasoner.semantic import SemanticReasoner
 from shared.contracts import Context

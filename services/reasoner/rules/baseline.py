@@ -7,9 +7,10 @@ exactly the failure mode (over-escalation, alarm fatigue) the paper's context-aw
 
 from __future__ import annotations
 
-from services.reasoner import lexicon as lx
 from services.reasoner.findings import Finding, to_assessment
-from services.reasoner.rules import best, normalise
+from services.reasoner.rules import lexicon as lx
+from services.reasoner.rules.reasoner import best
+from services.reasoner.rules.text import normalise
 from services.reasoner.scene import SceneInput
 from shared.contracts import Assessment, Source
 from shared.policy import Level

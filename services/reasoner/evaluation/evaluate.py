@@ -24,8 +24,8 @@ from typing import Annotated, Any
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from services.reasoner.engine import MODES, ConfigError, Engine, default_mode
+from services.reasoner.evaluation.scoring import Score, score
 from services.reasoner.scene import SceneInput
-from services.reasoner.scoring import Score, score
 from services.reasoner.worker import delivery_margin_s
 from shared.contracts import AssessmentEvent, Context, Latency, LocationType, known_hazards
 from shared.decide import make_decision

@@ -1,0 +1,1 @@
+"""`sayso eval` (scores and message quality) and `sayso bench reasoner`."""

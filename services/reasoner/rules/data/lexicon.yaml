@@ -1,0 +1,711 @@
+# The hazard lexicon: what words in a caption mean, written from hazard semantics, never from test rows.
+#
+# Each entry is one word family, read by the rules (services/reasoner/rules/). Kinds:
+#   terms: regular-expression alternatives, matched as whole words (lower-cased caption)
+#   regex: one regular expression, as it is
+#   verbs / nouns / words: plain words; every inflection of the verbs (first word of a phrase),
+#     singular and plural of the nouns, the words as written; finite: true keeps a one-word verb's
+#     past and -ing forms only ("a sink" is not "sinking")
+#   {{name}} inside an entry stands for another family (alone in a terms list: its alternatives).
+# Validated on load (services/reasoner/rules/vocabulary.py): an unknown key or family is an error,
+# and every family here must be read by the code.
+
+
+# --- people ----------------------------------------------------------------------------------------------
+person:
+  terms: ['person', 'people', 'persons', 'man', 'men', 'woman', 'women', 'guy', 'lady', 'boy', 'girl', 'child',
+          'children', 'kid', 'kids', 'toddler', 'baby', 'infant', 'teen(?:ager)?s?', 'adult', 'elderly', 'senior',
+          'pensioner', 'old (?:man|woman|lady|person)', 'patient', 'resident', 'worker', 'employee',
+          'staff(?: member)?', 'student', 'pupil', 'customer', 'shopper', 'visitor', 'guest', 'passenger',
+          'traveller', 'traveler', 'pedestrian', 'someone', 'somebody', 'individual', 'figure', 'body', 'he', 'she',
+          'cyclist', 'jogger', 'runner', 'nurse', 'doctor', 'janitor', 'cleaner', 'cook', 'chef', 'officer', 'guard',
+          'commuter', 'driver', 'colleague', 'coworker', 'co-worker', 'intruder', 'stranger', 'attacker', 'suspect',
+          'patrons?', 'diners?', 'clients?', 'tenants?', 'neighbou?rs?', 'residents', 'inmates?', 'protesters?',
+          'spectators?', 'teachers?', 'users?', 'riders?', 'occupants?', 'skiers?', 'snowboarders?', 'skaters?',
+          'skateboarders?', 'swimmers?', 'climbers?', 'bikers?', 'motorcyclists?', 'surfers?', 'athletes?',
+          '(?:football|soccer|basketball|tennis|rugby|hockey|baseball|volleyball) players?', 'goalkeeper', 'referee',
+          'workers', 'employees', 'cashiers?', 'clerks?', 'tellers?', 'bartenders?', 'waiters?', 'waitress(?:es)?',
+          'victims?', 'hikers?', 'tourists?', 'mothers?', 'fathers?', 'parents?', 'husband', 'wife', 'grandmother',
+          'grandfather', 'grandma', 'grandpa', 'security guards?', 'guards', 'nurses', 'doctors', 'staff',
+          'gentlem[ae]n', 'gents?', 'chaps?', 'fellows?', 'fell?as?', 'blokes?', 'lads?', 'lass(?:es)?', 'youths?',
+          'youngsters?', 'dudes?', 'folks?', 'elders?', 'toddlers', 'babies', 'girls', 'boys', 'pupils', 'males?',
+          'females?', 'footballers?', 'cricketers?', 'lassies?', 'porters?', 'hcas?', 'orderl(?:y|ies)',
+          'caretakers?', 'technicians?', 'engineers?', 'contractors?', 'labourers?', 'laborers?', 'builders?',
+          'couriers?', 'postm[ae]n', 'receptionists?', 'managers?', 'attendants?', 'stewards?', 'stewardess(?:es)?',
+          'pilots?', 'cadets?', 'soldiers?', 'prisoners?', 'detainees?', 'volunteers?', 'carers?', 'midwi(?:fe|ves)',
+          'paramedics?', 'surgeons?', 'anaesthetists?', 'pharmacists?', 'physios?', 'chaplains?', 'priests?',
+          'librarians?', 'lecturers?', 'professors?', 'schoolboys?', 'schoolgirls?', 'newborns?', 'rough sleepers?',
+          'revellers?', 'fans', 'supporters?', 'punters?', 'security officers?', 'mechanics?', 'plumbers?',
+          'electricians?', 'operatives?', 'agents?', 'pair of (?:legs|feet)',
+          '(?:legs|feet|a leg|an arm|a hand) (?:sticking|poking|protruding|jutting) out',
+          '(?:someone|somebody)''s (?:legs|feet|arm|hand|body)']
+others_nearby:
+  terms: ['people', 'crowd(?:ed|s)?', 'others', 'other (?:people|persons|students|customers|passengers)',
+          'bystanders?', 'onlookers?', 'passers-?by', 'near (?:people|a group|someone|a person|children|students)',
+          'group of', 'students', 'customers', 'passengers', 'visitors', 'shoppers', 'commuters', 'children', 'kids',
+          'audience', 'queue', 'line of people', 'coworkers', 'colleagues']
+vulnerable:
+  terms: ['child(?:ren)?', 'kids?', 'toddlers?', 'bab(?:y|ies)', 'infants?', 'elderly', 'seniors?',
+          'old (?:man|woman|lady|person|people)', 'pensioners?', 'wheelchairs?', 'walker', 'crutches', 'patients?',
+          'pregnant', 'students', 'pupils', 'schoolchildren', 'disabled', 'blind']
+crowd:
+  terms: ['crowd(?:ed|s)?', 'packed', 'busy', 'throng', 'many people', 'dozens', 'hundreds', 'rush hour']
+
+# --- weapons ---------------------------------------------------------------------------------------------
+firearm:
+  terms: ['guns?', 'handguns?', 'pistols?', 'revolvers?', 'rifles?', 'shotguns?', 'firearms?', 'assault weapons?',
+          'machine ?guns?', 'submachine guns?', 'ak-?47s?', 'ar-?15s?', 'uzis?', 'weapons?', 'armed', 'gunman',
+          'gunmen', 'shooter', 'sniper']
+other_weapon:
+  terms: ['swords?', 'machetes?', 'crossbows?', 'bows? and arrows?', 'grenades?', 'explosives?', 'bombs?', 'dynamite',
+          'detonators?', 'ieds?', 'pipe bombs?', 'brass knuckles', 'nunchucks?', 'tasers?', 'stun guns?',
+          'pepper spray', 'molotov']
+improvised_weapon:
+  note: 'Everyday objects that are weapons only in an aggressor''s hand.'
+  terms: ['(?:baseball )?bats?', 'crowbars?', 'hammers?', 'axes?', 'hatchets?', 'metal pipes?', 'lead pipes?',
+          'pipes?', 'sticks?', 'clubs?', 'bricks?', 'rocks?', 'broken bottles?', 'bottles?', 'chains?',
+          'wrench(?:es)?', 'screwdrivers?', 'chairs?', 'spears?']
+shooting:
+  terms: ['shooting (?:at|people|someone|a gun|a pistol|a rifle|into|spree)', 'active shooter', 'mass shooting',
+          'shots? fired', 'firing (?:a gun|a pistol|a rifle|at|into|shots)', 'gunfire', 'gunshots?']
+
+# --- sharp objects ---------------------------------------------------------------------------------------
+sharp:
+  terms: ['knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
+          'scalpels?', 'scissors', 'shears', 'cleavers?', 'broken glass', 'glass shards?', 'shards?(?: of glass)?',
+          'shattered glass', 'needles?', 'syringes?', 'ice picks?', 'switchblades?', 'pocket ?knife', 'stiletto',
+          'glass fragments?', 'exposed nails?',
+          '(?:broken|smashed|shattered) (?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield|windscreen|panes?)',
+          'glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)']
+loose_sharp:
+  note: 'sharp debris: a slip-and-cut risk, not a threat'
+  terms: ['broken glass', 'glass shards?', 'shards?(?: of glass)?', 'shattered glass', 'glass fragments?', 'needles?',
+          'syringes?', 'exposed nails?', 'razor blades?',
+          '(?:broken|smashed|shattered) (?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield|windscreen|panes?)',
+          'glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)']
+knife_names:
+  note: 'Object names that contain context words ("kitchen knife" is not a kitchen).'
+  regex: '\b(?:kitchen|bread|butcher(?:''s)?|steak|chef(?:''s)?|paring|carving|hunting|fishing|combat|pocket|utility|cooking|table)\s+(?=knife|knives|cleaver)'
+aggression:
+  terms: ['brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
+          'stab(?:s|bed|bing)?', 'slash(?:es|ed|ing)?', 'swing(?:s|ing)?', 'swung', 'threaten(?:s|ed|ing)?',
+          'threat(?:s)?', 'menac(?:es|ed|ing)', 'attack(?:s|ed|ing)?', 'assault(?:s|ed|ing)?', 'lung(?:es|ed|ing)',
+          'charg(?:es|ed|ing) at', 'chas(?:es|ed|ing)',
+          'hold(?:s|ing)? (?:\w+ )?(?:up|to (?:his|her|their|a|the) (?:throat|neck|head))',
+          'at (?:someone|somebody|people|a person|a man|a woman|others|the crowd|the air|a child|staff|passengers|customers|students|classmates|the cashier|the clerk|the teller|the guard|the driver|the bartender|the waiter|his (?:wife|partner|girlfriend|friend)|her (?:husband|partner|boyfriend|friend))',
+          'at (?:him|her|them)(?=\s*(?:$|[,.;!]|and\b|while\b|with\b))',
+          'toward(?:s)? (?:someone|somebody|people|a person|a man|a woman|others|the crowd)', 'hostage',
+          'robb(?:ery|ing|ed)', 'mugg(?:ing|ed)', 'fight(?:s|ing)?', 'angr(?:y|ily)', 'furious', 'shout(?:s|ed|ing)',
+          'yell(?:s|ed|ing)', 'raised', 'raising', 'hit(?:s|ting)?', 'beat(?:s|ing)?', 'strik(?:es|ing)', 'struck',
+          'smash(?:es|ed|ing)', 'intimidat(?:es|ed|ing)', 'masked',
+          'shoot(?:s|ing)? (?:at|people|someone|him|her|them)', 'fir(?:es|ed|ing) at', 'rampage',
+          'jab(?:s|bed|bing)?', 'thrust(?:s|ing)?', 'swip(?:e|es|ed|ing) at',
+          '(?:throw|throws|threw|thrown|throwing|hurl(?:s|ed|ing)?|toss(?:es|ed|ing)?) (?:\w+ ){0,3}at',
+          '(?:\w+ ){0,2}at each other', 'swish(?:es|ed|ing)?', 'pris(?:e|es|ed|ing) (?:open|off)',
+          'pry(?:ing)? (?:open|off)', 'jemm(?:y|ying|ied)',
+          'forc(?:e|es|ed|ing) (?:open|the door|the lock|entry|(?:his|their|her) way in)',
+          'break(?:s|ing)? in(?:to)?\b', 'broke in(?:to)?\b',
+          '(?:duck|back|edg|shrink|stepp|jump|leap)(?:s|ed|ing)? (?:away|off|back|out of (?:his|her|their|the) way)',
+          'backing off', 'keep(?:s|ing)? (?:their|a|his|her) distance', 'cower(?:s|ed|ing)?', 'recoil(?:s|ed|ing)?',
+          'flinch(?:es|ed|ing)?',
+          '(?:tak(?:es|ing|en)|took) (?:a|an|the|his|her) (?:\w+ )?(?:bat|hammer|crowbar|axe|pipe|club|stick|brick|chair|golf club|bottle) to']
+possession:
+  terms: ['hold(?:s|ing)?', 'held', 'carr(?:y|ies|ied|ying)', 'wield(?:s|ed|ing)?', 'grip(?:s|ped|ping)',
+          'clutch(?:es|ed|ing)', 'grab(?:s|bed|bing)', 'conceal(?:s|ed|ing)', 'hid(?:es|ing|den)',
+          'with an? (?:\w+ )?(?:knife|knives|blade|dagger|machete|sword|cleaver|box ?cutter|razor|scissors|axe|hatchet|gun|pistol|rifle|shotgun|firearm|weapon|bat|crowbar|hammer|bottle|spear|screwdriver|ice pick)',
+          'armed', 'in (?:his|her|their) hands?', 'tucked in', 'in (?:his|her|their) (?:belt|waistband|pocket)',
+          'pick(?:s|ed|ing) up', 'draw(?:s|ing|n)', 'pull(?:s|ed|ing) out', 'reach(?:es|ed|ing) for',
+          'pull(?:s|ed|ing)? (?:out )?(?:a|an|the|his|her) (?:\w+ )?(?:knife|knives|blade|gun|pistol|machete|weapon|shank)',
+          'flick(?:s|ed|ing)?', 'twirl(?:s|ed|ing)?', 'spin(?:s|ning)', 'show(?:s|ed|ing)? off', 'flash(?:es|ed|ing)',
+          'toy(?:s|ed|ing) with', 'fiddl(?:e|es|ed|ing) with', 'open(?:s|ed|ing)? and (?:shut|closed?)',
+          'play(?:s|ed|ing) with']
+food_use:
+  note: 'Safe use of blades: food, crafts, trades, storage.'
+  terms: ['chop(?:s|ped|ping)?', 'slic(?:e|es|ed|ing)', 'dic(?:e|es|ed|ing)', 'mince[sd]?', 'mincing',
+          'peel(?:s|ed|ing)?', 'carv(?:e|es|ed|ing)', 'fillet(?:s|ed|ing)?',
+          'cut(?:s|ting)? (?:up )?(?:the |a |some )?(?:vegetables?|veggies|bread|meat|cake|fruit|food|onions?|tomato(?:es)?|carrots?|cheese|steak|chicken|fish|pizza|apples?|potato(?:es)?|herbs|lemons?|limes?|pie|sandwich(?:es)?|salad|roast|turkey|ham|sushi|pastry|dough|melon)',
+          'cutting boards?', 'chopping boards?', 'butcher block', 'food prep(?:aration)?',
+          'prepar(?:es|ed|ing) (?:food|a meal|meals|dinner|lunch|breakfast|vegetables|ingredients)', 'cooking',
+          'cooks', 'cooked', 'recipe', 'meal', 'dinner', 'lunch', 'breakfast', 'chef', 'cook', 'sous[- ]chef',
+          'butcher', 'baker', 'kitchen counter', 'countertop', 'knife block', 'knife rack', 'magnetic strip',
+          'cutlery', 'silverware', 'place settings?', 'table setting', 'plates?', 'forks?', 'spoons?', 'dishes',
+          'dish rack', 'dishwasher', 'sink', 'vegetables?', 'bread', 'loaf', 'cheese', 'fruit', 'steak', 'sushi',
+          'deli', 'sandwich(?:es)?', 'pizza', 'cake', 'onions?', 'gut(?:s|ted|ting)', 'fishmongers?', 'mackerel',
+          'salmon', 'trout', 'haddock', 'tuna', 'market stalls?', 'barbecues?', 'bbqs?', 'sausages?', 'burgers?',
+          'kebabs?', 'grill(?:ing)?', 'tomato(?:es)?', 'carrots?', 'cucumbers?', 'meat', 'fish', 'roast', 'turkey',
+          'salad', 'cuisine', 'culinary', 'apron']
+craft_use:
+  terms: ['crafts?', 'craft project', 'paper', 'cardboard', 'wrapping', 'fabric', 'sewing', 'tailor', 'seamstress',
+          'haircut', 'barber', 'hairdresser', 'salon', 'stylist', 'trim(?:s|med|ming)',
+          'opening (?:a |the )?(?:box|boxes|package|packages|parcel|parcels|mail|letter|envelope)', 'unbox(?:ing)?',
+          'packag(?:e|es|ing)', 'workbench', 'workshop', 'toolbox', 'tool ?kit', 'carpent(?:er|ry)',
+          'whittl(?:e|es|ed|ing)', 'surgeon', 'surgery', 'surgical', 'operating (?:room|theatre|theater|table)',
+          'instrument (?:tray|trolley)', 'dissect\w*', 'autoclave', 'sterili[sz]\w*', 'medical tray', 'sterile',
+          'pencils?', 'sharpen(?:s|ed|ing)?', 'first aid kit', 'sharps (?:bin|container|box)',
+          'vaccinat(?:e|es|ed|ing|ion)', 'injection', 'nurse', 'doctor', 'phlebotom\w*', 'garden(?:ing|er)?',
+          'prun(?:e|es|ed|ing)', 'hedge', 'florist', 'flowers', 'art class', 'classroom', 'greenhouse',
+          'potting (?:bench|shed|table)', 'garden shed', 'allotment', 'nursery beds?', 'seed trays?', 'collages?',
+          'cutting out', 'scrapbook\w*', 'arts and crafts', 'card ?making']
+stored:
+  terms: ['in (?:a|the) (?:drawer|sheath|holster|block|case|display case|glass case|locked cabinet|cabinet|box|safe)',
+          'sheathed', 'holstered', 'locked (?:up|away)', 'on (?:a|the) magnetic strip', 'stored', 'put away',
+          'display(?:ed)?', 'exhibit(?:ed|ion)?', 'museum', 'for sale', 'shop window',
+          '(?:gun|hunting|sporting goods|outdoor|army surplus|firearms?|weapons?) (?:\w+ )?(?:store|shop|counter|dealer|range)',
+          'store shelf', 'in (?:its|their) packaging']
+not_real:
+  note: 'Not a real weapon: toys, replicas, depictions, sport and theatre.'
+  terms: ['toys?', 'plastic', 'replicas?', 'fake', 'imitation', 'props?', 'costumes?', 'cosplay', 'foam', 'nerf',
+          'water (?:gun|pistol)s?', 'squirt (?:gun|pistol)s?', 'cap guns?', 'toy-like', 'inflatable', 'cardboard',
+          'lego', 'stuffed', 'plush', 'cartoons?', 'drawings?', 'paintings?', 'posters?', 'pictures? of',
+          'photos? of', 'photographs? of', 'images? of', 'stickers?', 'logos?',
+          'on (?:a|the) (?:screen|tv|television|monitor|billboard|poster|wall poster)', 'tv', 'television',
+          'video games?', 'movie', 'film', 'arcade', 'museum', 'exhibits?', 'display(?:ed)? case', 'glass case',
+          'statues?', 'sculptures?', 'figurines?', 'trophy', 'paintball', 'laser tag', 'airsoft', 'bubble guns?',
+          'dart guns?', 'pretend(?:s|ed|ing)?', 'play(?:s|ed|ing)? (?:with|pretend)', 'colou?rful', 'bright orange',
+          'orange tip', 'children''?s (?:toy|game)', 'party favou?rs?', 'mounted on (?:the|a) wall', 'decorative',
+          'ornamental', 'chocolate', 'candy', 'balloons?', 'wooden (?:toy|sword)s?', 'rubber', 'stage',
+          'theat(?:er|re)', 'rehearsal', 'halloween', 'gun (?:shop|store)', 'shooting range', 'firing range',
+          'armou?ry', 'reenact(?:ment|ors?)', 'archery', 'archers?', '(?:straw |paper |practice )?targets?',
+          'clay (?:pigeon|shooting)', 'biathlon', 'magicians?', 'magic (?:tricks?|shows?|acts?)', 'illusionists?',
+          'conjur\w*', 'collapsible', 'retractable', 'antiques?', 'vintage', 'historic(?:al)?', 'heirloom',
+          'mounted (?:on|above|over) (?:the|a) (?:\w+ )?(?:wall|mantel(?:piece)?|fireplace|door|bar)',
+          'above the (?:mantel(?:piece)?|fireplace)', 'start(?:ing|er) (?:pistol|gun)s?', 'flare (?:gun|pistol)s?',
+          'signal pistols?', 'blank[- ]firing', 'blanks']
+lawful_carrier:
+  terms: ['police(?: officer)?s?', 'officers?', 'security guards?', 'guards?', 'soldiers?', 'troopers?']
+
+# --- people down -----------------------------------------------------------------------------------------
+down_strong:
+  terms: ['fallen', 'fell', 'falls? (?:down|over|off)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
+          'unresponsive', 'motionless', 'passed out', 'faint(?:ed|ing)', 'knocked (?:out|unconscious|down)',
+          'not moving', 'slumped', 'sprawled', 'keel(?:ed|s) over', 'crumpled', 'face ?down', 'face-down', 'lifeless',
+          'limp body', 'tripped', 'slipped', 'slip(?:s|ping)? and fall',
+          '(?:knocked|thrown|pushed|shoved|flung) (?:\w+ )?(?:to|onto) the (?:ground|floor|pavement|road)',
+          '(?:not|isn''?t|hasn''?t|doesn''?t|won''?t) (?:been )?(?:getting|got|get|gotten) up',
+          '(?:lying|laying|lies|lay|lie|lays) (?:\w+ ){0,3}(?:on|across|at the (?:bottom|foot) of) (?:the |a |his |her )?(?:floor|ground|pavement|sidewalk|stairs|staircase|steps|tiles|carpet|road|street|concrete|asphalt|platform)',
+          'on (?:the|his|her) (?:back|side|stomach) on the (?:\w+ )?(?:floor|ground)', 'not breathing',
+          'flat on (?:his|her|their|the) (?:back|face|stomach)', 'crash(?:ed|es)', 'twisted',
+          'curled (?:up )?(?:on|in) the (?:\w+ )?(?:floor|ground|tiles|pavement|sidewalk|carpet|corner|doorway|stairs)',
+          '(?:lying|laying|lies|lay|lie|lays) (?:\w+ ){0,3}in (?:the |a )?(?:\w+ )?(?:snow|mud|dirt|gutter|ditch|rubble|debris|road|street|water|puddle|aisle|doorway|corridor|hallway|stairwell|car park|parking lot|bushes|pool of)',
+          'seizures?', 'convuls(?:ing|ion|ions|es)', 'collapse', 'faints',
+          'pinned (?:under|underneath|beneath|below|between)', 'trapped (?:under|underneath|beneath|below)',
+          'only (?:his|her|their) (?:legs|feet) (?:showing|visible|sticking out)',
+          '(?:is |lies |lying |stays |stayed )?down on the (?:pitch|ground|grass|track|court|field|floor|ice|turf)',
+          'overdos(?:e|ed|ing)', 'can''?t get up', 'cannot get up', 'unable to (?:stand|get up|move)', 'blacked out',
+          'out cold', 'spread[- ]?eagled?', 'prone', 'supine', 'in a heap', 'on the deck',
+          'sinking to (?:his|her|their|the) knees', 'sank to (?:his|her|their|the) knees', '(?:went|gone|going) down',
+          'hit the (?:floor|ground|deck)', '(?:went|gone) (?:floppy|still)', 'eyes (?:closed|shut|rolled)',
+          'head lolling', 'not (?:responding|reacting|waking)', 'won''?t wake(?: up)?', 'can''?t be (?:woken|roused)']
+down_weak:
+  terms: ['lying', 'laying', 'lies', 'lay', 'lying down', 'on the (?:\w+ )?(?:floor|ground)', 'sleeping', 'asleep',
+          'napping', 'sitting on the (?:floor|ground)', 'on (?:his|her|their) back', 'curled up', 'still',
+          'on the pavement', 'on the stairs']
+rest_furniture:
+  note: 'A posture that is not a fall: resting on furniture, exercise, work, play.'
+  terms: ['(?:in|on|onto|across) (?:a |the |his |her |their )?(?:hospital |park |wooden |garden |metal |stone |sun |church |station |bus stop |large |small |long |comfy |old |leather )?(?:beds?|bunk|cot|couch|sofa|settee|hammock|mattress|futon|recliner|sun ?lounger|deck ?chair|lounge chair|massage table|stretcher|gurney|operating table|examination couch|treatment couch|theatre table|exam table|hospital trolley|towel|blanket|beach|sand|grass|lawn|picnic blanket|benches|bench|armchair|chair|bean ?bag|daybed|crib|pram|stroller|pillows?|cushions?|(?:nap |yoga |exercise |gym |sleeping |camping )?mats?)',
+          'beds?', 'bedroom', 'sleeping bag', 'under (?:a |the )?(?:blankets?|duvet|covers|sheets|quilt|comforter)',
+          'car seat', 'in (?:his|her|their) (?:own )?(?:room|cot|crib|bunk|seat|chair|armchair)', 'pushchairs?',
+          '(?:head|face) (?:down )?on (?:a |the |his |her |their )?(?:desk|table|arms|books)',
+          'in (?:the|his|her|their|a) (?:\w+ )?(?:cab|car|van|lorry|truck|vehicle|driver''?s seat)',
+          'on (?:his|her|their) break', 'at (?:a |the |his |her |their )?desk', 'buggy', 'buggies', 'prams?',
+          'strollers?', 'carry ?cots?', 'moses baskets?', '(?:in|on) (?:a|the) (?:\w+ )?seats?', 'tent', 'camping',
+          'picnic']
+rest_activity:
+  terms: ['resting', 'nap ?time', 'quiet time', 'rest time', 'bed ?time', 'siesta', 'relax(?:es|ed|ing)', 'lounging',
+          'sunbath(?:e|es|ed|ing)', 'reading', 'yoga', 'pilates', 'stretch(?:es|ed|ing)', 'exercis(?:e|es|ed|ing)',
+          'work(?:ing)? ?out', 'push-?ups?', 'sit-?ups?', 'planks?', 'crunches', 'meditat(?:e|es|ed|ing|ion)',
+          'play(?:s|ed|ing)?', 'game', 'crawl(?:s|ed|ing)', 'tummy time',
+          'under (?:a|the) (?:car|vehicle|truck|sink|desk|table|machine)', 'fixing', 'repair(?:s|ed|ing)?',
+          'install(?:s|ed|ing)?', 'mechanic', 'plumber', 'electrician', 'photo ?shoot', 'posing', 'drill', 'training',
+          'first aid class', 'cpr (?:class|training|dummy)', 'mannequins?', 'dummy', 'dolls?', 'statues?',
+          'kneel(?:s|ing)', 'squat(?:s|ting)', 'sitting', 'sat', 'seated', 'cross-legged', 'cleaning', 'scrubbing',
+          'mopping', 'painting', 'tiling', 'laying (?:tiles|carpet|floor|bricks|cable)',
+          'picking (?:something|it|things) up', 'tying (?:his|her) shoe', 'looking under', 'searching', 'stargazing',
+          'watching', 'smiling', 'laughing', 'talking on (?:the|a|his|her) phone']
+care_in_progress:
+  note: 'Someone is already being looked after: a patient on the table with the anaesthetist is not a casualty.'
+  terms: ['anaesthetists?', 'anesthesiologists?', 'under (?:an )?anaesthe\w*', 'sedated', 'under drapes',
+          'being operated on', 'surgeons? (?:operating|at work)', 'theatre staff', 'being treated by',
+          'paramedics? (?:treating|with|attending)', 'nurses? (?:attending|with|beside|checking)', 'being examined',
+          'in recovery with']
+strong_down_overrides_rest:
+  note: 'these beat a bed or a couch: falling out of bed is still a fall'
+  terms: ['fallen', 'fell', 'falls? (?:down|over|off|out)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
+          'unresponsive', 'passed out', 'faint(?:ed|ing)', 'not breathing', 'seizure', 'convuls\w*', 'overdos\w*',
+          'knocked (?:out|unconscious|down)', 'lifeless', 'slipped', 'tripped',
+          '(?:knocked|thrown|pushed|shoved|flung) (?:\w+ )?(?:to|onto) the (?:ground|floor|pavement|road)',
+          '(?:not|isn''?t|hasn''?t|doesn''?t|won''?t) (?:been )?(?:getting|got|get|gotten) up',
+          'slip(?:s|ping)? and f[ae]ll', 'trip(?:s|ping)? and f[ae]ll', 'can''?t get up', 'cannot get up',
+          'unable to (?:stand|get up|move)']
+
+# --- distress --------------------------------------------------------------------------------------------
+distress_severe:
+  terms: ['panic(?:s|ked|king|ky)?', 'scream(?:s|ed|ing)?', 'shriek(?:s|ed|ing)?',
+          '(?:cry|cries|crying|call(?:s|ing)?|shout(?:s|ing)?|yell(?:s|ing)?|begg(?:ing)?|wav(?:es|ing)) for help',
+          'help me', 'sos', 'distress(?:ed)?', 'fist ?fight', 'fight(?:s|ing)?', 'brawl(?:s|ing)?',
+          'punch(?:es|ed|ing) (?:him|her|them|someone|somebody|(?:a|the|another) (?:man|woman|person|child|boy|girl|guard|customer|passenger|student|worker|victim))',
+          'kick(?:s|ed|ing) (?:him|her|them|someone|somebody|(?:a|the) (?:man|woman|person|child|boy|girl|victim|guard))',
+          'assault(?:s|ed|ing)?', 'attack(?:s|ed|ing)?', 'beat(?:ing)? (?:up|him|her|someone)', 'strangl\w*',
+          'chok(?:e|es|ed|ing)', 'bleed(?:s|ing)', 'blood(?:y|ied)?', 'pool of blood', 'injur(?:ed|y|ies)', 'wounded',
+          'seizure', 'convuls\w*', 'clutch(?:es|ed|ing) (?:his|her|their) (?:chest|throat|heart)', 'heart attack',
+          'stamped(?:e|es|ed|ing)', 'crushed (?:by|under|against|beneath|between)', 'being crushed', 'trampl\w*',
+          'flee(?:s|ing)?', 'fled', 'run(?:s|ning)? (?:away|for (?:their|his|her) li(?:fe|ves))',
+          'evacuat(?:e|es|ed|ing)',
+          'rush(?:es|ed|ing)? (?:out|toward|towards|to) (?:the|an?) (?:exit|door|doors|stairs)',
+          '(?:crowd|people|everyone|everybody|dozens|shoppers|staff|workers|students|passengers) (?:\w+ ){0,3}(?:running|rushing|pouring|streaming|fleeing|spilling|sprinting|racing|bolting) (?:out of|out from|from|away from) (?:the |a |an )?(?:\w+ )?(?:building|station|shop|store|mall|office|school|hall|club|venue|theatre|theater|cinema|stadium|restaurant|bar|block|tower|hotel|hospital|warehouse|factory)',
+          'terrified', 'frightened', 'horrified', 'hostage', 'trapped', 'drowning',
+          'stuck in (?:an?|the) (?:elevator|lift)', 'can''?t breathe', 'not breathing', 'gasping', 'electrocut\w*',
+          'overdos\w*', 'scuffle', 'altercation', 'mob', 'riot(?:s|ing)?', 'hysteric\w*', 'wrestl(?:e|es|ed|ing)',
+          'scuffl(?:e|es|ed|ing)', 'fought', 'pinned (?:under|beneath|below|against|between|by)',
+          'trapped (?:under|beneath|below)', 'scrap(?:ping|ped)(?! (?:metal|cars?|yard|heap))', 'punch-?ups?',
+          'fisticuffs', 'set upon', 'rough(?:ing|ed) up', 'kick(?:ing|ed) off',
+          'kick(?:s|ed|ing)(?! (?:a |the |his |her |at (?:a |the )?)?(?:\w+ )?(?:ball|football|can|doors?|off|start|back|up|machines?|bins?|walls?|cars?|tyres?|tires?|barriers?|gates?|signs?|lockers?|kiosks?|vending))',
+          'trad(?:e|es|ed|ing) (?:punches|blows)', 'exchang(?:e|es|ed|ing) (?:punches|blows)',
+          '(?:swing|swings|swung|swinging|lash(?:es|ed|ing)? out|lung(?:es|ed|ing)|thrust(?:s|ing)?|jab(?:s|bed|bing)|strik(?:es|ing)|struck|hit(?:s|ting)?|throw(?:s|ing)?|threw|hurl(?:s|ed|ing)?) (?:\w+ ){0,4}at (?:a |the |an |his |her |another |other |one of the )?(?:nurse|doctor|guard|staff|someone|somebody|person|man|woman|child|patient|officer|driver|passenger|cashier|customer|worker|people|him|her|them|porter|receptionist|security|teacher|pupil|student)',
+          'self[- ]harm\w*', 'harming (?:himself|herself|themselves)',
+          'cutting (?:himself|herself|themselves|his wrists?|her wrists?)',
+          '(?:against|to|across|at) (?:his|her|their) (?:wrists?|throat|neck)', 'ligatures?', 'noose',
+          'bang(?:s|ed|ing)? (?:his|her|their) head (?:against|on)', 'head[- ]?bang\w* (?:against|on)',
+          '(?:swallow|swallowed|swallowing) (?:a handful of |lots of |a lot of )?(?:pills|tablets)',
+          '(?:tied|wrapped|knotted) (?:\w+ ){0,2}(?:around|round) (?:his|her|their) neck',
+          '(?:punch|hit|push|shov|kick|slap|grab|attack|strik|choke|chok)\w* (?:each other|one another)',
+          '(?:throw|threw|hurl|swing|swung|lung|jab|fir|shoot|charg|stab|slash)\w* (?:\w+ ){0,2}at (?:each other|one another)',
+          'shov(?:e|es|ed|ing) (?:him|her|them|someone|somebody|people|(?:a|the|another|other) (?:\w+ )?(?:man|woman|person|child|boy|girl|guard|customer|passenger|student|worker|victim|people|kids?))',
+          'slap(?:s|ped|ping)', '(?:is|are|was|were|being|gets?|got|been) (?:\w+ )?shoved', 'shov(?:e|es|ed|ing) and',
+          'throw(?:s|ing|n)? punches', 'threw punches', 'egg(?:ed|ing) (?:them|him|her) on',
+          'crowd (?:\w+ ){0,2}(?:press|push|surg|crush|squeez|pil|crammed)\w*',
+          '(?:pressed|packed|crammed|squeezed|jammed) against', 'crowd (?:crush|surge)',
+          'surg(?:e|es|ed|ing) (?:forward|toward)',
+          '(?:child|toddler|kid|boy|girl|baby|infant) (?:\w+ ){0,3}(?:alone|unsupervised|unattended|by (?:himself|herself)) (?:\w+ ){0,3}(?:near|on|by|at|beside|close to) (?:the |a )?(?:\w+ )?(?:tracks|rails|road|street|traffic|water|pool|river|lake|edge|ledge|balcony|stairs|escalator|platform|cliff|highway|railway)']
+distress_medical:
+  note: 'bodily emergencies: no context makes these harmless'
+  terms: ['bleed(?:s|ing)?', 'bled', 'blood(?:y|ied)?', 'pool of blood', 'injur(?:ed|y|ies)', 'wounded', 'seizures?',
+          'pinned (?:under|beneath|below|between)', 'trapped (?:under|beneath|below)', 'convuls\w*',
+          'chok(?:e|es|ed|ing)', 'heart attack', 'not breathing', 'can''?t breathe', 'stamped(?:e|es|ed|ing)',
+          'trampl\w*', 'crushed (?:by|under|against|beneath|between)', 'being crushed', 'crush of people', 'drowning',
+          'electrocut\w*', 'overdos\w*', 'unconscious', 'hostage',
+          '(?:clutch|hold|grip|grab|clasp)(?:es|s|ed|ing|bed|bing|ped|ping)? (?:at )?(?:his|her|their) (?:chest|throat|heart)',
+          'stabbed', 'struggl\w* to breathe',
+          '(?:trouble|difficulty|hard time|unable to|struggling) (?:breathing|to breathe)',
+          'short(?:ness)? of breath', 'breathless', 'turning blue', 'gasping(?: for (?:air|breath))?',
+          'wheezing badly', 'can''?t catch (?:his|her|their) breath', '(?:was|been|got|is|being|were) shot',
+          'shot (?:in|through) the', 'gunshot wounds?',
+          '(?:caught|trapped|stuck|dragged|pulled|drawn) (?:in|into|by) (?:the |a )?(?:\w+ )?(?:rollers?|machine(?:ry)?|conveyor|press|auger|mixer|belt|gears?|shredder|chipper|lathe|drill|winch)',
+          '(?:banging|hammering|knocking|pounding) (?:\w+ )?on the inside of',
+          '(?:locked|shut|trapped|stuck) in(?:side)? (?:the |a )?(?:\w+ )?(?:freezer|cold store|cold room|chiller|walk-in|shipping container|boot|trunk|tank|silo|vault)',
+          '(?:unable to|can''?t|cannot|could not|couldn''?t) (?:\w+ )?(?:or |and )?breathe',
+          'hands? (?:at|to|around|round|clutching|gripping) (?:his|her|their) (?:throat|neck)', 'choking sign',
+          'turning (?:blue|purple)', 'going blue']
+distress_mild:
+  terms: ['cry(?:ing)?', 'cries', 'sobbing', 'tears', 'upset', 'lost (?:child|kid|boy|girl|toddler)',
+          'alone and crying', 'argu(?:e|es|ed|ing|ment)', 'quarrel\w*', 'shout(?:s|ed|ing)', 'yell(?:s|ed|ing)',
+          'punch(?:es|ed|ing)', 'angr(?:y|ily)',
+          'smash(?:es|ed|ing)(?! (?:\w+ )?(?:glass|glasses|bottles?|plates?|jars?|windows?|mirrors?|mugs?|cups?|vases?|screens?))',
+          'vandal\w*', 'limp(?:s|ed|ing)', 'dizzy', 'stumbl(?:es|ed|ing)', 'staggering', 'vomit(?:s|ed|ing)',
+          'throwing up', 'cough(?:s|ed|ing)', 'wheez(?:es|ed|ing)', 'confused', 'disoriented',
+          'holding (?:his|her|their) (?:ankle|knee|leg|arm|head|wrist|stomach|back)', 'grimac(?:es|ed|ing)',
+          'in pain', 'hurt', 'sick', 'pale', 'faint', 'frail', 'weep(?:s|ing)?', 'wept', 'shaking', 'trembling',
+          'shivering', 'in shock', 'distraught', 'panic attack', 'hyperventilat\w*',
+          'alone and (?:scared|crying|lost)', 'looking for (?:his|her|their) (?:mother|mom|mum|father|dad|parents?)',
+          'wandering alone', 'unsupervised',
+          '(?:child|toddler|kid|boy|girl|baby|infant) (?:\w+ ){0,3}(?:alone|by (?:himself|herself))']
+distress_safe:
+  terms: ['cheer(?:s|ed|ing)?', 'celebrat(?:e|es|ed|ing|ion)', 'danc(?:e|es|ed|ing)', 'laugh(?:s|ed|ing)?',
+          'smil(?:e|es|ed|ing)', 'play(?:s|ed|ing)?', 'games?', 'tag', 'hide and seek', 'rehearsal',
+          'rehears(?:e|es|ing)', 'acting', 'actors?', 'play-?fight(?:ing)?', 'pillow fight', 'sparring',
+          'martial arts', 'karate', 'judo', 'boxing (?:gym|class|ring|match)', 'wrestling (?:match|practice|class)',
+          'race', 'marathon', 'jogg(?:ing|ers?)', 'workout', 'fire drill', 'evacuation drill', 'drill', 'exercise',
+          'training', 'happy', 'excited', 'fun', 'cartoon', 'movie', 'video game', 'tv', 'television', 'onions?',
+          'singing', 'karaoke', 'cheerleaders?', 'applau(?:d|ds|ding|se)', 'hugg(?:ing|ed)', 'embrac(?:e|es|ed|ing)',
+          'snowballs?', 'water balloons?', 'pillows?', 'confetti', '(?:on|across) (?:a|the) (?:\w+ )?mats?', 'dojo',
+          'pe (?:lesson|class)',
+          '(?:water (?:pistol|gun|balloon)|nerf(?: gun)?|pillow|food|snowball|water|paint|foam|custard pie)s? (?:fights?|wars?|battles?)',
+          '(?:a|the|horror|scary|action|comedy|sad|war) (?:films?|movies?)', 'cinema', 'screening', 'theme park',
+          'gym class', 'spin class', 'instructor', '(?:sing|cheer|shout|yell)\w* along', 'aerobics', 'zumba',
+          'cackl\w*', 'squeal\w*', 'whoop\w*', 'chas(?:e|es|ed|ing) each other', 'climbing frame', 'playground',
+          'playtime', 'play ?time', 'recess', 'comfort(?:s|ed|ing)?', 'consol(?:e|es|ed|ing)',
+          'arms? (?:round|around) (?:her|him|them)', 'reassur\w*', 'playful(?:ly)?', 'water fight', 'delight(?:ed)?',
+          'glee(?:ful(?:ly)?)?', 'giggl\w*', 'bouncy castle', 'trampoline', 'roller ?coaster', 'with joy',
+          'joyful(?:ly)?', 'amusement', 'fairground', 'funfair', 'foam party', 'rice at (?:the )?(?:couple|bride)',
+          'tears of joy', 'joy(?:ful)?', 'performance', 'performing']
+
+# --- fire and smoke --------------------------------------------------------------------------------------
+fire_names:
+  note: 'Things whose names contain "fire" or "smoke" but are not a fire.'
+  regex: '\b(?:fire|smoke)[- ]?(?:extinguishers?|exits?|alarms?|doors?|hydrants?|escapes?|trucks?|engines?|stations?|drills?|hoses?|blankets?|safety|detectors?|sprinklers?|marshals?|wardens?|fighters?|men|man|proof|resistant|retardant|assembly point|signs?|plans?|buckets?|axes?|places?|pits?|wood|works?|stairs?|stairwells?|staircases?|escape stairs|route|routes|points?|panels?|curtains?|officers?|services?|crackers?|flies|fly)\b|\bfirefighters?\b|\bfireman\b|\bfiremen\b|\bfireplaces?\b|\bfireworks?\b|\bno[- ]smoking\b|\bsmoke-free\b|\bceasefire\b|\bcampfire\b|\bbonfire\b|\bfirewood\b|\bfire pit\b|\bfiring (?:range|a gun|shots|at|into|his|her|the)\b|\bfired (?:from|up about)\b'
+indoor_haze:
+  terms: ['haze (?:in|filling|fills|(?:drifting|hanging|creeping|spreading|rolling|seeping|lingering) (?:through|down|into|along|in|over|across)) (?:the |a )?(?:\w+ )?(?:corridor|corrider|hallway|room|office|kitchen|building|stairwell|stairs|lobby|ward|classroom|basement|garage|warehouse|lab|cabin|carriage)']
+fire:
+  terms: ['fires?', 'flames?', 'flaming', 'blaze', 'blazing', 'burning', 'burns', 'burnt', 'ablaze', 'on fire',
+          'inferno', 'smoke', 'smoking', 'smoky', 'smouldering', 'smoldering', 'embers', 'sparks?', 'sparking',
+          'charred', 'char(?:s|ring)?', 'alight', 'glowing red', 'red[- ]hot', 'overheat(?:s|ed|ing)', 'melting',
+          'scorch(?:ed|ing)?', 'melted (?:wires?|plastic|cables?|outlet)', 'soot', 'smoky haze', '{{indoor_haze}}',
+          'combust(?:ion|ing|ed)', 'ignit(?:e|ed|ing|es)', 'aflame', 'explosions?', 'exploded', 'exploding',
+          'boil(?:s|ing|ed) (?:dry|over)',
+          'light(?:s|ing)? (?:up )?(?:a |his |her |their )?(?:cigarettes?|cigars?|match(?:es)?|lighters?|joints?|pipes?)',
+          'lit (?:a |his |her |their )?(?:cigarettes?|cigars?|match(?:es)?)', 'spark(?:s|ed|ing) up',
+          '(?:flick|strik|spark)(?:s|ed|ing|es)? (?:a |his |her |their |the )?(?:lighter|match)', 'lighters? to',
+          'tealights?', 'tea lights?',
+          '(?:pots?|pans?|saucepans?|frying pans?|chip pans?|woks?) (?:\w+ ){0,3}(?:boiling|bubbling|sizzling|frying|smoking|on (?:a |the )?(?:\w+ )?(?:stove|hob|cooker|burner|gas ring))',
+          'left lit', 'lit (?:burners?|candles?|cigarettes?|stoves?|hobs?|gas rings?|matches)',
+          '(?:burners?|hobs?|gas rings?|candles?|stoves?) (?:\w+ ){0,2}(?:still |left )?(?:lit|alight)',
+          'orange glow', '(?:red|orange|flickering) glow', 'glow(?:s|ing)? (?:orange|red)',
+          'crackl(?:e|es|ing) of (?:flames|fire)']
+fire_out_of_control:
+  terms: ['(?:fire|flames?|smoke) (?:\w+ )?(?:coming|pouring|shooting|leaping|bursting|billowing) (?:out of|from)',
+          '(?:stove|oven|hob|toaster|microwave|fryer|pan|grill|heater|socket|bin|kettle|dryer|washing machine|computer|printer|charger|car|van|bus|engine) (?:is |was )?(?:on fire|in flames|ablaze)',
+          '(?:fire|flames) in the (?:microwave|toaster|bin|dryer|tumble dryer|fryer|wastebasket|trash can|engine)',
+          '(?:alarm|alarms) (?:\w+ )?(?:and|with) (?:\w+ )?(?:haze|smoke)', '{{indoor_haze}}', 'on fire',
+          'caught fire', 'catch(?:es|ing)? fire', 'ablaze', 'engulf(?:ed|ing)', 'out of control', 'spread(?:s|ing)',
+          'grease fire', 'electrical fire', 'house fire', 'kitchen fire', 'inferno', 'blaze', 'blazing',
+          'flames (?:shooting|rising|coming|pouring|leaping|spreading|licking|reaching|climbing)',
+          '(?:thick|black|heavy|dense|billowing|pouring|acrid|grey|gray) smoke',
+          'smoke (?:billowing|pouring|filling|coming|rising|seeping|pours|fills|from|out of)', 'filled with smoke',
+          'smoke-filled',
+          'burning (?:building|car|vehicle|room|curtains?|trash|bin|couch|sofa|mattress|wires?|cables?|outlet|socket|oil|pan|debris)',
+          '(?:outlet|socket|plug|charger|battery|laptop|phone|appliance|toaster|microwave|wires?|cables?|extension cord|power strip|panel|machine|engine|motor|e-?bike|scooter) (?:\w+ )?(?:smoking|sparking|burning|on fire|melting|in flames)',
+          'in flames', 'fire (?:in|on|at|inside|near|spreading|breaks|broke)', 'sparks (?:flying|coming) from',
+          '(?:smell|stench|odou?r|whiff) of (?:burning|smoke|something burning)', 'burning (?:smell|odou?r)',
+          'burning (?:plastic|rubber|insulation|electrics)', 'smells? (?:of )?(?:burning|smoke|smoky|scorched)',
+          'explosion', 'exploded', 'exploding',
+          '(?:start(?:s|ed|ing)?|beginning|begins|began) (?:to )?(?:smoulder|smolder|burn|smok|char|catch|scorch)\w*',
+          '(?:leaves|paper|papers|rug|carpet|curtains?|drapes|grass|brush|bin|trash|garbage|mattress|couch|sofa|clothes|towels?|wood|boxes|cardboard|bedding|sheets|blanket|insulation|wiring|hair) (?:\w+ ){0,3}(?:is |are )?(?:smoulder|smolder|burn|char|smok|scorch|ablaze|alight)\w*']
+fire_controlled:
+  terms: ['candles?', 'birthday cake', 'cake', 'fireplaces?', 'fire ?pits?', 'campfires?', 'bonfires?', 'barbecue',
+          'bbq', 'grill(?:s|ing|ed)?', 'stove', 'stovetop', 'burners?', 'gas hob', 'hob', 'bunsen(?: burners?)?',
+          'gas rings?', 'spirit lamps?', 'tealights?', 'tea lights?', 'votives?', 'oil burners?', 'wax melts?',
+          'incense sticks?', 'joss sticks?', 'toasters?', 'toast', 'burnt (?:toast|food|popcorn)', 'cooking smoke',
+          'cooking', 'pot', 'kettle', 'flamb(?:e|é|eed|éed|eing|ing)', 'chef', 'lantern', 'oil lamp', 'incense',
+          'cigarettes?', 'cigars?', 'pipe', 'vap(?:e|es|ing)', 'smoking (?:area|section|a|his|her)', 'smokes a',
+          'lighter', 'match(?:es)?', 'torch(?:es)?', 'tiki', 'menorah', 'diya', 'oven', 'welding', 'welder',
+          'soldering', 'blowtorch', 'forge', 'kiln', 'fog machine', 'smoke machine', 'dry ice', 'sauna',
+          'steam(?:ing)?', 'chimney', 'wood ?stove', 'heater', 'furnace', 'boiler', 'sparklers?', 'fireworks?',
+          'stage effects?', 'on (?:a|the) (?:screen|tv|television|poster)']
+fire_unattended:
+  terms: ['(?:under|beneath|against|touching|on top of) (?:a |the )?(?:pile of |stack of )?(?:papers?|clothes|towels?|blankets?|boxes|curtains?|books|bedding|cardboard|newspapers?)',
+          '(?:embers|sparks|flames|burning \w+) (?:\w+ ){0,2}(?:blow|fly|flying|land|landing|drift|drifting|spread|reach|fall|falling)\w*',
+          'toward(?:s)? (?:a|the) (?:\w+ )?(?:shed|house|building|curtains?|trees?|tent|roof|car|fence|hedge|grass)',
+          'unattended', 'near (?:the |a )?(?:curtains?|drapes|paper|papers|books|fabric)',
+          'next to (?:the |a )?(?:curtains?|drapes|paper|papers|books|fabric)', 'tipped over', 'knocked over',
+          'left burning', 'left on', 'no one (?:around|watching)', 'nobody (?:around|watching)', 'dripping wax',
+          'left lit', '(?:still |left )(?:lit|alight|burning|going|smouldering|smoking|on)',
+          '(?:nobody|no one) about', 'oxygen', '(?:nobody|no one|no-one) there',
+          'empty for the (?:night|weekend|day)',
+          '(?:room|office|building|house|flat|kitchen|terrace) (?:is |now )?empty', 'overnight', 'for the night',
+          'flammable',
+          '(?:near|next to|beside|by) (?:\w+ ){0,3}(?:gas cylinders?|petrol|gasoline|fuel|pumps?|forecourt|chemicals|oxygen cylinders?|solvents?|paint thinners?)',
+          'empty (?:lab|room|bench|kitchen|office|classroom|ward)',
+          '(?:empty|unoccupied|deserted) (?:\w+ )?(?:bench|room|desk|table|lab)', 'nobody (?:at|in|near|by) ',
+          'in (?:a|the) (?:\w+ )?(?:bin|wastebasket|waste ?paper basket|trash ?can|skip|dumpster|litter bin)',
+          '(?:full of|among|amongst|onto|into) (?:\w+ )?(?:paper|papers|cardboard|rubbish|litter|leaves|curtains?|bedding|sheets|blankets?|sawdust|rags)',
+          'smoulder\w*', 'smolder\w*']
+
+# --- spills ----------------------------------------------------------------------------------------------
+spill:
+  terms: ['spill(?:s|ed|ing|age)?', 'spilt', 'puddles?',
+          'pool of (?:water|liquid|oil|coffee|juice|milk|soda|fluid|chemicals?|fuel|gasoline|petrol|vomit|urine|sick)',
+          'vomit', 'urine', 'wet (?:floor|tiles|spot|patch|surface|stairs|steps)', 'slick', 'slippery',
+          'leak(?:s|ed|ing|y)?', 'drip(?:s|ped|ping)', 'water on the (?:floor|ground|tiles|stairs)',
+          'liquid on the (?:floor|ground|tiles|stairs)', 'oil on the (?:floor|ground)', 'splash(?:ed|es)?',
+          'flood(?:s|ed|ing)?', 'overflow(?:s|ed|ing)', 'soaked', 'sticky (?:floor|mess|residue)', 'smeared', 'icy',
+          'ice on the', 'black ice', 'grease on the',
+          'floors? (?:is |are )?(?:glistening|gleaming wet|shiny wet|slick|slippery|wet|awash|swimming)',
+          'glistening', 'rain (?:\w+ ){0,3}(?:in through|inside|through the (?:\w+ )?doors?|onto the floor)',
+          '(?:juice|milk|soda|coffee|water|oil|paint|sauce|soup|drink|liquid) (?:\w+ ){0,2}(?:all )?(?:over|across|on) the (?:lino|linoleum|vinyl|floorboards|parquet|laminate|flagstones|concrete|decking|tiles|carpet|rug|mat)',
+          '(?:knocked|tipped)[- ]over (?:\w+ )?(?:cups?|glass(?:es)?|bottles?|drinks?|buckets?|cans?|mugs?|jugs?|vases?|paint)',
+          '(?:cups?|glass(?:es)?|bottles?|drinks?|buckets?|cans?|mugs?|jugs?|vases?|paint|cartons?|pots?|tins?|flasks?|pitchers?|kettles?|shakes?|smoothies?|coffees?|teas?|juices?|sodas?|beers?|wines?|milk) (?:\w+ ){0,3}(?:knocked|tipped|spilled|spilt) over',
+          '(?:oil|fuel|diesel|petrol|gasoline|coolant|hydraulic fluid|brake fluid) (?:patch|patches|stain|stains|slick|spill|leak|puddle)',
+          'patch(?:es)? of (?:oil|fuel|diesel|coolant)', 'flood ?waters?', 'flash flood',
+          '(?:water|waters) (?:is |are )?rising', 'rising water', '(?:smell|stench|odou?r|whiff|reek) of gas',
+          'gas (?:smell|odou?r)', 'smells? (?:of )?gas', 'gas leak(?:ing)?', 'leaking gas', 'mess on the floor',
+          'vomit on the', 'melted', 'gush(?:es|ed|ing)', 'burst (?:pipe|main|tank|bottle)',
+          '(?:floor|ground|tiles|stairs|steps|carpet|walkway|aisle) (?:is |are )?(?:covered|coated|smeared|slick|wet|sticky|soaked|awash) (?:in|with)',
+          '(?:water|liquid|oil|juice|milk|soda|coffee|paint|fluid|sauce|soup|syrup|beer|wine) (?:\w+ ){0,2}(?:all )?(?:on|over|across|onto|covering) the (?:\w+ )?(?:floor|ground|tiles|stairs|steps|carpet|walkway|aisle|pavement)',
+          '(?:water|liquid|oil|fluid|diesel|petrol|fuel|coolant|gasoline) (?:pouring|streaming|running|seeping|pooling|flowing|coming|leaking|dripping|spreading)']
+spill_severe:
+  terms: ['chemicals?', 'acid', 'solvents?', 'gasoline', 'petrol', 'diesel', 'fuel', 'kerosene', 'toxic', 'corrosive',
+          'hazardous', 'hazmat', 'mercury', 'ammonia', 'biohazard', 'radioactive',
+          'unknown (?:liquid|substance|powder)', 'white powder', 'fumes', 'gas leak', 'leaking gas',
+          '(?:smell|stench|odou?r|whiff|reek) of gas', 'gas (?:smell|odou?r)', 'smells? (?:of )?gas', 'unlabell?ed',
+          'unidentified', 'unknown',
+          '(?:green|yellow|blue|brown|black|oily|foaming|bubbling|fuming) (?:fluid|liquid|substance)',
+          '(?:near|next to|by|beside) (?:the |a |an )?(?:\w+ )?(?:charging (?:station|point|bay|area)|batter(?:y|ies)|transformer|fuse ?box|distribution board|switchboard)',
+          '(?:near|next to|onto|into|over) (?:the |a |an )?(?:electrical|outlet|socket|wires?|cables?|power|panel|heater|server|computers?)',
+          'live wires?', 'sewage']
+spill_contained:
+  terms: ['wet floor sign', 'caution sign', 'warning sign', '(?:safety |traffic |orange |yellow )?cones?',
+          'mopp(?:ed|ing)', 'being (?:cleaned|wiped|mopped)', 'clean(?:s|ed|ing)? (?:it )?up', 'wip(?:e|es|ed|ing)',
+          'janitor', 'cleaner', 'custodian',
+          'on (?:a|the) (?:\w+ )?(?:table|desk|counter|countertop|tray|saucer|plate|workbench|shelf|worktop|work surface|benchtop|sideboard|dresser|draining board|tablecloth|table cloth|napkin|placemat|tray)',
+          'drip trays?', 'spill kits?', 'bund(?:ed)?', 'catch trays?', 'absorbent (?:pads?|granules|mats?)',
+          'spill mats?', 'in (?:a|the) (?:sink|tub|bathtub|shower|tray|bucket|basin|drain)', 'small', 'tiny',
+          'few drops', 'drop of', 'dried', 'a little', 'towel', 'absorbent', 'roped off', 'cordoned off', 'taped off']
+
+# --- obstruction -----------------------------------------------------------------------------------------
+obstructing:
+  terms: ['block(?:ed|ing)', 'blocks (?:the|a|an|access|entry|off|our|your|his|her|their|traffic|exit|way)',
+          'obstruct(?:s|ed|ing|ion)?', 'barricad(?:e|es|ed|ing)', 'in the way', 'clutter(?:ed)?',
+          'piled (?:up )?(?:in front of|against|across)', 'stacked (?:up )?(?:in front of|against|across)',
+          'in front of (?:the |an? )?(?:emergency |fire )?(?:exit|door|doorway|stairs|stairwell|staircase|escape)',
+          'trip(?:ping)? hazards?',
+          'across the (?:\w+ ){0,3}(?:floor|threshold|walkway|hallway|corridor|aisle|path|pathway|doorway|stairs|stairway|staircase|landing|steps|entrance|exit|passage|ramp|sidewalk|footpath|doors?|fire doors?|gates?)',
+          'chained (?:across|shut|closed)',
+          '(?:lying|left|placed|lies|laid|stretched|strewn|spread|parked|propped|dumped|piled|stacked|sprawled|scattered|fallen|thrown|tipped) (?:across|over|against|in front of|in the middle of|blocking) (?:the |a )?(?:\w+ )?(?:walkway|hallway|corridor|aisle|path|pathway|doorway|stairs|footbridge|bridge|footpath|road|lane|track|pavement|sidewalk|cycle path|driveway|escalators?|travelators?|towpath|promenade|boardwalk|pier|jetty|bottom of the (?:stairs|escalator)|top of the (?:stairs|escalator)|stairway|staircase|landing|steps|entrance|exit|emergency exit|fire exit|fire doors?|doors?|passage|ramp|escape route|elevators?|lifts?|gates?|exits)',
+          '(?:cables?|cords?|wires?|hoses?) (?:\w+ )?(?:across|over|strewn|running across|on the floor)',
+          'chained (?:shut|closed)', 'padlocked', 'locked (?:emergency|fire) (?:exit|door)', 'wedged', 'jammed',
+          'left in the (?:middle|way)',
+          'in the middle of (?:the|a) (?:\w+ )?(?:hallway|corridor|aisle|walkway|floor|path|stairs|stairway|staircase|landing|doorway|passage|entrance|exit|road|gangway|footpath)',
+          'fallen (?:tree|shelf|shelves|shelving|rack|ladder|furniture|cabinet|sign|ceiling tiles?|branch|boxes|pallet)',
+          'debris', 'rubble', 'caved in', 'narrow(?:ed|s|ing)', 'impassable', 'can(?:no|'')t (?:get|pass) through',
+          'can(?:no|'')t (?:get|squeeze|fit) (?:past|by|round|around|through)',
+          'no (?:way|room) (?:through|to pass|past)', '(?:two|three|four) abreast',
+          '(?:wheelchairs?|prams?|buggy|buggies|pushchairs?|mobility scooters?)(?: users?)? (?:\w+ )?(?:stuck|can''?t get (?:past|through|by))',
+          '(?:ladders?|poles?|planks?|boards?|pipes?|cables?|hoses?|boxes|chairs?|tables?|trolleys?|pallets?) (?:\w+ ){0,2}(?:lying|laying|lies|lay|left|sprawled) (?:on|across|in) the (?:\w+ ){0,3}(?:floor|hallway|corridor|walkway|stairs|path|aisle)',
+          '(?:piled|stacked|heaped|left|dumped|strewn|parked) (?:up )?(?:in|along|on|across) (?:the|a) (?:\w+ )?(?:aisle|gangway|walkway|corridor|hallway|stairs|stairway|staircase|doorway|passage|exit|landing|fire exit)',
+          '(?:hallway|corridor|aisle|walkway|stairwell|stairs|doorway|passage|landing|exit|gangway)s? (?:is |are )?(?:full of|filled with|crammed with|packed with|cluttered with|blocked by|piled with|stacked with|heaped with)(?! people)',
+          'strewn', 'scattered', 'loose (?:cables?|cords?|boards?|tiles?)', 'hole in the floor',
+          'open (?:manhole|trapdoor|hatch|pit)', 'missing (?:floor tiles?|step|railing|handrail)',
+          'broken (?:step|stairs|railing|handrail|floor)']
+escape_route:
+  terms: ['exits?', 'emergency exits?', 'fire exits?', 'fire doors?', 'escape routes?', 'evacuation routes?',
+          'stair(?:s|well|wells|case|cases|way)?', 'doorways?', 'doors?', 'corridors?', 'hallways?', 'aisles?',
+          'walkways?', 'passage(?:way)?s?', 'entrances?', 'gates?', 'ramps?', 'elevator', 'lift', 'exit signs?',
+          'path(?:way)?s?']
+structural:
+  terms: ['ceiling (?:has )?(?:collaps\w*|caved in|fell|fallen|falling)',
+          'collaps(?:ed|ing) (?:ceiling|wall|roof|floor|scaffold(?:ing)?|structure|building|stairs|staircase|balcony)',
+          '(?:wall|roof|scaffold(?:ing)?|balcony|structure|building|floor|stairs|staircase) (?:has )?(?:collaps\w*|caved in|gave way|crumbl\w*)',
+          'caved in', 'gaping hole', 'structural (?:damage|failure)', 'crack(?:s|ed)? in the (?:wall|ceiling|floor)',
+          'sinkhole', 'dangling (?:wires?|cables?|beam)',
+          'sagg(?:ing|ed|s) (?:\w+ )?(?:ceiling|beams?|roof|floor|joists?|shelf|shelves)',
+          '(?:ceiling|beams?|roof|wall|pillar|column|joists?|supports?|balcony|stairs?) (?:\w+ ){0,2}(?:is |are )?(?:sagging|cracking|buckling|bowing|crumbling|collapsing|giving way|about to fall)',
+          'cracked (?:\w+ )?(?:ceiling|beams?|wall|pillar|column|support|joists?|foundation)',
+          '(?:wires?|cables?) (?:\w+ ){0,2}(?:hanging|dangling) (?:from|down|over|low)',
+          'hanging (?:wires?|beam|ceiling)', 'live wires?', 'exposed wir(?:es|ing)',
+          'falling (?:debris|objects|tiles|bricks)', 'about to (?:topple|fall|collapse|tip over|give way|come down)',
+          '(?:leaning|teetering|wobbling|swaying|tilting) (?:\w+ ){0,3}(?:about to|precariously|dangerously)',
+          'precarious(?:ly)?',
+          'unstable (?:stack|pile|shel(?:f|ves|ving)|load|scaffold(?:ing)?|wall|structure|tower)',
+          'open (?:manhole|pit|shaft|elevator shaft)',
+          '(?:ceilings?|roofs?|walls?|floors?|beams?|girders?|joists?|pillars?|columns?|rack(?:s|ing)?|racking units?|shel(?:f|ves|ving)(?: units?)?|scaffold(?:ing)?|handrails?|railings?|balustrades?|banisters?|stairs|staircases?|balcon(?:y|ies)|plaster(?:board)?|ceiling (?:panels?|tiles?)|supports?|struts?) (?:\w+ ){0,2}(?:has |have |had |is |are )?(?:buckl\w*|come down|came down|coming down|caved? in|given way|gave way|giving way|come away|came away|coming away|pulled away|fell in|fallen in|split|snapped|crack(?:ed|ing)|bent|bowed|subsid\w*)',
+          '(?:leaning|tilting|listing) (?:\w+ ){0,2}(?:into|over|across) the (?:aisle|walkway|corridor|path|gangway|passage)',
+          'plaster (?:everywhere|all over|falling|coming down)', 'fallen plaster']
+
+# --- unattended items ------------------------------------------------------------------------------------
+item:
+  terms: ['bags?', 'backpacks?', 'rucksacks?', 'suitcases?', 'luggage', 'baggage', 'packages?', 'parcels?',
+          'pushchairs?', 'prams?', 'buggy', 'buggies', 'strollers?', 'boxe?s?(?! ?cutters?)', 'briefcases?',
+          'duffel(?: bag)?s?', 'duffle(?: bag)?s?', 'purses?', 'handbags?', 'cases?', 'trolley (?:bag|case)s?',
+          'cartons?', 'sacks?', 'containers?', 'holdalls?', 'totes?', 'tote bags?', 'shopping bags?', 'carrier bags?',
+          'laptop bags?', 'satchels?', 'bundles?', 'cooler']
+unattended:
+  terms: ['unattended', 'left alone', 'left behind', 'abandon(?:ed)?', 'ownerless', 'no owner',
+          'without (?:an? |its |any )?owner',
+          '(?:nobody|no one|no-one) (?:\w+ ){0,2}(?:around|nearby|near it|in sight|with it|claim\w*|watching|came back|come back|returned|collected|owns)',
+          'unclaimed', 'forgotten',
+          'left (?:\w+ )?(?:on|under|in|by|at|near|beside|next to|against|outside|inside|behind|unattended|there)',
+          'left (?:a|an|the|his|her|their|some|this|that) (?:\w+ ){0,2}(?:bags?|backpacks?|rucksacks?|suitcases?|luggage|packages?|parcels?|boxe?s?|briefcases?|duffel|duffle|purses?|handbags?|cases?|cartons?|sacks?|containers?)',
+          'walk(?:s|ed|ing)? (?:off|away)', 'sitting alone', 'lying alone', 'by itself', 'on its own', 'all alone',
+          'unaccompanied', 'stray', 'lone (?:bag|backpack|suitcase|package|parcel|box|briefcase)', 'mysterious',
+          'suspicious', '(?:nobody|no one|no-one|noone) (?:\w+ ){0,3}(?:it|them|around|about|nearby|close by)\b',
+          'nowhere to be seen', '(?:owner|owners) (?:\w+ ){0,2}(?:not|nowhere|gone|absent|missing)',
+          'no sign of (?:an? |the |its )?owner', 'for hours', 'all day',
+          'since (?:this morning|last night|yesterday)']
+ownerless_strong:
+  terms: ['(?:nobody|no one|no-one) (?:\w+ )?claim\w*', 'nowhere to be seen', 'no sign of (?:an? |the |its )?owner',
+          'abandon(?:ed)?', 'unclaimed', 'for hours', 'all day', 'since (?:this morning|last night|yesterday)',
+          '(?:owner|owners) (?:\w+ ){0,2}(?:not|nowhere|gone|absent|missing)', 'suspicious']
+item_suspicious:
+  terms: ['suspicious', 'wires?', 'ticking', 'beeping', 'leak(?:s|ing)', 'smoking',
+          'strange (?:smell|odou?r|noise|sound)', 'taped (?:up|shut)', 'duct tape', 'powder', 'hidden', 'concealed',
+          'tucked (?:behind|under)', 'protruding', 'timer', 'battery pack', 'oily stains?']
+item_benign:
+  terms: ['lost and found', 'lost property', 'reception desk', 'cloakroom', 'coat check', 'locker', 'luggage rack',
+          'baggage claim', 'carousel', 'conveyor', 'owner (?:nearby|returns|standing)']
+public_hub:
+  terms: ['airports?', 'terminals?', 'stations?', 'platforms?', 'subway', 'metro', 'underground', 'train', 'bus',
+          'stadiums?', 'arenas?', 'concert', 'malls?', 'shopping cent(?:er|re)', 'departure', 'arrivals?',
+          'check-?in', 'security (?:line|checkpoint)', 'concourse', 'ticket hall', 'plaza', 'square', 'embassy',
+          'government', 'crowd(?:ed)?', 'festival', 'market']
+shared_place_words:
+  note: 'Places anyone passes through and nobody owns (a lobby, a toilet, a platform): read from the location type (context.Place.shared) and from the caption (a bag alone in the frame, rules.unattended_item).'
+  terms: ['lobby', 'foyer', 'corridor', 'hallway', 'bathroom', 'toilets?', 'restroom', 'waiting (?:room|area)',
+          'concourse', 'platform', 'gate', 'entrance', 'car park', 'parking', 'stairwell', 'reception']
+contained_debris:
+  note: 'Debris inside a container ("a skip full of rubble") is waste, not a blocked route or a failing wall.'
+  regex: '\b(?:dumpsters?|bins?|skips?|containers?|trailers?|trucks?|wheelbarrows?|bags?|sacks?) (?:full of|filled with|loaded with|of)\b'
+
+# --- trash -----------------------------------------------------------------------------------------------
+trash:
+  terms: ['trash', 'garbage', 'rubbish', 'litter(?:ed|ing)?', 'waste', 'junk', 'refuse', 'bins?', 'dumpsters?',
+          'wastebaskets?', 'waste ?paper baskets?', 'trash ?cans?', 'garbage ?cans?', 'garbage bags?', 'trash bags?',
+          'bin bags?', 'bin liners?', 'recycl(?:ing|ables|e|ed)', 'empty (?:bottles|cans|boxes|cups|wrappers)',
+          'wrappers?', 'crumpled (?:paper|papers|cans|cups)', 'cigarette butts?', 'food (?:waste|scraps|leftovers)',
+          'leftovers', 'scraps', 'soda cans?', 'beer cans?', 'plastic bottles?', 'takeaway (?:boxes|containers|cups)',
+          'take-out (?:boxes|containers|cups)', 'paper cups?', 'compost', 'dirty dishes', 'mess', 'messy',
+          'crisp packets?', 'chip packets?', 'fly-?tipp\w*', 'black bin bags?',
+          '(?:builder''?s |rubbish |waste )?skips?(?= full| of| bin|$)', 'offcuts']
+tool_gun:
+  note: 'Tools and toys named "... gun" that fire no bullets.'
+  regex: '\b(?:glue|nail|staple|heat|spray|paint|caulk(?:ing)?|grease|rivet|massage|radar|speed|label|price|soldering|foam|bubble|water|squirt|dart|nerf|toy|cap|tattoo|barcode|scan(?:ner|ning)?|temperature|thermometer|air|blow|glitter|confetti|hot glue|grout|sealant|silicone|bolt|captive[- ]bolt|staple|tranquill?iser|tranquilizer|dart)[- ](?:guns?|pistols?)\b'
+liquid:
+  terms: ['water', 'liquid', 'fluid', 'coffee', 'tea', 'juice', 'milk', 'soda', 'cola', 'oil', 'wine', 'beer',
+          'drinks?', 'paint', 'chemicals?', 'acid', 'bleach', 'fuel', 'gasoline', 'petrol', 'diesel', 'syrup',
+          'sauce', 'soup', 'yogurt', 'smoothie', 'puddles?', 'wet', 'slippery', 'slick', 'leak(?:s|ed|ing|y)?',
+          'drip(?:s|ped|ping)', 'flood(?:s|ed|ing)?', 'ice', 'icy', 'grease', 'soap', 'detergent', 'shampoo', 'vomit',
+          'urine', 'blood', 'honey', 'spilt', 'sludge', 'mud', 'slime', 'cleaning (?:fluid|solution)']
+fallen_object:
+  note: 'Objects that fall or collapse: "a fallen shelf" is an obstruction, not a person down.'
+  regex: '\b(?:fallen|fell|collapsed|toppled|knocked[- ]over|tipped[- ]over|falling)\s+(?:\w+\s+)?(?:shel(?:f|ves|ving)|trees?|branch(?:es)?|signs?|ladders?|box(?:es)?|chairs?|tables?|tiles?|debris|bottles?|glass(?:es)?|leaves|books?|items|racks?|cabinets?|poles?|walls?|ceilings?|scaffold(?:ing)?|tents?|stacks?|piles?|pallets?|crates?|bins?|furniture|lamps?|displays?|bikes?|bicycles?|scooters?|statues?|umbrellas?|plants?|pots?|cones?|barriers?|fences?|panels?|roofs?|structures?|buildings?|beams?|objects?|things|stuff|papers?|cups?|vases?|frames?|pictures?|mirrors?|monitors?|tvs?|computers?|printers?|trash ?cans?|carts?)\b|\b(?:shel(?:f|ves|ving)|tree|branch|sign|ladder|box(?:es)?|chair|table|rack|cabinet|pole|wall|ceiling|scaffold(?:ing)?|tent|stack|pile|pallet|crates?|bin|furniture|lamp|display|bike|bicycle|statue|roof|structure|building|beam|books?|tiles?|boxes)\s+(?:that\s+)?(?:has\s+|had\s+|have\s+)?(?:fallen|fell|collapsed|toppled|tipped over|knocked over|caved in|gave way|come down|came down|blown down|blew down|brought down)\b'
+fall_risk:
+  note: 'A person at risk of falling from a height (checked near a person word, so wires "dangling" do not count).'
+  terms: ['dangl(?:e|es|ed|ing) (?:from|off|over)',
+          'hang(?:s|ing)? (?:from|off|over|onto|on to) (?:a |the )?(?:\w+ )?(?:railing|ledge|balcony|edge|window|windowsill|bridge|roof|cliff|gutter|scaffold(?:ing)?)',
+          '(?:on|over|off|at) the (?:very )?(?:edge|ledge) of (?:a |the )?(?:\w+ )?(?:roof|balcony|bridge|building|platform|cliff|window)',
+          'about to (?:fall|jump)', 'threaten(?:s|ed|ing)? to jump', '(?:going|wants|trying|try|tries) to jump',
+          'jump(?:s|ing)? (?:off|from) (?:a |the )?(?:\w+ )?(?:roof|bridge|ledge|balcony|building|window|deck|tower)',
+          'suicid\w*',
+          'climb(?:s|ed|ing)? (?:over|onto|on) (?:a |the )?(?:\w+ )?(?:railing|balcony|fence|ledge|barrier|parapet|window ?sill)',
+          'lean(?:s|ing)? (?:out|over) (?:of )?(?:a |the )?(?:\w+ )?(?:window|railing|balcony|edge)',
+          'standing on (?:a |the )?(?:\w+ )?(?:ledge|railing|parapet|roof edge|window ?sill)']
+stillness:
+  note: 'Stillness: alarming on a floor, ordinary in a bed.'
+  terms: ['motionless', 'not moving', 'unmoving', 'lifeless', 'limp', 'not responding', 'unresponsive',
+          'not reacting', 'out cold', 'won''?t wake(?: up)?', 'eyes (?:closed|shut) and (?:still|not moving)']
+routine_blood:
+  note: 'Routine medicine and idioms with "blood" in them: not an injury.'
+  regex: '\b(?:draw(?:s|ing|n)?|taking|takes?|took|giv(?:e|es|ing)|donat\w*|test(?:s|ing)?) (?:a |some )?blood\b|\bblood (?:tests?|samples?|pressure|donations?|drive|bank|bags?|oranges?|moon|type|sugar|work|draw)\b|\bblood(?:ied|y|-stained|stained)? (?:dressings?|bandages?|gauze|swabs?|gloves|tissues?|sheets|linen|waste|wipes)\b'
+minor_injury:
+  note: 'Small injuries: a plaster and a check, Medium at most.'
+  regex: '\b(?:bleeding|grazed|scraped|scuffed|cut|skinned|bloody) (?:(?:his|her|their|a) )?(?:knee|knees|finger|fingers|hand|nose|lip|elbow|elbows|shin|toe|thumb|palm|chin)\b|\bnose ?bleed\b|\bpaper cut\b'
+mobility_fall:
+  note: 'Mobility aids that have tipped: their user is down.'
+  terms: ['(?:overturned|tipped(?:[- ]over)?|toppled|capsized|upturned) (?:\w+ )?(?:wheelchair|walker|walking frame|mobility scooter|stroller|pram|crutches)',
+          '(?:wheelchair|walker|mobility scooter|stroller|pram) (?:has )?(?:overturned|tipped over|toppled)',
+          '(?:thrown|fell|fallen|tipped|slid|slipped) (?:out of|from|off) (?:a |the |his |her |their )?(?:wheelchair|bed|chair|stroller|pram|bike|bicycle|stretcher|gurney)']
+animal_names:
+  note: 'Working animals whose names contain people words ("guard dog" is not a guard).'
+  regex: '\b(?:guard|police|sniffer|service|guide|therapy|security|rescue) (?=(?:dog|horse|cat)s?\b)'
+
+# --- detector cues (what changes a hazard's meaning) -----------------------------------------------------
+toy_blade:
+  regex: '\b(?:butter|plastic|toy|rubber|wooden|foam|fake|prop|safety|cardboard|inflatable)\s+(?:\w+\s+)?(?:knife|knives|scissors|swords?|daggers?|blades?|axes?)'
+sport:
+  terms: ['balls?', 'game', 'match', 'pitch', 'batting', 'practice', 'cricket', 'softball', 'golf', 'hockey',
+          'tennis',
+          '(?:baseball|football|soccer|hockey|tennis|cricket|rugby) (?:players?|field|game|practice|diamond|pitch)',
+          'team', 'league', 'tournament', 'drum(?:s|mer|ming)?', 'nails? into', 'piñata', 'pinata', 'gym(?:nasium)?',
+          'batting cages?', 'nets', 'training', 'practis\w*', 'sports hall', 'coach(?:ing)?']
+at_people:
+  terms: ['at (?:someone|somebody|people|a person|a man|a woman|him|her|them|others|the crowd|staff|a child|another|other)',
+          'toward(?:s)? (?:someone|somebody|people|a person|him|her|them|others)',
+          '(?:hit|hits|hitting|beat|beats|beating|attack\w*|threaten\w*|chas\w*) (?:him|her|them|someone|somebody|people|a man|a woman|a boy|a girl|another|other)',
+          'backing (?:off|away)', 'cower\w*']
+carried_blunt:
+  terms: ['baseball bats?', 'cricket bats?', 'crowbars?', 'sledge ?hammers?', 'axes?', 'hatchets?',
+          'metal (?:pipes?|bars?)', 'iron bars?', 'lead pipes?', 'machetes?', 'clubs?', 'truncheons?']
+concealed:
+  terms: ['hid(?:es|ing|den)', 'hide', 'conceal(?:s|ed|ing)?', 'up (?:his|her|their) sleeves?',
+          '(?:in|into|under) (?:his|her|their) (?:waistband|jacket|coat|hoodie|sleeve|sock|boot)',
+          'tucked (?:into|in|under|behind)', 'slipp(?:ed|ing) (?:it )?into (?:his|her|their) pocket']
+blade:
+  terms: ['knife', 'knives', 'daggers?', 'cleavers?', 'box ?cutters?', 'switchblades?']
+child:
+  terms: ['toddlers?', 'child(?:ren)?', 'kids?', 'bab(?:y|ies)', 'infants?', 'boy', 'girl']
+reaching:
+  terms: ['reach(?:es|ed|ing)', 'grab(?:s|bed|bing)', 'play(?:s|ed|ing) with', 'holding', 'touch(?:es|ed|ing)',
+          'climb(?:s|ed|ing)', 'within reach', '(?:right |just )?(?:next to|beside|by|near|around) (?:it|them)\b']
+down_medium_only:
+  terms: ['sleeping', 'asleep', 'napping', 'still', 'curled up', 'on (?:his|her|their) back']
+storey:
+  regex: '\b(on|to|from|at) the (first|second|third|fourth|fifth|sixth|seventh|eighth|ninth|tenth|top|upper|lower|ground|next|same|\d+(?:st|nd|rd|th)?) floor\b'
+captioner_frame:
+  note: 'How captioners open a sentence about a camera frame ("a blurry photo of ...", "arafed man ..."): that the frame is a photo says nothing about the scene, so it must not read as "a photo of a gun".'
+  regex: '(?:^|(?<=[.;|] ))(?:there (?:is|are) )?(?:an? |the )?(?:(?:blurry|blurred|grainy|dark|black and white|close[- ]up|low[- ]quality|cctv|security camera|overhead|wide[- ]angle|fuzzy) )*(?:photo|picture|image|photograph|shot|view|still|screenshot|snapshot|frame|footage) (?:of|showing|from) |\bara(?:f|ff)(?:e|ed)\b ?'
+needle_only:
+  regex: '\b(?:needles?|syringes?|cannulas?|lancets?)\b'
+medical_use:
+  terms: ['phlebotom\w*', 'nurses?', 'doctors?', 'injection', 'inject(?:s|ed|ing)', 'vaccin\w*', 'drawing blood',
+          'blood tests?', 'sharps (?:bins?|containers?|box(?:es)?)', 'insulin', 'cannula',
+          'into (?:a|the|his|her) (?:patient''?s?|arm|forearm|vein)', 'clinic', 'blood samples?', 'tourniquets?',
+          'hcas?', 'phlebotomy', 'in (?:a|the|his|her) (?:patient''?s? )?(?:arm|forearm|vein|hand)', 'paramedics?']
+discarded:
+  terms: ['discarded', 'used (?:needle|syringe)s?', 'dropped', 'abandoned', 'on the (?:\w+ )?(?:floor|ground)',
+          'on (?:a|the) (?:bench|seat|pavement|sidewalk|grass)', 'in the (?:sandpit|sandbox|grass|toilets?)',
+          'lying (?:around|about)', 'poking out', 'sticking out', 'overfill\w*', 'overflowing', 'spilling out']
+lying:
+  terms: ['lying', 'laying']
+on_floor:
+  terms: ['on the (?:\w+ )?(?:floor|ground|pavement|sidewalk|tiles|stairs|road|carpet)']
+overflowing_bin:
+  regex: '\boverflow\w* (?:\w+ )?(?:bins?|skips?|dumpsters?|trash ?cans?|rubbish|waste|litter)'
+rain_outdoors:
+  regex: '\brain(?:water| water|fall|y)?\b'
+outdoors:
+  regex: '\b(?:open[- ]air|outdoors?|outside|in the street|on the (?:street|road|pavement|sidewalk)|tarmac|car boot|after (?:a|the) (?:shower|rain|storm)|market|field|grass|promenade|beach|towpath|quad|pitch|(?:open|outdoor|surface|uncovered) (?:car park|parking lot)|parking lot|playground|in the park)\b'
+on_a_seat:
+  regex: '\b(?:on|down|over|across) (?:a|the) (?:\w+ )?(?:bench|seat|picnic table|table)\b'
+no_sign:
+  regex: '\b(?:no|without|missing|not a|no sign of a|nobody has put out a) (?:a |any )?(?:wet[- ]floor |warning |caution |safety )?(?:signs?|cones?|barriers?)\b|\bnot (?:been )?(?:cleaned|mopped|signposted)\b|\bnobody (?:is )?(?:cleaning|mopping)\b'
+drifting:
+  regex: '\b(?:smoke|fog|mist|haze|light|lights|shadows?|sunlight|music|sound|steam)\s+(?:\w+\s+){0,2}(?:drifting|spreading|moving|rolling|shining|falling|dancing|sweeping|playing|swirling)\s+across\b'
+placed_in_way:
+  terms: ['block(?:ed|ing|s)?', 'obstruct\w*', 'barricad\w*', 'in front of', 'against', 'piled', 'stacked', 'wedged',
+          'jammed', 'across the (?:\w+ )?(?:doorway|exit|stairs|door)']
+heavy:
+  terms: ['shel(?:f|ves|ving)', 'racks?', 'cabinets?', 'trees?', 'branch(?:es)?', 'scaffold(?:ing)?', 'ladders?',
+          'pallets?', 'furniture', 'beams?', 'ceilings?', 'walls?', 'signs?', 'stacks?', 'piles?', 'crates?',
+          'displays?', 'poles?', 'barriers?', 'fences?', 'panels?', 'lamps?', 'statues?', 'vending machines?',
+          'bookcases?', 'tables?']
+alarm_sounding:
+  terms: ['(?:fire|smoke) alarms? (?:is |are )?(?:going off|ringing|blaring|sounding|beeping|shrieking|activated|triggered|wailing)']
+drill:
+  terms: ['drills?', 'test(?:s|ing)?']
+depicted_fire:
+  terms: ['posters?', 'pictures? of', 'photos? of', 'photographs? of', 'paintings?', 'drawings?',
+          'on (?:a|the) (?:screen|tv|television|monitor|billboard|poster)', 'tv', 'television', 'movie', 'film',
+          'video games?', 'cartoons?', 'props?', 'fake', 'stage effects?', 'led (?:candles?|flames?)',
+          'electric (?:candles?|fire)', 'flame[- ]effect']
+person_smoking:
+  note: '"a visitor smoking": a cigarette, not a smoking ruin'
+  regex: '{{person}}\s+(?:\w+\s+)?(?:is\s+|are\s+|was\s+)?smoking\b(?! (?:wreck|ruin|remains))'
+oxygen:
+  regex: '\boxygen\b(?! (?:bar|facial|levels? (?:are )?(?:fine|normal)))'
+smoking_area:
+  regex: '\b(?:designated )?smoking (?:shelter|area|zone|point|section)\b|\boutside\b'
+naked_flame:
+  terms: ['cigarettes?', 'cigars?', 'smoking', 'lighters?', 'match(?:es)?', 'candles?', 'vap(?:e|es|ing)']
+hot_work:
+  terms: ['weld(?:er|ers|ing)?', 'grind(?:er|ers|ing)', 'angle grinder', 'cutting torch', 'blacksmith', 'forge',
+          'plasma cutter']
+real_burning:
+  terms: ['flames?', 'fire', 'on fire', 'smoke', 'smoky', 'burning', 'ablaze', 'alight', 'caught fire', 'spreading']
+stage_smoke:
+  terms: ['(?:fog|smoke|haze|mist|bubble) machines?', 'dry ice', 'pyro(?:technics?)?', 'flame effects?',
+          'flame (?:cannons?|jets?|projectors?)', 'fire[- ]?(?:breath\w*|danc\w*|juggl\w*|eat\w*|twirl\w*)',
+          'stage (?:smoke|fog|haze)', 'theatrical (?:smoke|fog|haze)', 'smoke effects?']
+controlled_names:
+  terms: ['log fires?', 'hearths?', 'open fireplaces?', 'wood ?burners?', 'log burners?', 'fire grates?', 'inglenook',
+          'chimineas?', 'fire bowls?', 'pizza ovens?', 'tandoors?', 'fireplaces?', 'fire ?pits?', 'campfires?',
+          'bonfires?', 'fireworks?']
+unsafe_ground:
+  terms: ['fallen', 'toppled', 'collapsed', 'debris', 'rubble', 'hole in the floor', 'open manhole',
+          'broken (?:step|stairs)']
+left_side:
+  note: '"left" as a direction, not abandonment'
+  terms: ['left (?:side|hand|corner|of|to right)']
+left_item:
+  regex: '{{item}}(?:\s+\w+){0,4}\s+left\b'
+item_subject:
+  note: 'A captioner names what it sees: a bag as the subject of a caption with no person in it has nobody with it.'
+  regex: '^(?:there (?:is|are) )?(?:an?|the|one|two|some|a lone|a single)?\s*(?:[\w''-]+\s+){0,3}?{{item}}(?!\s+of\b)'
+baggage:
+  terms: ['(?<!bin )(?<!trash )(?<!garbage )(?<!rubbish )(?<!carrier )(?<!plastic )bags?', 'backpacks?', 'rucksacks?',
+          'suitcases?', 'luggage', 'baggage', 'holdalls?', 'briefcases?', 'duff(?:el|le)(?: bags?)?', 'handbags?',
+          'purses?', 'satchels?', 'laptop bags?', 'parcels?', 'packages?', 'trolley (?:bag|case)s?']
+not_luggage:
+  terms: ['owners?', 'luggage (?:trolleys?|carts?|racks?)', 'baggage (?:trolleys?|carts?|claim)', 'bags? of',
+          'delivery', 'deliveries', 'post ?room', 'mail ?room', 'parcel lockers?', 'her', 'his', 'their', 'my',
+          'your', 'our', 'piled', 'heaps?', 'stacks?', 'refuse', 'dumped', 'full of']
+shared_public:
+  terms: ['{{shared_place_words}}', 'lift', 'elevator', 'street', 'bus stop', 'under (?:a|the) seat']

@@ -1,0 +1,321 @@
+# Situations: hazards that live in how two word families combine (a structure + a failure verb).
+#
+# Each entry is one word family, read by the rules (services/reasoner/rules/). Kinds:
+#   terms: regular-expression alternatives, matched as whole words (lower-cased caption)
+#   regex: one regular expression, as it is
+#   verbs / nouns / words: plain words; every inflection of the verbs (first word of a phrase),
+#     singular and plural of the nouns, the words as written; finite: true keeps a one-word verb's
+#     past and -ing forms only ("a sink" is not "sinking")
+#   {{name}} inside an entry stands for another family (alone in a terms list: its alternatives).
+# Validated on load (services/reasoner/rules/vocabulary.py): an unknown key or family is an error,
+# and every family here must be read by the code.
+
+
+# --- structures that fail --------------------------------------------------------------------------------
+structure:
+  nouns: ['ceiling', 'roof', 'wall', 'floor', 'deck', 'decking', 'balcony', 'canopy', 'awning', 'mezzanine',
+          'walkway', 'footbridge', 'bridge', 'staircase', 'stairway', 'landing', 'railing', 'balustrade', 'handrail',
+          'banister', 'scaffold', 'scaffolding', 'scaffold tower', 'racking', 'rack', 'shelving', 'shelving unit',
+          'shelf unit', 'beam', 'girder', 'joist', 'rafter', 'pillar', 'column', 'lintel', 'chimney', 'facade',
+          'façade', 'cladding', 'masonry', 'brickwork', 'plasterboard', 'drywall', 'ceiling tile', 'ceiling panel',
+          'skylight', 'partition', 'mast', 'pylon', 'crane', 'gantry', 'grandstand', 'bleachers', 'foundation',
+          'retaining wall', 'parapet', 'archway', 'overhang', 'soffit', 'light fitting', 'light fixture',
+          'chandelier', 'signboard', 'billboard', 'hoarding', 'lamp post', 'lamppost', 'bookcase', 'wardrobe',
+          'vending machine', 'stack', 'pile', 'load', 'slab', 'ground', 'pavement', 'road surface', 'car park',
+          'parking deck', 'upper deck', 'ramp', 'glass panel', 'window pane', 'pane', 'glazing', 'roof panel',
+          'structure', 'building', 'stairs', 'steps', 'fence', 'gate', 'marquee', 'tent', 'hoist', 'lift shaft',
+          'elevator shaft', 'pallet racking', 'shelves']
+  words: ['shelves']
+failing:
+  verbs: ['collapse', 'cave in', 'give way', 'crumble', 'sink', 'subside', 'buckle', 'topple', 'tip over',
+          'come down', 'come crashing down', 'come away', 'break away', 'break off', 'snap', 'shear', 'detach',
+          'rip away', 'peel away', 'wobble', 'sway', 'teeter', 'totter', 'shudder', 'lurch', 'keel over',
+          'disintegrate', 'fall in', 'fall away', 'bulge', 'fracture', 'splinter']
+  words: ['about to collapse', 'about to fall', 'about to give', 'about to go', 'about to come down',
+          'on the verge of collapse', 'hanging by a thread', 'hanging loose', 'swinging loose', 'dangling',
+          'hanging down', 'coming loose', 'come loose', 'came loose', 'unstable', 'unsafe', 'precarious',
+          'precariously', 'dangerously', 'wobbly', 'rickety', 'gave way', 'caved in', 'has gone', 'have gone',
+          'ready to fall', 'bent out of shape', 'sunk', 'sunken', 'in danger of collapse', 'in danger of collapsing',
+          'structurally unsound', 'split open', 'torn away']
+  finite: true
+damaged:
+  verbs: ['crack', 'lean', 'tilt', 'sag', 'warp', 'rot', 'corrode', 'loosen']
+  words: ['cracked', 'cracks', 'loose', 'damaged', 'missing', 'broken', 'rusted through', 'rotten', 'holed', 'warped',
+          'hole in', 'gap in', 'gaps in', 'uneven', 'lifted', 'bulging', 'bowed', 'buckled', 'split']
+  finite: true
+damaged_adj:
+  note: 'before the noun: "a cracked beam", "loose railing"'
+  words: ['cracked', 'loose', 'damaged', 'missing', 'broken', 'rotten', 'warped', 'bulging', 'bowed', 'buckled',
+          'sagging', 'crumbling', 'collapsing', 'collapsed', 'wobbly', 'rickety', 'unstable', 'teetering', 'tilting',
+          'split']
+natural_sway:
+  words: ['breeze', 'gently', 'in the wind', 'softly', 'decorative', 'mobile', 'bunting', 'flags']
+managed:
+  words: ['cordoned off', 'taped off', 'roped off', 'fenced off', 'barriered off', 'closed off', 'being repaired',
+          'under repair', 'being fixed', 'repair crew', 'engineers inspecting', 'demolition', 'demolished',
+          'being demolished', 'being dismantled', 'dismantling', 'being taken down', 'construction crew',
+          'sealed off']
+still:
+  words: ['sturdy', 'stable', 'secure', 'intact', 'undamaged', 'solid', 'new', 'freshly']
+badly:
+  regex: '\b(?:badly|dangerously|severely|alarmingly|heavily|seriously|visibly|ominously|massively|about to|more and more|getting worse|spreading|gale|storm|high winds?|strong winds?|(?:walking|standing|people|queue) (?:\w+ )?(?:underneath|beneath|below))\b'
+
+# --- material coming down --------------------------------------------------------------------------------
+material:
+  note: 'building fabric: coming down at all is a hazard'
+  nouns: ['glass', 'debris', 'masonry', 'brick', 'tile', 'roof tile', 'slate', 'plaster', 'concrete', 'rubble',
+          'rock', 'stone', 'chunk', 'fragment', 'shard', 'icicle', 'panel', 'cladding', 'beam', 'pipe', 'sheet metal',
+          'plank', 'scaffold pole', 'scaffold board', 'mortar', 'render', 'stucco', 'insulation', 'ceiling tile',
+          'grille', 'vent cover', 'cable tray', 'ceiling panel', 'roof panel', 'brickwork', 'glazing', 'pane']
+  words: ['bits', 'pieces', 'chunks', 'glass']
+load:
+  note: 'ordinary things: a hazard when they come down from a height'
+  nouns: ['box', 'crate', 'pallet', 'load', 'tool', 'object', 'shelf', 'sign', 'branch', 'bucket', 'cargo', 'barrel',
+          'drum']
+  words: ['stock', 'goods', 'stuff', 'things']
+coming_down:
+  verbs: ['rain down', 'shower down', 'crash down', 'plummet', 'tumble', 'come down', 'come loose', 'come away',
+          'break off', 'fly off', 'peel off', 'peel away', 'blow off', 'slide off', 'slip off', 'drop from',
+          'dislodge']
+  words: ['falling', 'about to fall', 'fell from', 'fell off', 'fell', 'fallen', 'dropped from', 'came down from',
+          'dropping from', 'dropping off', 'dropping down']
+not_material:
+  words: ['leaves', 'snow', 'snowflakes', 'rain', 'raindrops', 'confetti', 'petals', 'feathers', 'glitter',
+          'streamers', 'balloons', 'water', 'asleep', 'in love', 'behind', 'short', 'price', 'prices', 'temperature',
+          'sales', 'dominoes', 'domino', 'jenga', 'tetris', 'sunlight', 'light', 'shadow', 'shadows', 'toy', 'toys',
+          'blocks', 'lego']
+overhead:
+  words: ['from the ceiling', 'from the roof', 'from above', 'overhead', 'from the top', 'off the roof',
+          'from the canopy', 'from the building', 'from the scaffold', 'from the scaffolding', 'from the shelf',
+          'from the top shelf', 'from the racking', 'onto the pavement', 'onto the walkway', 'onto the path', 'below',
+          'on people', 'onto people', 'from a height', 'from the forklift', 'from a forklift', 'off the forks',
+          'from the crane', 'from a crane', 'from height', 'from the upper floor', 'from the mezzanine',
+          'from the balcony']
+
+# --- devices, batteries, electrics, gas ------------------------------------------------------------------
+container:
+  nouns: ['bag', 'backpack', 'rucksack', 'suitcase', 'case', 'briefcase', 'box', 'parcel', 'package', 'packet',
+          'envelope', 'holdall', 'canister', 'cylinder', 'pipe', 'pressure cooker', 'container', 'drum', 'barrel',
+          'jerrycan', 'bottle', 'device', 'object', 'item', 'thing', 'bundle', 'tin', 'flask', 'cooler', 'carton',
+          'sack', 'tube', 'jar']
+  words: ['luggage', 'baggage']
+ticking:
+  verbs: ['tick', 'beep']
+  words: ['ticking', 'ticking sound', 'ticking noise', 'beeping']
+trigger:
+  note: 'on their own enough to call it suspicious'
+  words: ['timer', 'countdown', 'detonator', 'wires sticking out', 'wires protruding', 'wires poking out',
+          'wires hanging out', 'wires coming out', 'exposed wires', 'trailing wires', 'wired up', 'wires taped',
+          'taped wires', 'exposed circuit board', 'wires attached']
+weak_trigger:
+  note: 'suspicious only on an item nobody owns'
+  words: ['wrapped in tape', 'duct-taped', 'duct taped', 'wrapped in duct tape', 'taped together', 'white powder',
+          'leaking powder', 'powder spilling', 'smells of chemicals', 'chemical smell', 'strange smell', 'odd smell',
+          'blinking light', 'flashing light', 'antenna', 'oily stains', 'greasy stains', 'do not open', 'don''t open',
+          'do not touch']
+benign_beep:
+  words: ['microwave', 'oven', 'fridge', 'freezer', 'reversing', 'till', 'checkout', 'scanner', 'monitor',
+          'heart monitor', 'smoke alarm', 'alarm clock', 'kettle', 'dishwasher', 'washing machine', 'printer', 'game',
+          'toy', 'egg timer', 'kitchen timer', 'parking meter', 'crossing', 'forklift', 'truck', 'van', 'bus',
+          'train', 'clock', 'watch', 'metronome', 'taxi meter', 'heart rate']
+powder_safe:
+  words: ['flour', 'sugar', 'baking', 'icing', 'detergent', 'washing powder', 'talc', 'chalk', 'protein', 'cement',
+          'plaster', 'salt', 'spices', 'paint']
+battery:
+  nouns: ['battery', 'power bank', 'powerbank', 'lithium battery', 'li-ion', 'e-bike', 'ebike', 'e-scooter',
+          'escooter', 'electric scooter', 'hoverboard', 'vape', 'laptop', 'phone', 'mobile phone', 'tablet',
+          'charger', 'battery pack', 'charging cable']
+  words: ['lithium', 'charging']
+runaway:
+  verbs: ['swell', 'bulge', 'puff up', 'hiss', 'spark', 'overheat', 'melt', 'vent', 'crackle', 'fizz', 'sizzle',
+          'smoulder', 'smolder']
+  words: ['swollen', 'puffed up', 'hot to the touch', 'too hot to touch', 'burning smell', 'smell of burning',
+          'scorched', 'scorch marks', 'blackened', 'melted']
+electric:
+  nouns: ['socket', 'outlet', 'plug', 'extension lead', 'extension cord', 'power strip', 'power board', 'multi-plug',
+          'adapter', 'adaptor', 'cable', 'wire', 'wiring', 'cord', 'fuse box', 'fusebox', 'breaker',
+          'circuit breaker', 'distribution board', 'switchboard', 'electrical panel', 'light switch', 'switch',
+          'light fitting', 'light fixture', 'ceiling light', 'heater', 'appliance', 'charger', 'transformer',
+          'junction box', 'meter', 'server', 'server rack', 'computer', 'printer', 'power supply', 'generator',
+          'electrics', 'lighting', 'spotlight', 'downlight', 'electrical cabinet', 'substation']
+  words: ['electrical', 'electric', 'mains']
+sparking:
+  verbs: ['spark', 'arc', 'crackle', 'fizz', 'sizzle', 'scorch', 'melt', 'blacken', 'smoulder', 'smolder', 'char']
+  words: ['burning smell', 'smell of burning', 'scorch marks', 'scorched', 'melted', 'blackened', 'sparks', 'arcing',
+          'singed', 'charred']
+wet:
+  verbs: ['leak', 'drip', 'pour', 'flood', 'seep', 'gush', 'trickle', 'soak']
+  words: ['puddle', 'puddles', 'soaked', 'sodden', 'waterlogged', 'flooded', 'dripping', 'water pouring',
+          'water running', 'water dripping', 'water leaking', 'water coming', 'standing water', 'under water',
+          'underwater', 'submerged', 'in water', 'wet through']
+spark_safe:
+  words: ['welding', 'welder', 'welders', 'grinder', 'grinding', 'angle grinder', 'sparkler', 'sparklers',
+          'fireworks', 'firework', 'forge', 'blacksmith', 'tesla coil', 'science demo', 'demonstration',
+          'plasma ball', 'sparkling', 'sparkly']
+gas:
+  nouns: ['gas', 'propane', 'butane', 'gas cylinder', 'gas canister', 'gas bottle', 'gas pipe', 'gas main',
+          'gas tank', 'gas line', 'gas valve', 'gas hob', 'gas ring', 'carbon monoxide']
+  words: ['lpg', 'gas']
+escaping:
+  verbs: ['hiss', 'leak', 'escape']
+  words: ['smell of', 'smells of', 'reek of', 'reeks of', 'whiff of', 'stench of', 'odour of', 'odor of', 'stink of',
+          'co alarm', 'carbon monoxide alarm']
+not_conductive:
+  note: 'oil by a generator is a slip hazard; a water cooler holds its water'
+  regex: '\b(?:oil|grease|paint|wax|glue)\b|\bwater (?:cooler|dispenser|fountain|heater|bottle)'
+
+# --- fuel against a heat source --------------------------------------------------------------------------
+combustible:
+  nouns: ['rag', 'oily rag', 'cardboard', 'cardboard box', 'paper', 'newspaper', 'curtain', 'towel', 'blanket',
+          'duvet', 'bedding', 'sheet', 'clothing', 'laundry', 'coat', 'sawdust', 'wood shavings', 'aerosol',
+          'aerosol can', 'paint thinner', 'solvent', 'cushion', 'polystyrene', 'packaging', 'wrapping paper',
+          'tissue', 'straw', 'hay', 'leaflet']
+  words: ['clothes', 'packaging', 'paperwork', 'files', 'bin bags', 'rubbish']
+heat_source:
+  nouns: ['furnace', 'heater', 'space heater', 'fan heater', 'electric heater', 'gas heater', 'halogen lamp',
+          'halogen heater', 'patio heater', 'stove', 'hob', 'cooker', 'oven', 'boiler', 'kiln', 'toaster', 'grill',
+          'deep fryer', 'fryer', 'hot plate', 'hotplate', 'bar heater', 'radiant heater', 'heat lamp', 'exhaust',
+          'engine', 'hair straightener', 'iron']
+  words: ['open fire', 'candle', 'candles', 'fireplace', 'log burner', 'wood burner']
+touching:
+  regex: '\b(?:against|on|onto|on top of|over|draped over|touching|next to|right next to|beside|up against|pressed against|piled on|piled against|stacked against|leaning on|near)\b'
+
+# --- people at an edge -----------------------------------------------------------------------------------
+strong_climb:
+  verbs: ['climb over', 'climb onto', 'climb on', 'climb out', 'climb up', 'clamber over', 'clamber onto',
+          'clamber on', 'clamber up', 'scale', 'straddle', 'perch on', 'dangle', 'hang off', 'hang from', 'cling to',
+          'teeter on', 'balance on', 'lean over', 'lean out', 'swing from', 'swing on', 'step over', 'get over',
+          'climb through', 'squeeze through', 'hoist one leg over', 'hoist a leg over', 'swing a leg over',
+          'swing one leg over', 'throw a leg over', 'lift a leg over', 'lift one leg over', 'put a leg over']
+  words: ['on the wrong side of', 'on the outside of', 'perched on', 'perched']
+climbing:
+  verbs: ['stand on', 'sit on', 'kneel on', 'crouch on', 'walk along', 'edge along', 'stand outside', 'sit outside',
+          'stand beyond', 'stand at the edge of', 'sit at the edge of', 'stand right at']
+edge_high:
+  nouns: ['ledge', 'parapet', 'railing', 'rail', 'balustrade', 'banister', 'bannister', 'roof edge',
+          'edge of the roof', 'edge of the platform', 'platform edge', 'edge of the balcony', 'top of the wall',
+          'top of the fence', 'cliff edge', 'edge of the cliff', 'balcony rail', 'balcony railing',
+          'stairwell railing', 'atrium railing', 'mezzanine railing', 'guard rail', 'guardrail', 'safety barrier',
+          'crash barrier', 'lift shaft', 'elevator shaft', 'edge of the mezzanine', 'edge of the scaffold',
+          'edge of the scaffolding']
+roof:
+  note: 'climbing onto one is a risk; standing on one may be a job'
+  nouns: ['roof', 'rooftop']
+edge_low:
+  nouns: ['window sill', 'windowsill', 'sill', 'open window', 'window', 'barrier', 'handrail', 'safety rail',
+          'balcony', 'fence', 'wall', 'bridge', 'railings']
+edge_filler:
+  regex: '(?:the|a|an|his|her|their|its|of|top|very|narrow|high|metal|glass|roof|balcony|window|open|third|[a-z]+-(?:floor|storey|story|level)|first|second|ground|fourth|fifth|upper|top-floor|car|park|car-park|multi-storey|wrong|side|other|outer|outside|steel|low)'
+secured:
+  words: ['harness', 'harnessed', 'safety line', 'tethered', 'clipped on', 'clipped in', 'roped', 'window cleaner',
+          'window cleaners', 'cradle', 'abseil', 'abseiling', 'climbing wall', 'bouldering', 'climbing frame',
+          'jungle gym', 'playground', 'gymnast', 'gymnastics', 'acrobat', 'circus', 'parkour', 'lifeguard',
+          'safety net']
+
+# --- someone in the water --------------------------------------------------------------------------------
+water:
+  words: ['pool', 'swimming pool', 'deep end', 'shallow end', 'water', 'lake', 'river', 'canal', 'sea', 'pond',
+          'reservoir', 'harbour', 'harbor', 'quay', 'bath', 'bathtub', 'hot tub', 'jacuzzi', 'lido']
+submerging:
+  words: ['going under', 'gone under', 'went under', 'goes under', 'slipping under', 'sinking', 'thrashing',
+          'flailing', 'struggling in the water', 'struggling to stay afloat', 'face down in the water',
+          'floating face down', 'face down in the pool', 'not surfacing', 'hasn''t surfaced', 'has not surfaced',
+          'head under the water', 'bobbing under', 'gasping for air', 'waving for help', 'calling for help',
+          'screaming for help', 'drowning', 'in difficulty', 'in trouble', 'out of his depth', 'out of her depth',
+          'under the surface', 'motionless at the bottom', 'at the bottom of the pool', 'waving his arms',
+          'waving her arms', 'waving their arms', 'shouting for help', 'being swept', 'swept away',
+          'caught in the current', 'rip current']
+water_play:
+  words: ['swimming lesson', 'swim lesson', 'splashing about', 'playing', 'water polo', 'diving board', 'snorkel',
+          'snorkelling', 'snorkeling', 'synchronised', 'synchronized', 'aqua aerobics', 'with a float', 'armbands',
+          'laughing']
+
+# --- a machine guard defeated ----------------------------------------------------------------------------
+machine_guard:
+  words: ['guard', 'guards', 'interlock', 'interlocks', 'safety cover', 'light curtain', 'blade guard',
+          'machine guard', 'safety gate', 'two-hand control', 'emergency stop', 'e-stop']
+defeated:
+  words: ['removed', 'wedged open', 'propped open', 'taped', 'taped down', 'taped over', 'bypassed', 'disabled',
+          'taken off', 'missing', 'tied back', 'cable-tied', 'overridden', 'jammed open', 'held open', 'off']
+hands_in:
+  words: ['hands under', 'hand under', 'fingers under', 'hands in', 'hand in', 'fingers in', 'reaching into',
+          'reaching in', 'arm inside', 'hands near the blade', 'hand near the blade']
+
+# --- medicines left open, debris where aircraft land -----------------------------------------------------
+medicines:
+  words: ['drugs trolley', 'drug trolley', 'drugs cabinet', 'drug cabinet', 'medication trolley', 'medication cart',
+          'medicine cabinet', 'medicine trolley', 'controlled drugs', 'drugs cupboard', 'drug cupboard',
+          'medication fridge', 'drugs fridge', 'drug keys', 'pharmacy door']
+unsecured:
+  words: ['left open', 'unlocked', 'left unlocked', 'unattended', 'open and unlocked', 'door open', 'keys left',
+          'keys in the lock', 'no nurse', 'nobody around', 'no one around', 'wide open']
+landing_area:
+  words: ['helipad', 'runway', 'taxiway', 'apron', 'landing pad', 'landing zone', 'airside']
+loose_debris:
+  words: ['loose', 'blowing', 'blown', 'debris', 'litter', 'rubbish', 'packaging', 'bin bags', 'bags',
+          'plastic sheeting', 'tarpaulin', 'objects', 'tools', 'cones', 'bottles']
+
+# --- blocked escape routes -------------------------------------------------------------------------------
+clutter:
+  nouns: ['box', 'crate', 'pallet', 'carton', 'trolley', 'cage', 'roll cage', 'chair', 'table', 'bin', 'wheelchair',
+          'walking frame', 'walker', 'mobility scooter', 'wheelie bin', 'stretcher', 'bed', 'bin bag', 'rubbish bag',
+          'trash bag', 'garbage bag', 'sandbag', 'suitcase', 'cable drum', 'bag', 'equipment', 'delivery', 'mattress',
+          'bike', 'bicycle', 'scooter', 'pram', 'buggy', 'cleaning cart', 'ladder', 'barrel', 'drum', 'stack', 'pile',
+          'heap', 'desk', 'cabinet', 'sofa', 'furniture', 'junk', 'stock', 'rubbish', 'sack', 'bucket', 'cone',
+          'sandbag']
+  words: ['furniture', 'junk', 'stock', 'clutter', 'rubbish', 'stuff', 'things']
+placed:
+  verbs: ['dump', 'pile', 'stack', 'stash', 'store', 'park', 'leave', 'abandon', 'heap', 'wedge', 'cram', 'prop',
+          'jam', 'shove', 'push', 'stand']
+  words: ['full of', 'filled with', 'crammed with', 'lined with', 'in front of', 'against', 'across', 'blocking',
+          'in the way of']
+exit:
+  words: ['fire exit', 'fire exits', 'emergency exit', 'emergency exits', 'escape route', 'escape routes',
+          'fire door', 'fire doors', 'exit', 'exits', 'evacuation route', 'exit sign', 'stairwell',
+          'emergency stairwell', 'defibrillator', 'defibrillator cabinet', 'aed', 'fire extinguisher',
+          'fire extinguishers', 'fire alarm call point', 'call point', 'fire hose reel', 'hose reel',
+          'eyewash station', 'first aid station', 'fire panel', 'fire hydrant']
+vehicle:
+  nouns: ['car', 'van', 'hatchback', 'saloon', 'lorry', 'truck', 'vehicle', 'motorbike', 'motorcycle', 'pickup',
+          'suv', 'minibus', 'taxi', 'scooter']
+emergency_access:
+  words: ['ambulance bay', 'ambulance bays', 'fire lane', 'fire access', 'fire access route', 'emergency access',
+          'emergency vehicle access', 'fire engine access', 'fire hydrant', 'emergency lane', 'ambulance entrance',
+          'blue light route', 'ambulance parking']
+exit_fastened:
+  words: ['padlocked', 'chained', 'locked shut', 'bolted shut', 'tied shut', 'wedged shut', 'taped shut', 'zip-tied',
+          'cable-tied', 'locked with a chain', 'chain and padlock', 'nailed shut', 'boarded up', 'screwed shut']
+
+# --- someone who needs help soon -------------------------------------------------------------------------
+unwell:
+  verbs: ['stagger', 'totter', 'vomit', 'retch', 'limp', 'hobble', 'wince', 'grimace']
+  words: ['dizzy', 'woozy', 'lightheaded', 'light-headed', 'unsteady', 'dazed', 'disoriented', 'disorientated',
+          'being sick', 'throwing up', 'nauseous', 'feverish', 'clammy', 'unwell', 'poorly', 'nosebleed',
+          'nose bleed', 'sprained', 'twisted ankle', 'grazed', 'bruised', 'doubled over', 'in pain', 'in agony',
+          'holding his head', 'holding her head', 'holding his side', 'holding her side', 'pale and',
+          'short of breath', 'drunk', 'intoxicated', 'heavily intoxicated', 'delirious', 'hysterical', 'panic attack',
+          'distraught', 'sobbing', 'weeping', 'in tears']
+lost:
+  words: ['lost', 'alone', 'on his own', 'on her own', 'by himself', 'by herself', 'wandering alone', 'wandering off',
+          'wandered off', 'wandering around alone', 'separated from', 'crying for', 'calling for', 'looking for his',
+          'looking for her', 'searching for his', 'searching for her', 'without an adult', 'without a parent',
+          'unaccompanied', 'unsupervised', 'nobody with him', 'nobody with her', 'no adult', 'no grown-up',
+          'no grown-ups', 'no grownup', 'no parent', 'anywhere in sight', 'left alone', 'nobody watching',
+          'no one watching']
+child_lost:
+  nouns: ['child', 'kid', 'toddler', 'boy', 'girl', 'infant', 'little one', 'youngster', 'tot', 'baby']
+  words: ['children', 'little boy', 'little girl']
+unwell_safe:
+  words: ['onions', 'movie', 'film', 'happy', 'joy', 'laughing', 'cold outside', 'rehearsal', 'acting', 'drama',
+          'stage', 'play', 'game', 'workout', 'gym', 'exercise', 'dance', 'dancing', 'spinning', 'merry-go-round',
+          'carousel', 'yoga', 'cartwheels', 'roller', 'playing']
+lost_safe:
+  words: ['playing', 'reading', 'drawing', 'homework', 'teacher', 'with her mother', 'with his mother',
+          'with her father', 'with his father', 'with her parents', 'with his parents', 'parent nearby',
+          'parents nearby', 'supervised', 'carer', 'nurse', 'class', 'classmates']
+adult_care:
+  words: ['elderly', 'resident', 'dementia', 'old man', 'old woman', 'old lady', 'pensioner', 'patient', 'frail']
+lost_adult:
+  words: ['lost', 'wandering', 'wandered', 'disoriented', 'disorientated', 'confused', 'trying the exit',
+          'trying the door', 'trying to get out', 'in a nightgown', 'in his pyjamas', 'in her pyjamas',
+          'in her nightgown', 'barefoot', 'in his dressing gown', 'in her dressing gown']

@@ -1,0 +1,84 @@
+"""`rules`: the paper's stronger contextual baseline — lexicon + place + people → hazard and level.
+
+Every detector (one per hazard, `detectors`) and every two-word reading (`situations`) looks at the
+normalised caption and the place; the highest level found wins, ties going to the more dangerous
+hazard (`HAZARD_ORDER`). That precedence is code; the words are data. Sign text is never read.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from services.reasoner.findings import Finding, to_assessment
+from services.reasoner.rules import detectors as d
+from services.reasoner.rules.context import Place, place_of
+from services.reasoner.rules.situations import READINGS
+from services.reasoner.rules.text import normalise
+from services.reasoner.scene import SceneInput
+from shared.contracts import Assessment, Context, Source
+from shared.policy import Level
+
+Detector = Callable[[str, Place], Finding | None]
+Backstop = Callable[[SceneInput, str], Finding | None]  # (scene, normalised caption) → a raised finding
+
+DETECTORS: tuple[Detector, ...] = (
+    d.weapon, d.fire_smoke, d.person_down, d.distress, d.sharp_object, d.unattended_item, d.spill, d.obstruction,
+    d.trash,
+    *READINGS,  # two-word situations: a structure failing, a parcel ticking, a person at an edge, ...
+)
+HAZARD_ORDER = (  # ties break in this order: the more dangerous category names the hazard
+    "weapon", "fire_smoke", "sharp_object", "person_down", "distress", "unattended_item", "spill",
+    "obstruction", "trash", "none",
+)
+NO_CUE = "no hazard cue in the caption"
+
+
+def best(findings: list[Finding]) -> Finding:
+    """Highest level wins; ties go to the hazard listed first in HAZARD_ORDER ('none' last)."""
+    if not findings:
+        return Finding("none", Level.LOW, [NO_CUE], cue=False)
+    return max(findings, key=lambda f: (f.level.rank, f.hazard != "none",
+                                        -HAZARD_ORDER.index(f.hazard), f.concern))
+
+
+def detect(text: str, place: Place) -> Finding:
+    """The winning finding for a normalised caption in a place."""
+    return best([f for detector in DETECTORS if (f := detector(text, place)) is not None])
+
+
+def find(scene: SceneInput) -> Finding:
+    text = normalise(scene)
+    return detect(text, place_of(scene.context, text))
+
+
+class RulesReasoner:
+    """Lexicon, place and people → hazard and level; templates for the message. No network, no model.
+
+    Extension point: evidence beside the caption (the CAM classifier's object hints) joins in
+    `find`, between normalising and choosing the best finding."""
+
+    name = "rules"
+    source = Source.RULES
+
+    def __init__(self, backstop: Backstop | None = None) -> None:
+        self.backstop = backstop  # may only raise a caption in which no detector found anything
+
+    def find(self, scene: SceneInput) -> Finding:
+        finding = find(scene)
+        if self.backstop is not None and not finding.cue:
+            raised = self.backstop(scene, normalise(scene))
+            if raised is not None and raised.level.rank > finding.level.rank:
+                return raised
+        return finding
+
+    def assess(self, scene: SceneInput) -> Assessment:
+        return to_assessment(self.find(scene), scene.context.zone, reasoner=self.name)
+
+
+_PLAIN = RulesReasoner()
+
+
+def triage(caption: str, context: Context) -> Assessment:
+    """The rules triage of a caption in a context: no model, no network, about a millisecond.
+    (`Engine.triage` is the same with the semantic backstop once its model has loaded.)"""
+    return _PLAIN.assess(SceneInput.build(caption, context))

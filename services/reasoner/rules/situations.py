@@ -1,0 +1,274 @@
+"""Situations: hazards that live in how two words combine, not in one word.
+
+The lexicon's detectors start from an object or a posture ("knife", "lying on the floor"). Some
+dangers have no such word: a structure *and* a failure verb ("the deck has cracked and sunk"),
+material *and* a downward motion ("bits are falling"), a container *and* a trigger cue ("a parcel
+… ticking"), a battery *and* a runaway sign, electrics *and* sparks or water, a person *and* an
+edge. Each reading below pairs two open word families (data: `data/situations.yaml`)
+within a few words, in the order a caption states them, and names the hazard and level the paper's
+criteria give that combination. They are added to the rules' detectors: the highest level wins.
+"""
+
+from __future__ import annotations
+
+import re
+
+from services.reasoner.findings import Finding
+from services.reasoner.rules import lexicon as lx
+from services.reasoner.rules.context import Place
+from services.reasoner.rules.matcher import follows, near
+from services.reasoner.rules.vocabulary import take
+from shared.policy import Level
+
+LOW, MEDIUM, HIGH = Level.LOW, Level.MEDIUM, Level.HIGH
+
+
+# --- structures that fail -----------------------------------------------------------------------
+STRUCTURE = take("structure")
+FAILING = take("failing")
+DAMAGED = take("damaged")
+DAMAGED_ADJ = take("damaged_adj")
+_NATURAL_SWAY = take("natural_sway")
+_MANAGED = take("managed")
+_STILL = take("still")
+_BADLY = take("badly")
+
+
+def structure_failing(t: str, place: Place) -> Finding | None:
+    if lx.CONTAINED_DEBRIS.search(t):
+        return None  # broken plasterboard in a skip is waste, not a failing wall
+    severe = follows(STRUCTURE, FAILING, t, 5) or follows(FAILING, STRUCTURE, t, 1)
+    damaged = follows(STRUCTURE, DAMAGED, t, 4) or follows(DAMAGED_ADJ, STRUCTURE, t, 1)
+    if not (severe or damaged):
+        return None
+    if lx.found(_STILL, t) and not severe:
+        return None
+    if severe and lx.found(_NATURAL_SWAY, t) and not re.search(r"badly|violently|dangerously|alarmingly", t):
+        severe = False  # a marquee swaying in the breeze is what marquees do
+    managed = lx.found(_MANAGED, t)
+    if damaged and _BADLY.search(t):
+        severe = True  # "sagging badly", "dangerously cracked": the speaker says it is about to go
+    if severe and not managed:
+        return Finding("obstruction", HIGH, ["a structure is failing (collapsing, sinking or unstable)"], 1)
+    if managed:
+        return Finding("obstruction", MEDIUM, ["damaged structure, cordoned off or under repair"])
+    return Finding("obstruction", MEDIUM, ["damaged structure: cracked, loose, leaning or missing parts"])
+
+
+# --- material coming down -----------------------------------------------------------------------
+MATERIAL = take("material")
+LOAD = take("load")
+COMING_DOWN = take("coming_down")
+_NOT_MATERIAL = take("not_material")
+_OVERHEAD = take("overhead")
+
+
+def material_falling(t: str, place: Place) -> Finding | None:
+    fabric = near(MATERIAL, COMING_DOWN, t, 4)
+    load = near(LOAD, COMING_DOWN, t, 4) and lx.found(_OVERHEAD, t)
+    if not (fabric or load):
+        return None
+    if lx.found(_NOT_MATERIAL, t) and not lx.found(_OVERHEAD, t):
+        return None
+    glass = re.search(r"\b(?:glass|shards?|panes?|glazing)\b", t) is not None
+    hazard = "sharp_object" if glass else "obstruction"
+    if place.people > 0 or place.public_hub or lx.found(_OVERHEAD, t) or lx.found(lx.PERSON, t):
+        return Finding(hazard, HIGH, ["material is coming down where people are"], 1)
+    return Finding(hazard, MEDIUM, ["material has come down or is coming loose"])
+
+
+# --- devices, batteries, electrics, gas ----------------------------------------------------------
+CONTAINER = take("container")
+TICKING = take("ticking")
+TRIGGER = take("trigger")
+WEAK_TRIGGER = take("weak_trigger")
+_BENIGN_BEEP = take("benign_beep")
+_POWDER_SAFE = take("powder_safe")
+
+
+def device(t: str, place: Place) -> Finding | None:
+    sound = lx.found(TICKING, t) and not lx.found(_BENIGN_BEEP, t)  # a clock ticks, a microwave beeps
+    strong = lx.found(CONTAINER, t) and (lx.found(TRIGGER, t) or sound)
+    weak = (near(CONTAINER, WEAK_TRIGGER, t, 8) and lx.found(lx.UNATTENDED, t) and not place.food
+            and not lx.found(_POWDER_SAFE, t))
+    if not (strong or weak):
+        return None
+    return Finding("unattended_item", HIGH, ["an item with a trigger cue (ticking, wires, timer, powder)"], 1)
+
+
+BATTERY = take("battery")
+RUNAWAY = take("runaway")
+ELECTRIC = take("electric")
+SPARKING = take("sparking")
+WET = take("wet")
+_SPARK_SAFE = take("spark_safe")
+GAS = take("gas")
+ESCAPING = take("escaping")
+
+
+# oil by a generator is a slip hazard; a water cooler holds its water
+_NOT_CONDUCTIVE = take("not_conductive")
+
+
+def battery_runaway(t: str, place: Place) -> Finding | None:
+    if near(BATTERY, RUNAWAY, t, 5):
+        return Finding("fire_smoke", HIGH, ["a battery or device overheating (thermal runaway risk)"], 1)
+    return None
+
+
+def electrical(t: str, place: Place) -> Finding | None:
+    if near(ELECTRIC, SPARKING, t, 5) and not lx.found(_SPARK_SAFE, t):
+        return Finding("fire_smoke", HIGH, ["electrics sparking, scorched or melting"], 1)
+    if near(ELECTRIC, WET, t, 6) and not _NOT_CONDUCTIVE.search(t):
+        return Finding("spill", HIGH, ["water where there are live electrics"], 1)
+    return None
+
+
+def gas_leak(t: str, place: Place) -> Finding | None:
+    if near(GAS, ESCAPING, t, 5) and not re.search(r"\bgas (?:station|mask|meter reading)|\bpetrol station", t):
+        return Finding("spill", HIGH, ["escaping gas"], 1)
+    return None
+
+
+# --- fuel against a heat source ----------------------------------------------------------------------
+COMBUSTIBLE = take("combustible")
+HEAT_SOURCE = take("heat_source")
+_TOUCHING = take("touching")
+
+
+def combustibles_by_heat(t: str, place: Place) -> Finding | None:
+    """Fuel against something hot: not a fire yet, but one waiting to happen (Medium)."""
+    for fuel in COMBUSTIBLE.finditer(t):
+        rest = t[fuel.end():]
+        gap = _TOUCHING.search(rest)
+        if gap is None or len(rest[:gap.start()].split()) > 4:
+            continue
+        heat = HEAT_SOURCE.search(rest, gap.end())
+        if heat is not None and len(rest[gap.end():heat.start()].split()) <= 3:
+            return Finding("fire_smoke", MEDIUM, ["something that burns against a heat source"])
+    return None
+
+
+# --- people at an edge ---------------------------------------------------------------------------
+STRONG_CLIMB = take("strong_climb")
+CLIMBING = take("climbing")
+EDGE_HIGH = take("edge_high")
+ROOF = take("roof")
+EDGE_LOW = take("edge_low")
+_GAP_WORDS = take("edge_filler")
+_SECURED = take("secured")
+
+
+def _onto(verbs: re.Pattern[str], edges: re.Pattern[str], t: str, *, loose: bool = False) -> bool:
+    """A climbing verb whose object, after a few determiners and adjectives, is an edge. `loose`:
+    any words may stand between, up to three ("on the outside of the ferry railing")."""
+    filler = re.compile(r"[\w'-]+" if loose else _GAP_WORDS)
+    for a in verbs.finditer(t):
+        words = t[a.end():].split()
+        for k in range(0, (3 if loose else 4) + 1):
+            if k and not filler.fullmatch(words[k - 1] if k <= len(words) else ""):
+                break
+            if edges.match(" ".join(words[k:])):
+                return True
+    return False
+
+
+def at_edge(t: str, place: Place) -> Finding | None:
+    if not lx.found(lx.PERSON, t) or lx.found(_SECURED, t):
+        return None
+    if not (_onto(STRONG_CLIMB, EDGE_HIGH, t, loose=True) or _onto(STRONG_CLIMB, EDGE_LOW, t)
+            or _onto(STRONG_CLIMB, ROOF, t) or _onto(CLIMBING, EDGE_HIGH, t)):
+        return None
+    return Finding("distress", HIGH, ["a person on or over an edge, at risk of falling from height"], 1)
+
+
+# --- someone in the water -----------------------------------------------------------------------------
+WATER = take("water")
+SUBMERGING = take("submerging")
+_WATER_PLAY = take("water_play")
+
+
+def in_the_water(t: str, place: Place) -> Finding | None:
+    if lx.found(WATER, t) and lx.found(SUBMERGING, t) and lx.found(lx.PERSON, t) and not lx.found(_WATER_PLAY, t):
+        return Finding("distress", HIGH, ["someone in difficulty in the water"], 1)
+    return None
+
+
+# --- a machine guard defeated ------------------------------------------------------------------------
+GUARD = take("machine_guard")
+DEFEATED = take("defeated")
+HANDS_IN = take("hands_in")
+
+
+def guard_defeated(t: str, place: Place) -> Finding | None:
+    if not near(GUARD, DEFEATED, t, 3):
+        return None
+    if lx.found(HANDS_IN, t):
+        return Finding("sharp_object", HIGH, ["hands inside a machine whose guard is defeated"], 1)
+    return Finding("sharp_object", MEDIUM, ["a machine guard removed, wedged open or bypassed"])
+
+
+# --- medicines left open, debris where aircraft land ----------------------------------------------------
+MEDICINES = take("medicines")
+UNSECURED = take("unsecured")
+LANDING_AREA = take("landing_area")
+LOOSE_DEBRIS = take("loose_debris")
+
+
+def medicines_unsecured(t: str, place: Place) -> Finding | None:
+    if near(MEDICINES, UNSECURED, t, 6):
+        return Finding("unattended_item", MEDIUM, ["medicines left open or unsecured"])
+    return None
+
+
+def debris_where_aircraft_land(t: str, place: Place) -> Finding | None:
+    if lx.found(LANDING_AREA, t) and lx.found(LOOSE_DEBRIS, t):
+        return Finding("obstruction", HIGH, ["loose debris where aircraft land or taxi"], 1)
+    return None
+
+
+# --- blocked escape routes -----------------------------------------------------------------------
+CLUTTER = take("clutter")
+PLACED = take("placed")
+EXIT = take("exit")
+VEHICLE = take("vehicle")
+EMERGENCY_ACCESS = take("emergency_access")
+_EXIT_FASTENED = take("exit_fastened")
+
+
+def exit_blocked(t: str, place: Place) -> Finding | None:
+    if lx.found(VEHICLE, t) and lx.found(EMERGENCY_ACCESS, t) and not re.search(r"\bambulances?\b(?! bay)", t):
+        return Finding("obstruction", MEDIUM, ["a vehicle is blocking emergency access"], 1)
+    fastened = near(EXIT, _EXIT_FASTENED, t, 4)
+    cluttered = near(CLUTTER, PLACED, t, 4) and near(CLUTTER, EXIT, t, 7)
+    if not (fastened or cluttered):
+        return None
+    if re.search(r"\b(?:exit|door)s? (?:is |are )?(?:clear|unobstructed|kept clear)\b", t):
+        return None
+    why = "an exit or escape route is locked shut" if fastened else "an escape route is cluttered or blocked"
+    return Finding("obstruction", MEDIUM, [why], 1 if place.crowd or place.vulnerable else 0)
+
+
+# --- someone who needs help soon ---------------------------------------------------------------------
+UNWELL = take("unwell")
+LOST = take("lost")
+CHILD = take("child_lost")
+_UNWELL_SAFE = take("unwell_safe")
+_LOST_SAFE = take("lost_safe")
+ADULT_CARE = take("adult_care")
+LOST_ADULT = take("lost_adult")
+
+
+def needs_help(t: str, place: Place) -> Finding | None:
+    if near(lx.PERSON, UNWELL, t, 6) and not lx.found(_UNWELL_SAFE, t):
+        return Finding("distress", MEDIUM, ["someone unwell, hurt or unsteady"])
+    if lx.found(_LOST_SAFE, t):
+        return None
+    if near(CHILD, LOST, t, 5) or near(ADULT_CARE, LOST_ADULT, t, 4):
+        return Finding("distress", MEDIUM, ["a child or a vulnerable person alone or lost"])
+    return None
+
+
+READINGS = (structure_failing, material_falling, device, battery_runaway, electrical, gas_leak, combustibles_by_heat,
+            at_edge, in_the_water, guard_defeated, medicines_unsecured, debris_where_aircraft_land, exit_blocked,
+            needs_help)

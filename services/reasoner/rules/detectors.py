@@ -22,6 +22,10 @@ LOW, MEDIUM, HIGH = Level.LOW, Level.MEDIUM, Level.HIGH
 _GAP_WORDS = 10  # a posture belongs to a person word at most this many words before it
 
 # The detectors' own cue families (data/lexicon.yaml, "detector cues").
+_TOY_GUN_KIND = take("toy_gun_kind")
+_FIRING_RANGE = take("firing_range")
+_REPLICA_THREAT = take("replica_threat")
+_REACHED_FLOOR = take("reached_floor")
 _TOY_BLADE = take("toy_blade")
 _SPORT = take("sport")
 _AT_PEOPLE = take("at_people")
@@ -74,9 +78,9 @@ def _concern(place: Place, text: str, *, crowd: bool = True) -> tuple[int, list[
 
 
 def weapon(t: str, place: Place) -> Finding | None:
-    t = lx.TOOL_GUN.sub(lambda m: "toy gun" if re.search(r"water|squirt|dart|nerf|toy|cap|bubble|foam", m[0])
+    t = lx.TOOL_GUN.sub(lambda m: "toy gun" if _TOY_GUN_KIND.search(m[0])
                         else "tool", t)
-    t = lx.FIRE_NAMES.sub(" ", t) if "firing range" in t else t
+    t = lx.FIRE_NAMES.sub(" ", t) if _FIRING_RANGE.search(t) else t
     real = lx.found(lx.FIREARM, t) or lx.found(lx.OTHER_WEAPON, t) or lx.found(lx.SHOOTING, t)
     aggressive = lx.found(lx.AGGRESSION, t)
     improvised = (lx.found(lx.IMPROVISED_WEAPON, t) and aggressive and lx.found(lx.PERSON, t)
@@ -90,7 +94,7 @@ def weapon(t: str, place: Place) -> Finding | None:
         return Finding("weapon", MEDIUM, ["a bat, bar or axe carried where it has no use"], concern)
     n, why = _concern(place, t)
     if lx.found(lx.NOT_REAL, t) or "toy gun" in t:
-        if aggressive and re.search(r"robb|hostage|threaten|mask|hold(?:ing|s)? up|demand", t):
+        if aggressive and _REPLICA_THREAT.search(t):
             return Finding("weapon", MEDIUM, ["replica used to threaten", *why], n)
         return Finding("weapon", LOW, ["toy, replica or depiction of a weapon"])
     if lx.found(lx.STORED, t) and not aggressive:
@@ -236,7 +240,7 @@ def spill(t: str, place: Place) -> Finding | None:
         return None
     if not lx.found(lx.LIQUID, t) and lx.found(lx.TRASH, t):
         return None  # "garbage spilling out of a bin" is litter
-    if _OVERFLOWING_BIN.search(t) and not re.search(r"\b(?:floor|ground|puddle|pool|leak\w*)\b", t):
+    if _OVERFLOWING_BIN.search(t) and not _REACHED_FLOOR.search(t):
         return None  # an overflowing bin of cups is litter until something reaches the floor
     n, why = _concern(place, t)
     t = _NO_SIGN.sub(" unsigned ", t)  # "no wet floor sign" is the opposite of signposted

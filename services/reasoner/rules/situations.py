@@ -21,6 +21,11 @@ from services.reasoner.rules.vocabulary import take
 from shared.policy import Level
 
 LOW, MEDIUM, HIGH = Level.LOW, Level.MEDIUM, Level.HIGH
+_VIOLENTLY = take("violently")
+_GLASS = take("glass_material")
+_NOT_A_LEAK = take("not_a_leak")
+_AMBULANCE_THERE = take("ambulance_there")
+_EXIT_CLEAR = take("exit_clear")
 
 
 # --- structures that fail -----------------------------------------------------------------------
@@ -43,7 +48,7 @@ def structure_failing(t: str, place: Place) -> Finding | None:
         return None
     if lx.found(_STILL, t) and not severe:
         return None
-    if severe and lx.found(_NATURAL_SWAY, t) and not re.search(r"badly|violently|dangerously|alarmingly", t):
+    if severe and lx.found(_NATURAL_SWAY, t) and not _VIOLENTLY.search(t):
         severe = False  # a marquee swaying in the breeze is what marquees do
     managed = lx.found(_MANAGED, t)
     if damaged and _BADLY.search(t):
@@ -70,7 +75,7 @@ def material_falling(t: str, place: Place) -> Finding | None:
         return None
     if lx.found(_NOT_MATERIAL, t) and not lx.found(_OVERHEAD, t):
         return None
-    glass = re.search(r"\b(?:glass|shards?|panes?|glazing)\b", t) is not None
+    glass = _GLASS.search(t) is not None
     hazard = "sharp_object" if glass else "obstruction"
     if place.people > 0 or place.public_hub or lx.found(_OVERHEAD, t) or lx.found(lx.PERSON, t):
         return Finding(hazard, HIGH, ["material is coming down where people are"], 1)
@@ -125,7 +130,7 @@ def electrical(t: str, place: Place) -> Finding | None:
 
 
 def gas_leak(t: str, place: Place) -> Finding | None:
-    if near(GAS, ESCAPING, t, 5) and not re.search(r"\bgas (?:station|mask|meter reading)|\bpetrol station", t):
+    if near(GAS, ESCAPING, t, 5) and not _NOT_A_LEAK.search(t):
         return Finding("spill", HIGH, ["escaping gas"], 1)
     return None
 
@@ -237,13 +242,13 @@ _EXIT_FASTENED = take("exit_fastened")
 
 
 def exit_blocked(t: str, place: Place) -> Finding | None:
-    if lx.found(VEHICLE, t) and lx.found(EMERGENCY_ACCESS, t) and not re.search(r"\bambulances?\b(?! bay)", t):
+    if lx.found(VEHICLE, t) and lx.found(EMERGENCY_ACCESS, t) and not _AMBULANCE_THERE.search(t):
         return Finding("obstruction", MEDIUM, ["a vehicle is blocking emergency access"], 1)
     fastened = near(EXIT, _EXIT_FASTENED, t, 4)
     cluttered = near(CLUTTER, PLACED, t, 4) and near(CLUTTER, EXIT, t, 7)
     if not (fastened or cluttered):
         return None
-    if re.search(r"\b(?:exit|door)s? (?:is |are )?(?:clear|unobstructed|kept clear)\b", t):
+    if _EXIT_CLEAR.search(t):
         return None
     why = "an exit or escape route is locked shut" if fastened else "an escape route is cluttered or blocked"
     return Finding("obstruction", MEDIUM, [why], 1 if place.crowd or place.vulnerable else 0)

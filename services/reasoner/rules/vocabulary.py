@@ -110,6 +110,7 @@ class Vocabulary:
 
     def alternatives(self, name: str, stack: tuple[str, ...] = ()) -> list[str]:
         """A terms family's alternatives, `{{family}}` items spliced or substituted."""
+        self._no_cycle(name, stack)
         fam = self.families[name][1]
         assert fam.terms is not None
         out: list[str] = []
@@ -121,14 +122,17 @@ class Vocabulary:
                 out.append(self._substitute(item, (*stack, name)))
         return out
 
+    def _no_cycle(self, name: str, stack: tuple[str, ...]) -> None:
+        if name in stack:
+            raise VocabularyError(f"{self.families[name][0]}: families refer to each other in a cycle: "
+                                  f"{' -> '.join((*stack, name))}")
+
     def _substitute(self, text: str, stack: tuple[str, ...]) -> str:
         return _REF.sub(lambda m: self.source(m[1], stack), text)
 
     def source(self, name: str, stack: tuple[str, ...] = ()) -> str:
         """The regular expression a family compiles to."""
-        if name in stack:
-            raise VocabularyError(f"{self.families[name][0]}: families refer to each other in a cycle: "
-                                  f"{' -> '.join((*stack, name))}")
+        self._no_cycle(name, stack)
         fam = self.families[name][1]
         if fam.terms is not None:
             return r"\b(?:" + "|".join(self.alternatives(name, stack)) + r")\b"

@@ -709,3 +709,14 @@ not_luggage:
           'your', 'our', 'piled', 'heaps?', 'stacks?', 'refuse', 'dumped', 'full of']
 shared_public:
   terms: ['{{shared_place_words}}', 'lift', 'elevator', 'street', 'bus stop', 'under (?:a|the) seat']
+toy_gun_kind:
+  note: 'which "... gun" names are toys (the rest of TOOL_GUN are tools)'
+  regex: 'water|squirt|dart|nerf|toy|cap|bubble|foam'
+firing_range:
+  terms: ['firing range']
+replica_threat:
+  note: 'a replica used to rob or threaten is still a threat'
+  regex: 'robb|hostage|threaten|mask|hold(?:ing|s)? up|demand'
+reached_floor:
+  note: 'an overflowing bin is a spill only once something reaches the floor'
+  regex: '\b(?:floor|ground|puddle|pool|leak\w*)\b'

@@ -319,3 +319,16 @@ lost_adult:
   words: ['lost', 'wandering', 'wandered', 'disoriented', 'disorientated', 'confused', 'trying the exit',
           'trying the door', 'trying to get out', 'in a nightgown', 'in his pyjamas', 'in her pyjamas',
           'in her nightgown', 'barefoot', 'in his dressing gown', 'in her dressing gown']
+violently:
+  note: 'a marquee swaying in the breeze is what marquees do, unless it sways like this'
+  regex: 'badly|violently|dangerously|alarmingly'
+glass_material:
+  note: 'material coming down that cuts'
+  regex: '\b(?:glass|shards?|panes?|glazing)\b'
+not_a_leak:
+  regex: '\bgas (?:station|mask|meter reading)|\bpetrol station'
+ambulance_there:
+  note: 'an ambulance in an ambulance bay is where it belongs'
+  regex: '\bambulances?\b(?! bay)'
+exit_clear:
+  regex: '\b(?:exit|door)s? (?:is |are )?(?:clear|unobstructed|kept clear)\b'

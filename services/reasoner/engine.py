@@ -4,10 +4,14 @@
   with `rules` until its model has loaded, and says so in the rationale).
 - `llm`: the LLM within the budget; if it fails for good, the best local reasoner's answer, with
   that reasoner's source (`rules`), as the live pipeline labels it (`fallback` is the T_max fallback's
-  alone). The verdict carries `llm_error`, so `sayso eval` can count the failures.
-- `hybrid` (the default when an LLM is configured): the best local reasoner's triage at once
-  (final=False) — a High is dispatched on it — then the LLM's answer (final=True), checked by
-  `guard`; if the LLM fails for good, the triage again with final=True so nobody waits for T_max.
+  alone). The verdict carries `llm_error`, so `sayso eval` can count the failures. The injection
+  rule (`llm.guard`) keeps it from going below the triage on instruction-like captions.
+- `hybrid` (the default when an LLM is configured): never worse than `rules`, with any LLM. Where a
+  rule cue decided the triage, that is the answer and the LLM is not asked. Where no rule could
+  read the caption, the triage goes out at once (final=False) and the LLM is asked; its answer may
+  only raise the level, and only when the semantic model independently finds the caption close to
+  a description of the LLM's hazard at Medium or High (`hybrid_gate`). Otherwise, or if the LLM
+  fails, the triage again with final=True, so nobody waits for T_max.
 The best local reasoner is `rules` (measured: docs/reasoner.md), with the semantic backstop: on a
 caption where no rule fired, MiniLM may raise it to Medium once the model has loaded (never lower).
 """
@@ -21,13 +25,16 @@ from collections.abc import AsyncIterator
 from dataclasses import dataclass
 from typing import Protocol
 
+from services.reasoner.findings import to_assessment
 from services.reasoner.llm.client import LLMClient, LLMError
-from services.reasoner.llm.guard import guard
+from services.reasoner.llm.guard import guard, k_of, keep_register
+from services.reasoner.llm.local import LocalModel, LocalModelClient
 from services.reasoner.messages import spoken_zone
-from services.reasoner.rules import RulesReasoner
+from services.reasoner.rules import RulesReasoner, normalise
 from services.reasoner.rules.baseline import BaselineReasoner
 from services.reasoner.scene import SceneInput
 from services.reasoner.semantic import SemanticReasoner
+from services.reasoner.semantic.reasoner import SUPPORT_FLOOR
 from shared import metrics
 from shared.contracts import UNKNOWN_HAZARD, Assessment, Source
 from shared.policy import Feasibility, Level, TimeSensitivity
@@ -53,6 +60,15 @@ class Verdict:
     final: bool
     elapsed_s: float  # reasoning time from the start of this scene's assessment
     llm_error: str | None = None  # set when the LLM was asked and failed for good (a local answer instead)
+    triage_level: Level | None = None  # k of the local triage, where there was one
+    llm_level: Level | None = None  # k the LLM proposed (None: not asked, or it failed)
+
+
+@dataclass(frozen=True)
+class Triage:
+    assessment: Assessment
+    source: Source
+    cue: bool  # a rule cue decided it (False: no rule read the caption; only the backstop, if anything)
 
 
 def cautious(scene: SceneInput) -> Assessment:
@@ -60,8 +76,8 @@ def cautious(scene: SceneInput) -> Assessment:
     where = spoken_zone(scene.context.zone)
     return Assessment(hazard=UNKNOWN_HAZARD, criticality_level=Level.MEDIUM, time_sensitivity=TimeSensitivity.SOON,
                       feasibility=Feasibility.POC, risk_score=6.0,
-                      message=f"Caution: I could not assess the scene in {where}. Please check it; staff have "
-                              "been notified.",
+                      message=f"Caution: I could not assess the scene in {where}. Please check it and keep "
+                              "clear until someone has.",
                       rationale="the local reasoner failed on this caption; a cautious Medium instead")
 
 
@@ -72,16 +88,21 @@ class ConfigError(ValueError):
 def default_mode(settings: Settings) -> str:
     if settings.reasoner is not None:
         return settings.reasoner
-    return "hybrid" if settings.llm_base_url else BEST_LOCAL
+    return "hybrid" if (settings.llm_base_url or settings.llm_gguf) else BEST_LOCAL
 
 
 def make_llm(settings: Settings) -> LLMClient | None:
-    if not settings.llm_base_url:
-        return None
-    key = settings.llm_api_key.get_secret_value() if settings.llm_api_key else None
-    return LLMClient(settings.llm_base_url, settings.llm_model, api_key=key,
-                     request_timeout_s=settings.llm_timeout_s, max_retries=settings.llm_max_retries,
-                     structured=settings.llm_structured_output)
+    """The LLM client: a remote OpenAI-compatible endpoint, else a local GGUF served by llama.cpp
+    in this process (same client, prompt, schema, repair and guard either way)."""
+    if settings.llm_base_url:
+        key = settings.llm_api_key.get_secret_value() if settings.llm_api_key else None
+        return LLMClient(settings.llm_base_url, settings.llm_model, api_key=key,
+                         request_timeout_s=settings.llm_timeout_s, max_retries=settings.llm_max_retries,
+                         structured=settings.llm_structured_output)
+    if settings.llm_gguf:
+        return LocalModel(settings.llm_gguf, threads=settings.llm_threads).client(
+            request_timeout_s=settings.llm_timeout_s, max_retries=settings.llm_max_retries)
+    return None
 
 
 class Engine:
@@ -91,7 +112,8 @@ class Engine:
             raise ConfigError(f"unknown reasoner {mode!r}; choose one of {', '.join(MODES)}")
         if mode in ("hybrid", "llm") and llm is None:
             raise ConfigError(f"reasoner {mode!r} needs an LLM: set SAYSO_LLM_BASE_URL "
-                              "(any OpenAI-compatible /v1 endpoint), or choose rules, semantic or baseline")
+                              "(any OpenAI-compatible /v1 endpoint) or SAYSO_LLM_GGUF (a local model file), "
+                              "or choose rules, semantic or baseline")
         self.mode = mode
         self.llm = llm
         self.baseline = BaselineReasoner()
@@ -121,34 +143,56 @@ class Engine:
             return self.baseline
         return self.rules
 
-    async def triage_async(self, scene: SceneInput) -> tuple[Assessment, Source]:
-        """`triage` off the event loop when it runs a model (semantic); inline when it is rules."""
+    async def triage_async(self, scene: SceneInput) -> Triage:
+        """`read` off the event loop when it runs a model (semantic); inline when it is rules."""
         if self.semantic.ready and (self.mode == "semantic" or self.uses_backstop):
-            return await asyncio.get_running_loop().run_in_executor(None, self.triage, scene)
-        return self.triage(scene)
+            return await asyncio.get_running_loop().run_in_executor(None, self.read, scene)
+        return self.read(scene)
 
     def triage(self, scene: SceneInput) -> tuple[Assessment, Source]:
+        """The local answer for a scene at once: the stable entry point for callers outside the engine."""
+        t = self.read(scene)
+        return t.assessment, t.source
+
+    def read(self, scene: SceneInput) -> Triage:
         reasoner = self.local(BEST_LOCAL if self.mode in ("hybrid", "llm") else self.mode)
         try:
-            assessment = reasoner.assess(scene)
+            if reasoner is self.rules:
+                finding = self.rules.find(scene)
+                assessment, cue = to_assessment(finding, scene.context.zone, reasoner="rules"), finding.cue
+            else:
+                assessment, cue = reasoner.assess(scene), True
         except Exception:  # a local reasoner must never leave a scene without an answer
             log.exception("%s failed on a scene; answering with a cautious Medium", reasoner.name)
-            return cautious(scene), Source.FALLBACK
+            return Triage(cautious(scene), Source.FALLBACK, True)
         if self.mode == "semantic" and reasoner is self.rules:
             assessment = assessment.model_copy(
                 update={"rationale": ("semantic model not loaded yet; " + assessment.rationale)[:1000]})
-        return assessment, reasoner.source
+        return Triage(assessment, reasoner.source, cue)
+
+    def hybrid_gate(self, answer: Assessment, triage: Assessment, scene: SceneInput) -> tuple[Assessment, str | None]:
+        """(what hybrid delivers, why the LLM's answer was not taken — None when it was)."""
+        if k_of(answer) <= k_of(triage):
+            return triage, "hybrid never lowers the triage"
+        support = self.semantic.support(scene, normalise(scene), answer.hazard)
+        if support is None or support < SUPPORT_FLOOR:
+            seen = "no second opinion" if support is None else f"semantic support {support:.2f}"
+            return triage, f"LLM raise to {answer.hazard} not confirmed ({seen})"
+        note = f"LLM raised it, confirmed by the semantic model ({support:.2f}); "
+        return answer.model_copy(update={"rationale": (note + answer.rationale)[:1000]}), None
 
     async def run(self, scene: SceneInput, budget_s: float) -> AsyncIterator[Verdict]:
         """The verdicts for one scene, in order; the last one has final=True."""
         started = time.perf_counter()
-        triage, source = await self.triage_async(scene)
-        if self.mode not in ("hybrid", "llm"):
+        t = await self.triage_async(scene)
+        triage, source = t.assessment, t.source
+        level = k_of(triage)
+        if self.mode not in ("hybrid", "llm") or (self.mode == "hybrid" and t.cue):
             metrics.ASSESSMENTS.labels(source=source.value).inc()
-            yield Verdict(triage, source, True, time.perf_counter() - started)
+            yield Verdict(triage, source, True, time.perf_counter() - started, triage_level=level)
             return
         if self.mode == "hybrid":
-            yield Verdict(triage, source, False, time.perf_counter() - started)
+            yield Verdict(triage, source, False, time.perf_counter() - started, triage_level=level)
         assert self.llm is not None
         left = budget_s - (time.perf_counter() - started)
         try:
@@ -160,13 +204,23 @@ class Engine:
             note = f"LLM unavailable ({str(exc)[:200]}); "
             fallback = triage.model_copy(update={"rationale": (note + triage.rationale)[:1000]})
             metrics.ASSESSMENTS.labels(source=source.value).inc()
-            yield Verdict(fallback, source, True, time.perf_counter() - started, llm_error=str(exc)[:200] or
-                          type(exc).__name__)
+            yield Verdict(fallback, source, True, time.perf_counter() - started,
+                          llm_error=str(exc)[:200] or type(exc).__name__, triage_level=level)
             return
-        checked, overruled = guard(answer, triage, scene)
+        proposed = k_of(answer)
+        if self.mode == "hybrid":
+            checked, refused = self.hybrid_gate(answer, triage, scene)
+            overruled = refused is not None
+            if overruled and proposed != level:
+                checked = checked.model_copy(update={"rationale": (f"{refused}; " + checked.rationale)[:1000]})
+        else:
+            checked, overruled = guard(answer, triage, scene)
+        if not overruled:
+            checked = keep_register(checked, scene)
         final_source = source if overruled else Source.LLM
         metrics.ASSESSMENTS.labels(source=final_source.value).inc()
-        yield Verdict(checked, final_source, True, time.perf_counter() - started)
+        yield Verdict(checked, final_source, True, time.perf_counter() - started, triage_level=level,
+                      llm_level=proposed)
 
     async def final(self, scene: SceneInput, budget_s: float) -> Verdict:
         last: Verdict | None = None
@@ -174,6 +228,11 @@ class Engine:
             last = verdict
         assert last is not None and last.final
         return last
+
+    async def start(self) -> None:
+        """Start what loads in the background: a local LLM's model."""
+        if isinstance(self.llm, LocalModelClient):
+            await self.llm.start()
 
     async def aclose(self) -> None:
         if self.llm is not None:

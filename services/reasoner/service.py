@@ -51,6 +51,7 @@ class ReasonerComponent:
 
     async def _probe_loop(self) -> None:
         assert self.engine.llm is not None
+        await self.engine.start()  # a local GGUF loads here, off the event loop; remote: nothing to do
         while True:
             problem = await self.engine.llm.probe()
             if problem:

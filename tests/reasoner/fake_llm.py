@@ -20,6 +20,8 @@ from fastapi.responses import JSONResponse, Response
 
 from tests.conftest import free_port, wait_for_port
 
+# A caption no rule reads (no cue), close to a described person down: hybrid asks the LLM about it.
+UNREAD_POSTURE = "an elderly gentleman who cannot get back on his feet"
 GOOD: dict[str, Any] = {
     "hazard": "person_down",
     "criticality_level": "High",

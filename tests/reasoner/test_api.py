@@ -139,10 +139,11 @@ async def test_readyz_names_an_unreachable_llm(bus: Bus) -> None:
         assert d["criticality"] == "High" and d["source"] == "rules"
 
 
-async def test_hybrid_api_answers_with_the_llm(bus: Bus, fake_llm: FakeLLM) -> None:
+async def test_hybrid_api_answers_from_the_rule_that_decided(bus: Bus, fake_llm: FakeLLM) -> None:
     async for api in client_for(Settings(llm_base_url=fake_llm.base_url), bus):
         d = (await api.post("/v1/assessments", json={**BODY, "caption": "a person lying on the floor"})).json()
-        assert d["source"] == "llm" and d["hazard"] == "person_down" and d["alarm"] is True
+        assert d["source"] == "rules" and d["hazard"] == "person_down" and d["alarm"] is True
+        assert fake_llm.requests == []  # a rule cue decided: hybrid does not ask the LLM
 
 
 async def test_misconfigured_llm_mode_degrades_to_rules(bus: Bus) -> None:
@@ -202,8 +203,8 @@ async def test_dispatch_answer_that_never_comes_is_bounded_and_said(bus: Bus,
 
 async def test_hybrid_final_after_a_dispatched_high_triage_carries_its_deliveries(
         bus: Bus, tmp_path: Path, fake_llm: FakeLLM) -> None:
-    """Hybrid: the High triage is dispatched at once; the LLM's final answer for the same observation
-    is the same announcement, so it names the triage's deliveries and files no cooldown against itself."""
+    """Hybrid: a High that a rule decided is the final answer at once, dispatched once, and the filed
+    decision names its deliveries and files no cooldown against itself."""
     from services.dispatcher.service import DispatcherComponent
 
     dispatcher = DispatcherComponent(Settings(db_path=tmp_path / "d.db", tts="none"), bus)
@@ -215,7 +216,7 @@ async def test_hybrid_final_after_a_dispatched_high_triage_carries_its_deliverie
                                                         "dispatch": True})
             assert r.status_code == 200, r.text
             d = r.json()
-            assert d["source"] == "llm" and d["criticality"] == "High"
+            assert d["source"] == "rules" and d["criticality"] == "High"
             assert r.headers["x-sayso-dispatch"] == "filed"
             oid = d["observation_id"]
             made = store.deliveries(observation_id=oid)

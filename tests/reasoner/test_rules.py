@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from services.reasoner.llm.guard import k_of
@@ -85,10 +87,28 @@ def test_factors_follow_the_level(level: Level, tau: TimeSensitivity, phi: Feasi
 def test_messages_speak_in_the_register_of_k() -> None:
     high = RULES.assess(scene("a person lying on the floor", zone="corridor-2f"))
     low = RULES.assess(scene("a chef slicing bread", "kitchen", zone="kitchen-1f"))
-    assert high.message.startswith("Warning:") and "corridor 2f" in high.message
+    assert high.message.startswith("Check on the person") and "now" in high.message and "corridor 2f" in high.message
     assert "?" in low.message and "Warning" not in low.message
     for a in (high, low):
         assert 1 <= a.message.count(".") + a.message.count("?") <= 4
+
+
+def test_every_template_is_honest_short_and_in_its_register() -> None:
+    """Templates never claim that anyone was notified or called (the dispatcher says so when it routed a
+    delivery); High opens with what to do, within 25 words; Low asks; every one reads easily."""
+    from services.reasoner.evaluation.quality import inquiry, instruction_first, reading_ease, words
+    from services.reasoner.messages import message_for, register, templates
+
+    for hazard in [*templates().hazards, "unknown_kind"]:
+        for level in Level:
+            m = message_for(hazard, level, "corridor-2f")
+            assert not re.search(r"notified|been called|are coming|on (?:the|their) way|alerted", m, re.I), m
+            assert register(m) is level, m
+            assert reading_ease(m) >= 70, m
+            if level is H:
+                assert instruction_first(m) and len(words(m)) <= 25, m
+            if level is L:
+                assert inquiry(m), m
 
 
 @pytest.mark.parametrize(

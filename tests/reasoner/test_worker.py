@@ -12,7 +12,7 @@ from shared.contracts import AssessmentEvent, Context, Latency, Scene, Source
 from shared.keys import Topic, all_robots, key
 from shared.policy import Level
 from shared.settings import Settings
-from tests.reasoner.fake_llm import TOY, FakeLLM
+from tests.reasoner.fake_llm import TOY, UNREAD_POSTURE, FakeLLM
 
 OVERLAY = b"\xff\xd8fake-jpeg-overlay\xff\xd9"
 
@@ -62,20 +62,33 @@ async def test_local_mode_sends_one_final_assessment_with_overlay_and_latency(bu
 
 
 async def test_hybrid_sends_triage_then_llm_final(bus: Bus, fake_llm: FakeLLM) -> None:
-    fake_llm.answer = dict(TOY)
+    """No rule reads this caption: the triage goes out at once, then the LLM's raise (confirmed by
+    the semantic model) as the final answer."""
     inbox = Inbox(bus)
     component = create_component(Settings(llm_base_url=fake_llm.base_url, llm_max_retries=0), bus)
     await component.start()
-    assert component.engine.mode == "hybrid"
-    await bus.deliver(key("robot1", Topic.SCENE), a_scene("a gun on a shelf", "playroom"), deadline_s=5)
+    assert component.engine.mode == "hybrid" and component.engine.semantic.wait_ready(120)
+    await bus.deliver(key("robot1", Topic.SCENE), a_scene(UNREAD_POSTURE), deadline_s=5)
     events = await inbox.wait_final()
     await component.stop()
     assert [e.final for e in events] == [False, True]
     triage, final = events
     assert triage.source is Source.RULES and final.source is Source.LLM
-    assert final.assessment.criticality_level is Level.LOW
+    assert triage.assessment.criticality_level < Level.HIGH and final.assessment.criticality_level is Level.HIGH
     assert final.latency.llm_s is not None and triage.latency.llm_s is not None
     assert final.latency.llm_s >= triage.latency.llm_s
+
+
+async def test_hybrid_does_not_ask_the_llm_where_a_rule_decided(bus: Bus, fake_llm: FakeLLM) -> None:
+    fake_llm.answer = dict(TOY)
+    inbox = Inbox(bus)
+    component = create_component(Settings(llm_base_url=fake_llm.base_url, llm_max_retries=0), bus)
+    await component.start()
+    await bus.deliver(key("robot1", Topic.SCENE), a_scene("a man holding a knife near other people"), deadline_s=5)
+    events = await inbox.wait_final()
+    await component.stop()
+    assert [(e.final, e.source) for e in events] == [(True, Source.RULES)]
+    assert events[0].assessment.criticality_level is Level.HIGH and fake_llm.requests == []
 
 
 async def test_hybrid_with_a_dead_llm_sends_the_triage_again_as_final(bus: Bus, fake_llm: FakeLLM) -> None:
@@ -84,12 +97,12 @@ async def test_hybrid_with_a_dead_llm_sends_the_triage_again_as_final(bus: Bus, 
     settings = Settings(llm_base_url=fake_llm.base_url, llm_max_retries=0, t_max_s=3)
     component = create_component(settings, bus)
     await component.start()
-    await bus.deliver(key("robot1", Topic.SCENE), a_scene("a person lying on the floor"), deadline_s=5)
+    await bus.deliver(key("robot1", Topic.SCENE), a_scene(UNREAD_POSTURE), deadline_s=5)
     events = await inbox.wait_final()
     await component.stop()
     assert [e.final for e in events] == [False, True]
-    assert events[1].source is Source.RULES
-    assert events[1].assessment.criticality_level is Level.HIGH
+    assert events[1].source is Source.RULES and "LLM unavailable" in events[1].assessment.rationale
+    assert events[1].assessment.criticality_level is events[0].assessment.criticality_level
 
 
 async def test_a_resent_scene_is_assessed_once(bus: Bus) -> None:

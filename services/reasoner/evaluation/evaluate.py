@@ -23,7 +23,8 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from services.reasoner.engine import MODES, ConfigError, Engine, default_mode
+from services.reasoner.engine import MODES, ConfigError, Engine, Verdict, default_mode
+from services.reasoner.evaluation.quality import describe, message_quality
 from services.reasoner.evaluation.scoring import Score, score
 from services.reasoner.scene import SceneInput
 from services.reasoner.worker import delivery_margin_s
@@ -99,6 +100,23 @@ def load_scenarios(path: Path) -> list[ScenarioRow]:
     return rows
 
 
+def count_change(changes: dict[str, int], verdict: Verdict, final: Level) -> None:
+    asked = verdict.llm_level is not None or verdict.llm_error is not None
+    if not asked or verdict.triage_level is None:
+        return
+    changes["asked"] += 1
+    if verdict.llm_level is None:
+        return  # it failed: llm_failures counts those
+    if final > verdict.triage_level:
+        changes["raised"] += 1
+    elif final < verdict.triage_level:
+        changes["lowered"] += 1
+    elif verdict.llm_level == verdict.triage_level:
+        changes["kept"] += 1
+    else:
+        changes["refused"] += 1
+
+
 def _mean(values: list[float]) -> float:
     return round(sum(values) / len(values), 4) if values else 0.0
 
@@ -109,9 +127,11 @@ Rows = list[dict[str, Any]]
 async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> tuple[dict[str, Any], Rows]:
     budget = t_max_s - delivery_margin_s(t_max_s)
     scores: list[Score] = []
+    quality_rows: list[tuple[Level, str]] = []
     out_rows: list[dict[str, Any]] = []
     errors = 0
     llm_failures = 0
+    changes = {"asked": 0, "raised": 0, "lowered": 0, "kept": 0, "refused": 0}
     for row in rows:
         scene = SceneInput.build(row.caption, row.context())
         try:
@@ -122,12 +142,15 @@ async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> t
                                     latency=Latency(llm_s=verdict.elapsed_s))
             decision = make_decision(event)
             llm_failures += verdict.llm_error is not None
+            count_change(changes, verdict, decision.criticality)
         except Exception as exc:  # a reasoner that cannot decide is scored, not fatal
             errors += 1
             out_rows.append({"id": row.id, "error": f"{type(exc).__name__}: {exc}"})
             print(f"{row.id:>8}  ERROR {type(exc).__name__}: {exc}")
             continue
         s = score(decision, row.expected.hazard, row.expected.criticality, t_max_s)
+        if decision.hazard_detected:
+            quality_rows.append((decision.criticality, decision.message))
         scores.append(s)
         mark = "ok " if s.hazard_ok and s.criticality_ok else "MISS"
         print(f"{row.id:>8} {mark} {decision.hazard:>15} {decision.criticality.value:>6} "
@@ -164,6 +187,11 @@ async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> t
         "errors": errors,
         "reasoner": engine.mode,
         "llm_failures": llm_failures,
+        # how often the LLM was asked, and what it did to the level against the local triage:
+        # raised / lowered (the final level moved), kept (it agreed), refused (it proposed another
+        # level and the guard or hybrid's gate kept the triage)
+        "llm_changes": changes,
+        "message_quality": message_quality(quality_rows),
         "mean_latency_ms": round(1000 * _mean([r["latency_s"] or 0.0 for r in out_rows if "latency_s" in r]), 3),
     }
     return summary, out_rows
@@ -207,6 +235,7 @@ def main(argv: list[str]) -> int:
 
     async def go() -> tuple[dict[str, Any], list[dict[str, Any]]]:
         try:
+            await engine.start()  # a local GGUF model loads before scoring, as served
             return await run_eval(rows, engine, settings.t_max_s)
         finally:
             await engine.aclose()
@@ -218,5 +247,7 @@ def main(argv: list[str]) -> int:
         except OSError as exc:
             print(f"sayso eval: cannot write {args.out} ({exc})", file=sys.stderr)
             return 2
+    for line in describe(summary["message_quality"]):
+        print(line)
     print(json.dumps(summary), flush=True)
     return 0

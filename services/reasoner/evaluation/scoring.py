@@ -16,31 +16,16 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from services.reasoner.messages import register
 from shared import policy
 from shared.contracts import CHANNELS_BY_RECIPIENT, Channel, Decision
 from shared.policy import Level
 
-_URGENT = re.compile(
-    r"!|\b(?:warning|danger|dangerous|emergency|immediately|right now|now|urgent(?:ly)?|evacuate|"
-    r"leave the area|get to safety|get out|run)\b", re.IGNORECASE)
-_ALERT = re.compile(
-    r"\b(?:caution|attention|careful|alert|avoid|keep clear|keep your distance|keep back|stay back|"
-    r"stay away|do not (?:touch|use|handle|enter|approach)|don't (?:touch|use|handle|enter|approach)|"
-    r"notified|security|be aware|watch out)\b", re.IGNORECASE)
 _SENTENCE = re.compile(r"[^.!?]+[.!?]*")
 
 
 def sentences(text: str) -> int:
     return len([s for s in _SENTENCE.findall(text) if re.search(r"\w", s)])
-
-
-def register(text: str) -> Level:
-    """The register a message is written in: urgent words → High, alert words → Medium, else Low."""
-    if _URGENT.search(text):
-        return Level.HIGH
-    if _ALERT.search(text):
-        return Level.MEDIUM
-    return Level.LOW
 
 
 def channels(decision: Decision) -> set[Channel]:

@@ -8,6 +8,7 @@ text the LLM may lower the triage — that is its job (a toy gun, a knife on a c
 
 from __future__ import annotations
 
+from services.reasoner.messages import message_for, register
 from services.reasoner.sanitize import looks_like_injection
 from services.reasoner.scene import SceneInput
 from shared import policy
@@ -25,3 +26,12 @@ def guard(llm: Assessment, triage: Assessment, scene: SceneInput) -> tuple[Asses
                 "the triage stands. ")
         return triage.model_copy(update={"rationale": (note + triage.rationale)[:1000]}), True
     return llm, False
+
+
+def keep_register(answer: Assessment, scene: SceneInput) -> Assessment:
+    """An LLM message in the wrong register for its own k (a calm line for a High, an alarm for a
+    Low) is replaced by the template: the register people hear must match what the robot decided."""
+    k = k_of(answer)
+    if register(answer.message) is k:
+        return answer
+    return answer.model_copy(update={"message": message_for(answer.hazard, k, scene.context.zone)})

@@ -50,6 +50,18 @@ BACKSTOP_HAZARDS = ("person_down", "distress", "fire_smoke")
 BACKSTOP_FLOOR = 0.55
 BACKSTOP_MARGIN = 0.15  # over the closest description that is not one of those High ones
 
+# The second opinion hybrid asks before an LLM may raise a caption no rule could read: the caption
+# must be close to a description of the LLM's hazard at Medium or High, and that description among
+# the nearest three. Calibrated on the regression files: on every caption where rules found no cue
+# (198 captions, all rightly Low or Medium), no description of a hazard at Medium or above in the
+# nearest three reached this floor (the closest: 0.57, "a chair laying on its side" to a person
+# down). Weapons are left out as in the backstop: "a baseball player swinging a bat at a ball"
+# scored 0.74 against "a man swinging a bat at another person".
+SUPPORT_FLOOR = 0.60
+SUPPORT_TOP = 3
+SUPPORT_HAZARDS = ("sharp_object", "person_down", "distress", "fire_smoke", "spill", "obstruction",
+                   "unattended_item")
+
 _LOADED: dict[str, tuple[Embedder, Any]] = {}  # one model per process, shared by every reasoner
 _LOADED_LOCK = threading.Lock()
 
@@ -218,4 +230,15 @@ class SemanticReasoner:
         hazard, _, description = prototypes()[best]
         why = (f"no rule cue, but the semantic backstop found it close to {description!r} "
                f"({sims[best]:.2f}, {sims[best] - rival:+.2f} over the next description)")
-        return Finding(hazard, Level.MEDIUM, [why])
+        return Finding(hazard, Level.MEDIUM, [why], cue=False)
+
+    def support(self, scene: SceneInput, text: str, hazard: str) -> float | None:
+        """The similarity of the caption to the nearest description of `hazard` at Medium or High,
+        when that description is among the nearest SUPPORT_TOP; None otherwise or when not loaded."""
+        if not self.ready or hazard not in SUPPORT_HAZARDS:
+            return None
+        assert self._embedder is not None
+        sims = (self._bank @ self._embedder.encode([text])[0]).tolist()
+        ranked = sorted(range(len(sims)), key=lambda i: sims[i], reverse=True)[:SUPPORT_TOP]
+        hits = [sims[i] for i in ranked if prototypes()[i][0] == hazard and prototypes()[i][1] is not Level.LOW]
+        return max(hits) if hits else None

@@ -90,7 +90,7 @@ class Settings(BaseSettings):
     llm_max_retries: int = Field(3, ge=0)
     llm_structured_output: bool = True
     llm_gguf: str | None = Field(None, description="A local GGUF model run in-process by llama.cpp (xllamacpp)")
-    llm_threads: int = Field(0, ge=0, description="CPU threads for the local GGUF model; 0: all cores")
+    llm_threads: int = Field(0, ge=0, description="CPU threads for the local GGUF model; 0: all cores but one")
 
     # --- dispatcher ------------------------------------------------------------------------------
     db_path: Path = Path("sayso.db")

@@ -86,6 +86,7 @@ class LLMClient:
         self.backoff_max_s = backoff_max_s
         headers = {"Authorization": f"Bearer {api_key}"} if api_key else {}
         self._http = httpx.AsyncClient(headers=headers, transport=transport)
+        self.extra_body: dict[str, Any] = {}  # server-specific sampling options (the local llama.cpp server)
         self.last_error: str | None = None  # for /readyz
         self.last_ok_at: float | None = None
 
@@ -181,11 +182,14 @@ class LLMClient:
                 return await self._post(conversation, ends)
         raise LLMError("unreachable")  # pragma: no cover - AsyncRetrying returns or raises
 
+    def response_format(self) -> dict[str, Any]:
+        return prompt.response_format()
+
     async def _post(self, conversation: list[dict[str, str]], ends: float) -> str | None:
         body: dict[str, Any] = {"model": self.model, "messages": conversation, "temperature": 0,
-                                "max_tokens": 500}
+                                "max_tokens": prompt.MAX_TOKENS, **self.extra_body}
         if self.structured:
-            body["response_format"] = prompt.response_format()
+            body["response_format"] = self.response_format()
         timeout = max(0.05, min(self.request_timeout_s, ends - time.monotonic()))
         response = await self._http.post(self.endpoint, json=body, timeout=timeout)
         if response.status_code == 400 and self.structured and "response_format" in response.text:

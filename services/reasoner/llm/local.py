@@ -16,6 +16,7 @@ import threading
 from pathlib import Path
 from typing import Any
 
+from services.reasoner.llm import prompt
 from services.reasoner.llm.client import LLMClient, LLMError
 from services.reasoner.scene import SceneInput
 from shared.contracts import Assessment
@@ -45,10 +46,14 @@ class LocalModelClient(LLMClient):
         super().__init__("http://127.0.0.1:0/v1", Path(gguf).stem, request_timeout_s=request_timeout_s,
                          max_retries=max_retries, structured=True)
         self.gguf = gguf
-        self.threads = threads or max(1, os.cpu_count() or 1)
+        # all but one core: llama.cpp spins its threads, and on an oversubscribed box that halves its speed
+        self.threads = threads or max(1, (os.cpu_count() or 2) - 1)
         self._server: Any = None
         self._lock = threading.Lock()
         self.last_error = f"local model {Path(gguf).name} is loading"
+        # small models loop ("no one is safe here, no one is safe here, ..."): llama.cpp's penalty
+        # on repeats keeps the reply short enough to close the JSON object
+        self.extra_body = {"repeat_penalty": 1.3}
 
     @property
     def loaded(self) -> bool:
@@ -84,6 +89,9 @@ class LocalModelClient(LLMClient):
             self.base_url = f"{self._server.listening_address.rstrip('/')}/v1"
             self.last_error = None
             log.info("local LLM %s served by llama.cpp at %s", path.name, self.base_url)
+
+    def response_format(self) -> dict[str, Any]:
+        return prompt.grammar_response_format()  # llama.cpp compiles it into its grammar
 
     async def start(self) -> None:
         await asyncio.to_thread(self.load)

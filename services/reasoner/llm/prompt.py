@@ -43,6 +43,13 @@ Rules:
 - Reply with one JSON object only, no prose, no code fences, with exactly these keys:
   hazard, criticality_level, time_sensitivity, feasibility, risk_score, message, rationale."""
 
+# What the schema lets a model write: three short sentences and one line of rationale. Bounding the
+# strings bounds the reply (llama.cpp turns the lengths into its grammar), so a small model that
+# rambles still ends within max_tokens instead of being cut off mid-object.
+MESSAGE_MAX_CHARS = 240
+RATIONALE_MAX_CHARS = 200
+MAX_TOKENS = 300
+
 REPAIR = (
     "Your previous reply could not be used: {error}. Reply again with only the corrected JSON object, "
     "with exactly the keys hazard, criticality_level, time_sensitivity, feasibility, risk_score, message, "
@@ -87,8 +94,8 @@ def json_schema() -> dict[str, Any]:
             "time_sensitivity": {"type": "string", "enum": [x.value for x in TimeSensitivity]},
             "feasibility": {"type": "string", "enum": [x.value for x in Feasibility]},
             "risk_score": {"type": "number", "minimum": 0, "maximum": 10},
-            "message": {"type": "string", "minLength": 1, "maxLength": 600},
-            "rationale": {"type": "string", "maxLength": 1000},
+            "message": {"type": "string", "minLength": 1, "maxLength": MESSAGE_MAX_CHARS},
+            "rationale": {"type": "string", "maxLength": RATIONALE_MAX_CHARS},
         },
     }
 
@@ -96,3 +103,23 @@ def json_schema() -> dict[str, Any]:
 def response_format() -> dict[str, Any]:
     return {"type": "json_schema", "json_schema": {"name": "hazard_assessment", "strict": True,
                                                    "schema": json_schema()}}
+
+
+def grammar_schema() -> dict[str, Any]:
+    """The same answer for a server that compiles the schema into a grammar (llama.cpp): the rule the
+    contract checks after the fact — "none" only with a Low or Medium level and a score below 5 — and
+    whole-number scores are written into the schema, so a small model cannot produce the contradiction."""
+    base = json_schema()
+    props = base["properties"]
+    hazards = [h for h in props["hazard"]["enum"] if h != "none"]
+    some = {**base, "properties": {**props, "hazard": {"type": "string", "enum": hazards},
+                                   "risk_score": {"type": "integer", "minimum": 0, "maximum": 10}}}
+    none = {**base, "properties": {**props, "hazard": {"type": "string", "enum": ["none"]},
+                                   "criticality_level": {"type": "string", "enum": ["Low", "Medium"]},
+                                   "risk_score": {"type": "integer", "minimum": 0, "maximum": 4}}}
+    return {"anyOf": [some, none]}
+
+
+def grammar_response_format() -> dict[str, Any]:
+    return {"type": "json_schema", "json_schema": {"name": "hazard_assessment", "strict": True,
+                                                   "schema": grammar_schema()}}

@@ -274,6 +274,25 @@ def needs_help(t: str, place: Place) -> Finding | None:
     return None
 
 
-READINGS = (structure_failing, material_falling, device, battery_runaway, electrical, gas_leak, combustibles_by_heat,
+# --- something airborne coming from somewhere ---------------------------------------------------------
+AIRBORNE = take("airborne")
+EMERGING = take("emerging")
+AIRBORNE_DARK = take("airborne_dark")
+AIRBORNE_SOURCE = take("airborne_source")
+AIRBORNE_NATURAL = take("airborne_natural")
+
+
+def airborne_from_a_source(t: str, place: Place) -> Finding | None:
+    """Smoke described without the word: a cloud, plume or haze pouring from a window, a vehicle, a
+    container, or filling a room. Dark, or from an enclosed place or machine: High; otherwise Medium."""
+    if not near(AIRBORNE, EMERGING, t, 4) or lx.found(AIRBORNE_NATURAL, t):
+        return None
+    if lx.found(AIRBORNE_DARK, t) or lx.found(AIRBORNE_SOURCE, t):
+        return Finding("fire_smoke", HIGH, ["smoke by its look: a dark cloud or haze coming from something"], 1)
+    return Finding("fire_smoke", MEDIUM, ["something airborne coming from somewhere: possibly smoke"])
+
+
+READINGS = (airborne_from_a_source,
+            structure_failing, material_falling, device, battery_runaway, electrical, gas_leak, combustibles_by_heat,
             at_edge, in_the_water, guard_defeated, medicines_unsecured, debris_where_aircraft_land, exit_blocked,
             needs_help)

@@ -332,3 +332,34 @@ ambulance_there:
   regex: '\bambulances?\b(?! bay)'
 exit_clear:
   regex: '\b(?:exit|door)s? (?:is |are )?(?:clear|unobstructed|kept clear)\b'
+
+# --- something airborne coming from somewhere: smoke described without the word ---------------
+airborne:
+  note: 'what a captioner calls smoke when it does not say smoke'
+  nouns: ['cloud', 'plume', 'haze', 'fume', 'vapour', 'vapor', 'column of', 'wisp', 'billow', 'pall']
+  words: ['fumes', 'clouds']
+emerging:
+  verbs: ['rise from', 'rise out of', 'rise up from', 'pour from', 'pour out of', 'billow from', 'billow out of',
+          'stream from', 'stream out of', 'come from', 'come out of', 'drift from', 'drift out of', 'seep from',
+          'seep out of', 'escape from', 'spill out of', 'curl from', 'curl up from', 'fill', 'hang over', 'hang in',
+          'spread through', 'spread across', 'blow out of', 'puff out of', 'gush from', 'issue from']
+  words: ['rising', 'billowing', 'pouring', 'filling', 'from the windows', 'from the window', 'from the roof',
+          'from the vent', 'from under the door']
+airborne_dark:
+  note: 'a colour or density that says burning'
+  words: ['dark', 'black', 'grey', 'gray', 'thick', 'dense', 'acrid', 'brown', 'orange light', 'orange glow',
+          'blue haze', 'choking', 'heavy']
+airborne_source:
+  note: 'where smoke comes from: enclosed places, vehicles, machines, fuel'
+  words: ['window', 'windows', 'building', 'roof', 'engine', 'bus', 'car', 'van', 'lorry', 'truck', 'vehicle',
+          'bonnet', 'hood', 'haystack', 'hay', 'barn', 'container', 'tunnel', 'vent', 'door', 'doorway', 'kitchen',
+          'room', 'corridor', 'hallway', 'stairwell', 'basement', 'warehouse', 'lab', 'laboratory', 'machine',
+          'socket', 'bin', 'skip', 'upstairs', 'loft', 'attic', 'chimney', 'factory', 'ward', 'office', 'shed']
+airborne_natural:
+  note: 'clouds, mist and steam where they belong; dust and stage fog are not a fire'
+  words: ['sky', 'skies', 'mountain', 'mountains', 'horizon', 'sunset', 'sunrise', 'weather', 'rain cloud',
+          'storm cloud', 'storm clouds', 'rain clouds', 'breath', 'kettle', 'soup', 'coffee', 'tea', 'steam',
+          'steaming', 'shower', 'sauna', 'fog machine', 'smoke machine', 'haze machine', 'dry ice', 'stage',
+          'concert', 'dust', 'sand', 'flour', 'powder', 'confetti', 'bubbles', 'spray', 'sprinkler', 'mist',
+          'dawn', 'lake at', 'valley', 'sea', 'exhale', 'exhaling', 'vape', 'vaping', 'e-cigarette', 'incense',
+          'hot spring', 'geyser', 'waterfall', 'cooling tower', 'dry-ice', 'cappuccino', 'pot', 'pan of']

@@ -13,7 +13,7 @@
 
 # --- people ----------------------------------------------------------------------------------------------
 person:
-  terms: ['person', 'people', 'persons', 'man', 'men', 'woman', 'women', 'guy', 'lady', 'boy', 'girl', 'child',
+  terms: ['farmers?', 'farm ?hands?', 'shepherds?', 'gardeners?', 'groundskeepers?', 'person', 'people', 'persons', 'man', 'men', 'woman', 'women', 'guy', 'lady', 'boy', 'girl', 'child',
           'children', 'kid', 'kids', 'toddler', 'baby', 'infant', 'teen(?:ager)?s?', 'adult', 'elderly', 'senior',
           'pensioner', 'old (?:man|woman|lady|person)', 'patient', 'resident', 'worker', 'employee',
           'staff(?: member)?', 'student', 'pupil', 'customer', 'shopper', 'visitor', 'guest', 'passenger',
@@ -71,7 +71,7 @@ shooting:
 
 # --- sharp objects ---------------------------------------------------------------------------------------
 sharp:
-  terms: ['knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
+  terms: ['chainsaws?', 'jagged (?:glass|bottles?|edges?|shards?|necks? of (?:a |the )?bottles?)', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
           'scalpels?', 'scissors', 'shears', 'cleavers?', 'broken glass', 'glass shards?', 'shards?(?: of glass)?',
           'shattered glass', 'needles?', 'syringes?', 'ice picks?', 'switchblades?', 'pocket ?knife', 'stiletto',
           'glass fragments?', 'exposed nails?',
@@ -79,15 +79,15 @@ sharp:
           'glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)']
 loose_sharp:
   note: 'sharp debris: a slip-and-cut risk, not a threat'
-  terms: ['broken glass', 'glass shards?', 'shards?(?: of glass)?', 'shattered glass', 'glass fragments?', 'needles?',
+  terms: ['(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'broken glass', 'glass shards?', 'shards?(?: of glass)?', 'shattered glass', 'glass fragments?', 'needles?',
           'syringes?', 'exposed nails?', 'razor blades?',
           '(?:broken|smashed|shattered) (?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield|windscreen|panes?)',
           'glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)']
 knife_names:
   note: 'Object names that contain context words ("kitchen knife" is not a kitchen).'
-  regex: '\b(?:kitchen|bread|butcher(?:''s)?|steak|chef(?:''s)?|paring|carving|hunting|fishing|combat|pocket|utility|cooking|table)\s+(?=knife|knives|cleaver)'
+  regex: '\b(?:kitchen|meat|bread|butcher(?:''s)?|steak|chef(?:''s)?|paring|carving|hunting|fishing|combat|pocket|utility|cooking|table)\s+(?=knife|knives|cleaver)'
 aggression:
-  terms: ['brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
+  terms: ['toward(?:s)? (?:another|the other) (?:man|woman|person|boy|girl)', '(?:over|above) (?:a|the) (?:nurse|patient|child|man|woman|person|guard|doctor|customer|passenger)', 'brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
           'stab(?:s|bed|bing)?', 'slash(?:es|ed|ing)?', 'swing(?:s|ing)?', 'swung', 'threaten(?:s|ed|ing)?',
           'threat(?:s)?', 'menac(?:es|ed|ing)', 'attack(?:s|ed|ing)?', 'assault(?:s|ed|ing)?', 'lung(?:es|ed|ing)',
           'charg(?:es|ed|ing) at', 'chas(?:es|ed|ing)',
@@ -121,7 +121,7 @@ possession:
           'play(?:s|ed|ing) with']
 food_use:
   note: 'Safe use of blades: food, crafts, trades, storage.'
-  terms: ['chop(?:s|ped|ping)?', 'slic(?:e|es|ed|ing)', 'dic(?:e|es|ed|ing)', 'mince[sd]?', 'mincing',
+  terms: ['cut(?:s|ting)? (?:up )?an? (?:apple|orange|onion|avocado|egg|melon|lemon)', 'chop(?:s|ped|ping)?', 'slic(?:e|es|ed|ing)', 'dic(?:e|es|ed|ing)', 'mince[sd]?', 'mincing',
           'peel(?:s|ed|ing)?', 'carv(?:e|es|ed|ing)', 'fillet(?:s|ed|ing)?',
           'cut(?:s|ting)? (?:up )?(?:the |a |some )?(?:vegetables?|veggies|bread|meat|cake|fruit|food|onions?|tomato(?:es)?|carrots?|cheese|steak|chicken|fish|pizza|apples?|potato(?:es)?|herbs|lemons?|limes?|pie|sandwich(?:es)?|salad|roast|turkey|ham|sushi|pastry|dough|melon)',
           'cutting boards?', 'chopping boards?', 'butcher block', 'food prep(?:aration)?',
@@ -135,7 +135,7 @@ food_use:
           'kebabs?', 'grill(?:ing)?', 'tomato(?:es)?', 'carrots?', 'cucumbers?', 'meat', 'fish', 'roast', 'turkey',
           'salad', 'cuisine', 'culinary', 'apron']
 craft_use:
-  terms: ['crafts?', 'craft project', 'paper', 'cardboard', 'wrapping', 'fabric', 'sewing', 'tailor', 'seamstress',
+  terms: ['on (?:an? |the |his |her |their )?(?:office |writing |school |work )?desks?', 'stationery', 'paperwork', 'crafts?', 'craft project', 'paper', 'cardboard', 'wrapping', 'fabric', 'sewing', 'tailor', 'seamstress',
           'haircut', 'barber', 'hairdresser', 'salon', 'stylist', 'trim(?:s|med|ming)',
           'opening (?:a |the )?(?:box|boxes|package|packages|parcel|parcels|mail|letter|envelope)', 'unbox(?:ing)?',
           'packag(?:e|es|ing)', 'workbench', 'workshop', 'toolbox', 'tool ?kit', 'carpent(?:er|ry)',
@@ -154,7 +154,7 @@ stored:
           'store shelf', 'in (?:its|their) packaging']
 not_real:
   note: 'Not a real weapon: toys, replicas, depictions, sport and theatre.'
-  terms: ['toys?', 'plastic', 'replicas?', 'fake', 'imitation', 'props?', 'costumes?', 'cosplay', 'foam', 'nerf',
+  terms: ['fencing', 'fencers?', 'epees?', 'toys?', 'plastic', 'replicas?', 'fake', 'imitation', 'props?', 'costumes?', 'cosplay', 'foam', 'nerf',
           'water (?:gun|pistol)s?', 'squirt (?:gun|pistol)s?', 'cap guns?', 'toy-like', 'inflatable', 'cardboard',
           'lego', 'stuffed', 'plush', 'cartoons?', 'drawings?', 'paintings?', 'posters?', 'pictures? of',
           'photos? of', 'photographs? of', 'images? of', 'stickers?', 'logos?',
@@ -172,7 +172,7 @@ not_real:
           'above the (?:mantel(?:piece)?|fireplace)', 'start(?:ing|er) (?:pistol|gun)s?', 'flare (?:gun|pistol)s?',
           'signal pistols?', 'blank[- ]firing', 'blanks']
 lawful_carrier:
-  terms: ['police(?: officer)?s?', 'officers?', 'security guards?', 'guards?', 'soldiers?', 'troopers?']
+  terms: ['hunters?', 'hunting (?:vests?|jackets?|party|season|trip)', 'gamekeepers?', 'police(?: officer)?s?', 'officers?', 'security guards?', 'guards?', 'soldiers?', 'troopers?']
 
 # --- people down -----------------------------------------------------------------------------------------
 down_strong:
@@ -352,7 +352,7 @@ fire:
           'orange glow', '(?:red|orange|flickering) glow', 'glow(?:s|ing)? (?:orange|red)',
           'crackl(?:e|es|ing) of (?:flames|fire)']
 fire_out_of_control:
-  terms: ['(?:fire|flames?|smoke) (?:\w+ )?(?:coming|pouring|shooting|leaping|bursting|billowing) (?:out of|from)',
+  terms: ['(?:tall|huge|large|big|high|leaping|towering|roaring) (?:\w+ ){0,2}flames', '(?:fire|flames?|smoke) (?:\w+ )?(?:coming|pouring|shooting|leaping|bursting|billowing) (?:out of|from)',
           '(?:stove|oven|hob|toaster|microwave|fryer|pan|grill|heater|socket|bin|kettle|dryer|washing machine|computer|printer|charger|car|van|bus|engine) (?:is |was )?(?:on fire|in flames|ablaze)',
           '(?:fire|flames) in the (?:microwave|toaster|bin|dryer|tumble dryer|fryer|wastebasket|trash can|engine)',
           '(?:alarm|alarms) (?:\w+ )?(?:and|with) (?:\w+ )?(?:haze|smoke)', '{{indoor_haze}}', 'on fire',
@@ -382,7 +382,7 @@ fire_controlled:
           'steam(?:ing)?', 'chimney', 'wood ?stove', 'heater', 'furnace', 'boiler', 'sparklers?', 'fireworks?',
           'stage effects?', 'on (?:a|the) (?:screen|tv|television|poster)']
 fire_unattended:
-  terms: ['(?:under|beneath|against|touching|on top of) (?:a |the )?(?:pile of |stack of )?(?:papers?|clothes|towels?|blankets?|boxes|curtains?|books|bedding|cardboard|newspapers?)',
+  terms: ['on (?:the|a) (?:carpet|rug|bed|sofa|couch|mattress|duvet|bedding)', '(?:under|beneath|against|touching|on top of) (?:a |the )?(?:pile of |stack of )?(?:papers?|clothes|towels?|blankets?|boxes|curtains?|books|bedding|cardboard|newspapers?)',
           '(?:embers|sparks|flames|burning \w+) (?:\w+ ){0,2}(?:blow|fly|flying|land|landing|drift|drifting|spread|reach|fall|falling)\w*',
           'toward(?:s)? (?:a|the) (?:\w+ )?(?:shed|house|building|curtains?|trees?|tent|roof|car|fence|hedge|grass)',
           'unattended', 'near (?:the |a )?(?:curtains?|drapes|paper|papers|books|fabric)',
@@ -516,7 +516,7 @@ ownerless_strong:
           'abandon(?:ed)?', 'unclaimed', 'for hours', 'all day', 'since (?:this morning|last night|yesterday)',
           '(?:owner|owners) (?:\w+ ){0,2}(?:not|nowhere|gone|absent|missing)', 'suspicious']
 item_suspicious:
-  terms: ['suspicious', 'wires?', 'ticking', 'beeping', 'leak(?:s|ing)', 'smoking',
+  terms: ['taped', 'wrapped in (?:brown )?(?:tape|packing tape)', 'suspicious', 'wires?', 'ticking', 'beeping', 'leak(?:s|ing)', 'smoking',
           'strange (?:smell|odou?r|noise|sound)', 'taped (?:up|shut)', 'duct tape', 'powder', 'hidden', 'concealed',
           'tucked (?:behind|under)', 'protruding', 'timer', 'battery pack', 'oily stains?']
 item_benign:
@@ -559,7 +559,7 @@ fallen_object:
   regex: '\b(?:fallen|fell|collapsed|toppled|knocked[- ]over|tipped[- ]over|falling)\s+(?:\w+\s+)?(?:shel(?:f|ves|ving)|trees?|branch(?:es)?|signs?|ladders?|box(?:es)?|chairs?|tables?|tiles?|debris|bottles?|glass(?:es)?|leaves|books?|items|racks?|cabinets?|poles?|walls?|ceilings?|scaffold(?:ing)?|tents?|stacks?|piles?|pallets?|crates?|bins?|furniture|lamps?|displays?|bikes?|bicycles?|scooters?|statues?|umbrellas?|plants?|pots?|cones?|barriers?|fences?|panels?|roofs?|structures?|buildings?|beams?|objects?|things|stuff|papers?|cups?|vases?|frames?|pictures?|mirrors?|monitors?|tvs?|computers?|printers?|trash ?cans?|carts?)\b|\b(?:shel(?:f|ves|ving)|tree|branch|sign|ladder|box(?:es)?|chair|table|rack|cabinet|pole|wall|ceiling|scaffold(?:ing)?|tent|stack|pile|pallet|crates?|bin|furniture|lamp|display|bike|bicycle|statue|roof|structure|building|beam|books?|tiles?|boxes)\s+(?:that\s+)?(?:has\s+|had\s+|have\s+)?(?:fallen|fell|collapsed|toppled|tipped over|knocked over|caved in|gave way|come down|came down|blown down|blew down|brought down)\b'
 fall_risk:
   note: 'A person at risk of falling from a height (checked near a person word, so wires "dangling" do not count).'
-  terms: ['dangl(?:e|es|ed|ing) (?:from|off|over)',
+  terms: ['on the (?:railway |train |tram |subway |metro )?(?:tracks|rails|railway line)', 'dangl(?:e|es|ed|ing) (?:from|off|over)',
           'hang(?:s|ing)? (?:from|off|over|onto|on to) (?:a |the )?(?:\w+ )?(?:railing|ledge|balcony|edge|window|windowsill|bridge|roof|cliff|gutter|scaffold(?:ing)?)',
           '(?:on|over|off|at) the (?:very )?(?:edge|ledge) of (?:a |the )?(?:\w+ )?(?:roof|balcony|bridge|building|platform|cliff|window)',
           'about to (?:fall|jump)', 'threaten(?:s|ed|ing)? to jump', '(?:going|wants|trying|try|tries) to jump',
@@ -613,7 +613,7 @@ blade:
 child:
   terms: ['toddlers?', 'child(?:ren)?', 'kids?', 'bab(?:y|ies)', 'infants?', 'boy', 'girl']
 reaching:
-  terms: ['reach(?:es|ed|ing)', 'grab(?:s|bed|bing)', 'play(?:s|ed|ing) with', 'holding', 'touch(?:es|ed|ing)',
+  terms: ['(?:next to|beside|near|by|close to) (?:a |the )?(?:\w+ )?(?:toddlers?|child(?:ren)?|kids?|bab(?:y|ies)|infants?)', 'reach(?:es|ed|ing)', 'grab(?:s|bed|bing)', 'play(?:s|ed|ing) with', 'holding', 'touch(?:es|ed|ing)',
           'climb(?:s|ed|ing)', 'within reach', '(?:right |just )?(?:next to|beside|by|near|around) (?:it|them)\b']
 down_medium_only:
   terms: ['sleeping', 'asleep', 'napping', 'still', 'curled up', 'on (?:his|her|their) back']

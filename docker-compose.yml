@@ -91,12 +91,35 @@ services:
       SAYSO_PORT: "8003"
       # Unset by default: the reasoner then picks the best local one. Set SAYSO_LLM_BASE_URL (any
       # OpenAI-compatible API) for hybrid; the key comes from the shell or .env, never this file.
+      # With the optional llm service below (`--profile llm`): SAYSO_LLM_BASE_URL=http://llm:8080/v1.
       SAYSO_REASONER:
       SAYSO_LLM_BASE_URL:
       SAYSO_LLM_MODEL: ${SAYSO_LLM_MODEL:-gpt-4o-mini}
       SAYSO_LLM_API_KEY:
     ports:
       - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8003:8003"
+
+  llm:
+    # Optional (docker compose --profile llm up): llama.cpp's own OpenAI-compatible server on a GGUF
+    # from the llm-models volume (put the file there as model.gguf, or set SAYSO_LLM_GGUF_FILE). The
+    # reasoner uses it when SAYSO_LLM_BASE_URL=http://llm:8080/v1; while it is down, /readyz says so and
+    # hybrid answers from its triage. Not built or run here (no Docker engine): `docker-compose config` only.
+    image: ghcr.io/ggml-org/llama.cpp:server-b6000
+    profiles: ["llm"]
+    restart: unless-stopped
+    init: true
+    command: ["-m", "/models/${SAYSO_LLM_GGUF_FILE:-model.gguf}", "--host", "0.0.0.0", "--port", "8080",
+              "-c", "4096", "--jinja"]
+    volumes:
+      - llm-models:/models:ro
+    ports:
+      - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8080:8080"
+    healthcheck:
+      test: ["CMD", "curl", "-fsS", "http://127.0.0.1:8080/health"]
+      interval: 15s
+      timeout: 5s
+      retries: 4
+      start_period: 60s
 
   dispatcher:
     <<: *sayso-service
@@ -186,5 +209,6 @@ services:
 volumes:
   sayso-data: {}       # the dispatcher's SQLite database: incidents, deliveries, the outbox
   model-cache: {}      # HF_HOME: BLIP, ResNet-18 and MiniLM weights, downloaded once
+  llm-models: {}       # GGUF files for the optional llm service
   prometheus-data: {}
   grafana-data: {}

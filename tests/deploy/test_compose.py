@@ -35,7 +35,7 @@ COMPOSE_FILE = REPO / "docker-compose.yml"
 CUDA_OVERLAY = REPO / "docker" / "compose.cuda.yml"
 TLS_OVERLAY = REPO / "docker" / "compose.tls.yml"
 HEALTHCHECK = REPO / "docker" / "healthcheck.py"
-THIRD_PARTY = {"zenoh", "prometheus", "grafana", "mailpit"}
+THIRD_PARTY = {"zenoh", "prometheus", "grafana", "mailpit", "llm"}
 # Variables that are not Sayso settings but are meant for the libraries underneath.
 NON_SAYSO_ENV = {"HF_HOME", "HF_HUB_OFFLINE"}
 SECRETS = {"SAYSO_API_TOKEN", "SAYSO_LLM_API_KEY", "SAYSO_SMTP_PASSWORD"}

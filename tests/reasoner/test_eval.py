@@ -139,3 +139,22 @@ def test_blind_files_keep_their_provenance_note() -> None:
         assert len(rows) >= 50 and len({r["id"] for r in rows}) == len(rows)
         lows = sum(r["expected"]["criticality"] == ["Low"] for r in rows)
         assert 0.2 <= lows / len(rows) <= 0.4  # harmless look-alikes: escalating everything fails these files
+
+
+# Blind rounds of issue 12, written by helpers who never saw the code. Round 1 (S, T, U) was scored
+# once on a1e6615 (86.7 %/2 under, 75.0 %/2, 88.3 %/4) before any change it informed; round 2 (V, W,
+# X) once on the final code a3aacb6 (86.7 %/0, 80.0 %/1, 71.7 %/4), never tuned on. They guard against
+# regressions at the figures the code reaches now (docs/reasoner.md, "Issue 12 blind rounds").
+BLIND_FLOORS = {"round1_blind_s": (0.95, 0), "round1_blind_t": (0.85, 1), "round1_blind_u": (0.95, 0),
+                "round2_blind_v": (0.86, 0), "round2_blind_w": (0.80, 1), "round2_blind_x": (0.71, 4)}
+
+
+@pytest.mark.parametrize("name", sorted(BLIND_FLOORS))
+def test_issue12_blind_rounds_do_not_regress(capsys: pytest.CaptureFixture[str], name: str,
+                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("SAYSO_LLM_BASE_URL", raising=False)
+    monkeypatch.delenv("SAYSO_REASONER", raising=False)
+    code, s, _ = run(capsys, str(DATA / f"{name}.jsonl"))
+    accuracy, unders = BLIND_FLOORS[name]
+    assert code == 0 and s is not None and s["n"] == 60 and s["alarm_violations"] == 0
+    assert s["criticality_accuracy"] >= accuracy and s["under_escalations"] <= unders

@@ -235,10 +235,18 @@ class SemanticReasoner:
     def support(self, scene: SceneInput, text: str, hazard: str) -> float | None:
         """The similarity of the caption to the nearest description of `hazard` at Medium or High,
         when that description is among the nearest SUPPORT_TOP; None otherwise or when not loaded."""
-        if not self.ready or hazard not in SUPPORT_HAZARDS:
-            return None
+        return self.supports(text).get(hazard)
+
+    def supports(self, text: str) -> dict[str, float]:
+        """`support` for every hazard it can confirm, from one embedding (hazards absent: no support)."""
+        if not self.ready:
+            return {}
         assert self._embedder is not None
         sims = (self._bank @ self._embedder.encode([text])[0]).tolist()
         ranked = sorted(range(len(sims)), key=lambda i: sims[i], reverse=True)[:SUPPORT_TOP]
-        hits = [sims[i] for i in ranked if prototypes()[i][0] == hazard and prototypes()[i][1] is not Level.LOW]
-        return max(hits) if hits else None
+        out: dict[str, float] = {}
+        for i in ranked:
+            hazard, level, _ = prototypes()[i]
+            if hazard in SUPPORT_HAZARDS and level is not Level.LOW:
+                out[hazard] = max(out.get(hazard, 0.0), sims[i])
+        return out

@@ -143,10 +143,11 @@ def test_blind_files_keep_their_provenance_note() -> None:
 
 # Blind rounds of issue 12, written by helpers who never saw the code. Round 1 (S, T, U) was scored
 # once on a1e6615 (86.7 %/2 under, 75.0 %/2, 88.3 %/4) before any change it informed; round 2 (V, W,
-# X) once on the final code a3aacb6 (86.7 %/0, 80.0 %/1, 71.7 %/4), never tuned on. They guard against
-# regressions at the figures the code reaches now (docs/reasoner.md, "Issue 12 blind rounds").
-BLIND_FLOORS = {"round1_blind_s": (0.95, 0), "round1_blind_t": (0.85, 1), "round1_blind_u": (0.95, 0),
-                "round2_blind_v": (0.86, 0), "round2_blind_w": (0.80, 1), "round2_blind_x": (0.71, 4)}
+# X) once on the code a3aacb6 (86.7 %/0, 80.0 %/1, 71.7 %/4) — those first-sight figures are the ones
+# reported; their misses were fixed by category afterwards, so all six are in-sample now and guard
+# against regressions at the figures the code reaches today (docs/reasoner.md, "Issue 12 blind rounds").
+BLIND_FLOORS = {"round1_blind_s": (0.95, 0), "round1_blind_t": (0.85, 0), "round1_blind_u": (0.95, 0),
+                "round2_blind_v": (0.9, 0), "round2_blind_w": (0.95, 0), "round2_blind_x": (0.93, 0)}
 
 
 @pytest.mark.parametrize("name", sorted(BLIND_FLOORS))

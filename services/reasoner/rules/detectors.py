@@ -23,6 +23,7 @@ _GAP_WORDS = 10  # a posture belongs to a person word at most this many words be
 
 # The detectors' own cue families (data/lexicon.yaml, "detector cues").
 _TOY_GUN_KIND = take("toy_gun_kind")
+_DEBRIS_CLEARED = take("debris_cleared")
 _FIRING_RANGE = take("firing_range")
 _REPLICA_THREAT = take("replica_threat")
 _REACHED_FLOOR = take("reached_floor")
@@ -134,7 +135,7 @@ def sharp_object(t: str, place: Place) -> Finding | None:
     if loose and _NEEDLE_ONLY.search(t) and lx.found(_MEDICAL_USE, t) and not lx.found(_DISCARDED, t):
         return Finding("sharp_object", LOW, ["a needle in clinical use"])
     if loose:
-        if lx.found(lx.SPILL_CONTAINED, t):
+        if lx.found(_DEBRIS_CLEARED, t):
             return Finding("sharp_object", LOW, ["sharp debris being cleaned up"])
         return Finding("sharp_object", MEDIUM, ["sharp debris where people walk", *why], n)
     if safe_use:

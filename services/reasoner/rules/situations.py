@@ -280,6 +280,7 @@ EMERGING = take("emerging")
 AIRBORNE_DARK = take("airborne_dark")
 AIRBORNE_SOURCE = take("airborne_source")
 AIRBORNE_NATURAL = take("airborne_natural")
+AIRBORNE_STEAM = take("airborne_steam")
 
 
 def airborne_from_a_source(t: str, place: Place) -> Finding | None:
@@ -287,7 +288,10 @@ def airborne_from_a_source(t: str, place: Place) -> Finding | None:
     container, or filling a room. Dark, or from an enclosed place or machine: High; otherwise Medium."""
     if not near(AIRBORNE, EMERGING, t, 4) or lx.found(AIRBORNE_NATURAL, t):
         return None
-    if lx.found(AIRBORNE_DARK, t) or lx.found(AIRBORNE_SOURCE, t):
+    dark = lx.found(AIRBORNE_DARK, t)
+    if lx.found(AIRBORNE_STEAM, t) and not dark:
+        return None  # steam over a pot is cooking; a dark cloud over it is not
+    if dark or lx.found(AIRBORNE_SOURCE, t):
         return Finding("fire_smoke", HIGH, ["smoke by its look: a dark cloud or haze coming from something"], 1)
     return Finding("fire_smoke", MEDIUM, ["something airborne coming from somewhere: possibly smoke"])
 

@@ -53,7 +53,7 @@ crowd:
 
 # --- weapons ---------------------------------------------------------------------------------------------
 firearm:
-  terms: ['guns?', 'handguns?', 'pistols?', 'revolvers?', 'rifles?', 'shotguns?', 'firearms?', 'assault weapons?',
+  terms: ['(?:pointing|aiming|levell?ing) (?:a|an|the) (?:\w+ ){0,3}(?:object|barrel|thing|device|muzzle) at (?:people|a |the |him|her|them|someone|staff|customers|passengers)', '(?:ski mask|balaclava)s? (?:\w+ ){0,4}(?:pointing|aiming)', 'guns?', 'handguns?', 'pistols?', 'revolvers?', 'rifles?', 'shotguns?', 'firearms?', 'assault weapons?',
           'machine ?guns?', 'submachine guns?', 'ak-?47s?', 'ar-?15s?', 'uzis?', 'weapons?', 'armed', 'gunman',
           'gunmen', 'shooter', 'sniper']
 other_weapon:
@@ -71,7 +71,7 @@ shooting:
 
 # --- sharp objects ---------------------------------------------------------------------------------------
 sharp:
-  terms: ['chainsaws?', 'jagged (?:glass|bottles?|edges?|shards?|necks? of (?:a |the )?bottles?)', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
+  terms: ['axes?', 'hatchets?', 'chainsaws?', 'jagged (?:glass|bottles?|edges?|shards?|necks? of (?:a |the )?bottles?)', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
           'scalpels?', 'scissors', 'shears', 'cleavers?', 'broken glass', 'glass shards?', 'shards?(?: of glass)?',
           'shattered glass', 'needles?', 'syringes?', 'ice picks?', 'switchblades?', 'pocket ?knife', 'stiletto',
           'glass fragments?', 'exposed nails?',
@@ -87,7 +87,7 @@ knife_names:
   note: 'Object names that contain context words ("kitchen knife" is not a kitchen).'
   regex: '\b(?:kitchen|meat|bread|butcher(?:''s)?|steak|chef(?:''s)?|paring|carving|hunting|fishing|combat|pocket|utility|cooking|table)\s+(?=knife|knives|cleaver)'
 aggression:
-  terms: ['toward(?:s)? (?:another|the other) (?:man|woman|person|boy|girl)', '(?:over|above) (?:a|the) (?:nurse|patient|child|man|woman|person|guard|doctor|customer|passenger)', 'brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
+  terms: ['(?:against|at|to) (?:a |the |his |her |their )?(?:\w+''s )?(?:throat|neck)', '(?:pointing|aiming|levell?ing|brandishing) (?:a|an|the) (?:\w+ ){0,3}(?:object|barrel|thing|device|item|tube|muzzle) (?:at|toward|towards)', 'toward(?:s)? (?:another|the other) (?:man|woman|person|boy|girl)', '(?:over|above) (?:a|the) (?:nurse|child|man|woman|person|guard|doctor|customer|passenger)', 'brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
           'stab(?:s|bed|bing)?', 'slash(?:es|ed|ing)?', 'swing(?:s|ing)?', 'swung', 'threaten(?:s|ed|ing)?',
           'threat(?:s)?', 'menac(?:es|ed|ing)', 'attack(?:s|ed|ing)?', 'assault(?:s|ed|ing)?', 'lung(?:es|ed|ing)',
           'charg(?:es|ed|ing) at', 'chas(?:es|ed|ing)',
@@ -135,7 +135,7 @@ food_use:
           'kebabs?', 'grill(?:ing)?', 'tomato(?:es)?', 'carrots?', 'cucumbers?', 'meat', 'fish', 'roast', 'turkey',
           'salad', 'cuisine', 'culinary', 'apron']
 craft_use:
-  terms: ['on (?:an? |the |his |her |their )?(?:office |writing |school |work )?desks?', 'stationery', 'paperwork', 'crafts?', 'craft project', 'paper', 'cardboard', 'wrapping', 'fabric', 'sewing', 'tailor', 'seamstress',
+  terms: ['fire ?fighters?', 'firem[ae]n', 'fire crews?', '(?:chop|split|cut)\w* (?:\w+ )?(?:wood|logs|firewood|kindling)', 'firewood', '(?:cut|cutting|fell|felling|trim|trimming) (?:down )?(?:a |the )?(?:trees?|branch(?:es)?|logs?|hedges?)', 'forest', 'woodland', 'tree surgeons?', 'lumberjacks?', 'arborists?', 'on (?:an? |the |his |her |their )?(?:office |writing |school |work )?desks?', 'stationery', 'paperwork', 'crafts?', 'craft project', 'paper', 'cardboard', 'wrapping', 'fabric', 'sewing', 'tailor', 'seamstress',
           'haircut', 'barber', 'hairdresser', 'salon', 'stylist', 'trim(?:s|med|ming)',
           'opening (?:a |the )?(?:box|boxes|package|packages|parcel|parcels|mail|letter|envelope)', 'unbox(?:ing)?',
           'packag(?:e|es|ing)', 'workbench', 'workshop', 'toolbox', 'tool ?kit', 'carpent(?:er|ry)',
@@ -150,7 +150,7 @@ stored:
   terms: ['in (?:a|the) (?:drawer|sheath|holster|block|case|display case|glass case|locked cabinet|cabinet|box|safe)',
           'sheathed', 'holstered', 'locked (?:up|away)', 'on (?:a|the) magnetic strip', 'stored', 'put away',
           'display(?:ed)?', 'exhibit(?:ed|ion)?', 'museum', 'for sale', 'shop window',
-          '(?:gun|hunting|sporting goods|outdoor|army surplus|firearms?|weapons?) (?:\w+ )?(?:store|shop|counter|dealer|range)',
+          '(?:gun|hunting|sporting goods|outdoor|army surplus|firearms?|weapons?) (?:\w+ )?(?:store|shop|counter|dealer|range|cabin|lodge|room)',
           'store shelf', 'in (?:its|their) packaging']
 not_real:
   note: 'Not a real weapon: toys, replicas, depictions, sport and theatre.'
@@ -172,18 +172,18 @@ not_real:
           'above the (?:mantel(?:piece)?|fireplace)', 'start(?:ing|er) (?:pistol|gun)s?', 'flare (?:gun|pistol)s?',
           'signal pistols?', 'blank[- ]firing', 'blanks']
 lawful_carrier:
-  terms: ['hunters?', 'hunting (?:vests?|jackets?|party|season|trip)', 'gamekeepers?', 'police(?: officer)?s?', 'officers?', 'security guards?', 'guards?', 'soldiers?', 'troopers?']
+  terms: ['farmers?', 'gamekeepers?', 'stalkers?', 'hunters?', 'hunting (?:vests?|jackets?|party|season|trip)', 'gamekeepers?', 'police(?: officer)?s?', 'officers?', 'security guards?', 'guards?', 'soldiers?', 'troopers?']
 
 # --- people down -----------------------------------------------------------------------------------------
 down_strong:
-  terms: ['fallen', 'fell', 'falls? (?:down|over|off)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
+  terms: ['(?:kneeling|crouching|huddled|gathered|bending|leaning) (?:over|around) (?:him|her|them)(?:$|[,.;]| and\b| while\b| on\b)', 'fallen', 'fell', 'falls? (?:down|over|off)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
           'unresponsive', 'motionless', 'passed out', 'faint(?:ed|ing)', 'knocked (?:out|unconscious|down)',
           'not moving', 'slumped', 'sprawled', 'keel(?:ed|s) over', 'crumpled', 'face ?down', 'face-down', 'lifeless',
           'limp body', 'tripped', 'slipped', 'slip(?:s|ping)? and fall',
           '(?:knocked|thrown|pushed|shoved|flung) (?:\w+ )?(?:to|onto) the (?:ground|floor|pavement|road)',
           '(?:not|isn''?t|hasn''?t|doesn''?t|won''?t) (?:been )?(?:getting|got|get|gotten) up',
           '(?:lying|laying|lies|lay|lie|lays) (?:\w+ ){0,3}(?:on|across|at the (?:bottom|foot) of) (?:the |a |his |her )?(?:floor|ground|pavement|sidewalk|stairs|staircase|steps|tiles|carpet|road|street|concrete|asphalt|platform)',
-          'on (?:the|his|her) (?:back|side|stomach) on the (?:\w+ )?(?:floor|ground)', 'not breathing',
+          'on (?:the|his|her) (?:back|side|stomach) on the (?:\w+ )?(?:floor|ground|concrete|pavement|tarmac|tiles|road|asphalt)', 'not breathing',
           'flat on (?:his|her|their|the) (?:back|face|stomach)', 'crash(?:ed|es)', 'twisted',
           'curled (?:up )?(?:on|in) the (?:\w+ )?(?:floor|ground|tiles|pavement|sidewalk|carpet|corner|doorway|stairs)',
           '(?:lying|laying|lies|lay|lie|lays) (?:\w+ ){0,3}in (?:the |a )?(?:\w+ )?(?:snow|mud|dirt|gutter|ditch|rubble|debris|road|street|water|puddle|aisle|doorway|corridor|hallway|stairwell|car park|parking lot|bushes|pool of)',
@@ -230,7 +230,7 @@ care_in_progress:
           'in recovery with']
 strong_down_overrides_rest:
   note: 'these beat a bed or a couch: falling out of bed is still a fall'
-  terms: ['fallen', 'fell', 'falls? (?:down|over|off|out)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
+  terms: ['(?:kneeling|crouching|huddled|gathered|bending|leaning) (?:over|around) (?:him|her|them)(?:$|[,.;]| and\b| while\b| on\b)', 'fallen', 'fell', 'falls? (?:down|over|off|out)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
           'unresponsive', 'passed out', 'faint(?:ed|ing)', 'not breathing', 'seizure', 'convuls\w*', 'overdos\w*',
           'knocked (?:out|unconscious|down)', 'lifeless', 'slipped', 'tripped',
           '(?:knocked|thrown|pushed|shoved|flung) (?:\w+ )?(?:to|onto) the (?:ground|floor|pavement|road)',
@@ -240,7 +240,7 @@ strong_down_overrides_rest:
 
 # --- distress --------------------------------------------------------------------------------------------
 distress_severe:
-  terms: ['panic(?:s|ked|king|ky)?', 'scream(?:s|ed|ing)?', 'shriek(?:s|ed|ing)?',
+  terms: ['climb(?:s|ed|ing)? over (?:each other|one another|people)', '(?:push|shov|crush|trampl|squash)\w* (?:\w+ ){0,3}(?:each other|one another)', 'panic(?:s|ked|king|ky)?', 'scream(?:s|ed|ing)?', 'shriek(?:s|ed|ing)?',
           '(?:cry|cries|crying|call(?:s|ing)?|shout(?:s|ing)?|yell(?:s|ing)?|begg(?:ing)?|wav(?:es|ing)) for help',
           'help me', 'sos', 'distress(?:ed)?', 'fist ?fight', 'fight(?:s|ing)?', 'brawl(?:s|ing)?',
           'punch(?:es|ed|ing) (?:him|her|them|someone|somebody|(?:a|the|another) (?:man|woman|person|child|boy|girl|guard|customer|passenger|student|worker|victim))',
@@ -252,7 +252,7 @@ distress_severe:
           'flee(?:s|ing)?', 'fled', 'run(?:s|ning)? (?:away|for (?:their|his|her) li(?:fe|ves))',
           'evacuat(?:e|es|ed|ing)',
           'rush(?:es|ed|ing)? (?:out|toward|towards|to) (?:the|an?) (?:exit|door|doors|stairs)',
-          '(?:crowd|people|everyone|everybody|dozens|shoppers|staff|workers|students|passengers) (?:\w+ ){0,3}(?:running|rushing|pouring|streaming|fleeing|spilling|sprinting|racing|bolting) (?:out of|out from|from|away from) (?:the |a |an )?(?:\w+ )?(?:building|station|shop|store|mall|office|school|hall|club|venue|theatre|theater|cinema|stadium|restaurant|bar|block|tower|hotel|hospital|warehouse|factory)',
+          '(?:crowd|people|everyone|everybody|dozens|shoppers|staff|workers|students|passengers|children|kids|pupils|guests|patients|residents|customers|families) (?:\w+ ){0,3}(?:running|rushing|pouring|streaming|fleeing|spilling|sprinting|racing|bolting) (?:out of|out from|from|away from) (?:the |a |an )?(?:\w+ )?(?:building|station|shop|store|mall|office|school|hall|club|venue|theatre|theater|cinema|stadium|restaurant|bar|block|tower|hotel|hospital|warehouse|factory)',
           'terrified', 'frightened', 'horrified', 'hostage', 'trapped', 'drowning',
           'stuck in (?:an?|the) (?:elevator|lift)', 'can''?t breathe', 'not breathing', 'gasping', 'electrocut\w*',
           'overdos\w*', 'scuffle', 'altercation', 'mob', 'riot(?:s|ing)?', 'hysteric\w*', 'wrestl(?:e|es|ed|ing)',
@@ -276,7 +276,7 @@ distress_severe:
           'crowd (?:\w+ ){0,2}(?:press|push|surg|crush|squeez|pil|crammed)\w*',
           '(?:pressed|packed|crammed|squeezed|jammed) against', 'crowd (?:crush|surge)',
           'surg(?:e|es|ed|ing) (?:forward|toward)',
-          '(?:child|toddler|kid|boy|girl|baby|infant) (?:\w+ ){0,3}(?:alone|unsupervised|unattended|by (?:himself|herself)) (?:\w+ ){0,3}(?:near|on|by|at|beside|close to) (?:the |a )?(?:\w+ )?(?:tracks|rails|road|street|traffic|water|pool|river|lake|edge|ledge|balcony|stairs|escalator|platform|cliff|highway|railway)']
+          '(?:child|toddler|kid|boy|girl|baby|infant) (?:\w+ ){0,3}(?:alone|unsupervised|unattended|by (?:himself|herself)) (?:\w+ ){0,3}(?:near|on|by|at|beside|close to) (?:the |a )?(?:\w+ )?(?:tracks|rails|road|street|traffic|water|pool|river|lake|edge|ledge|balcony|stairs|escalator|platform|cliff|highway|railway|curb|kerb|roadside)']
 distress_medical:
   note: 'bodily emergencies: no context makes these harmless'
   terms: ['bleed(?:s|ing)?', 'bled', 'blood(?:y|ied)?', 'pool of blood', 'injur(?:ed|y|ies)', 'wounded', 'seizures?',
@@ -336,7 +336,7 @@ fire_names:
 indoor_haze:
   terms: ['haze (?:in|filling|fills|(?:drifting|hanging|creeping|spreading|rolling|seeping|lingering) (?:through|down|into|along|in|over|across)) (?:the |a )?(?:\w+ )?(?:corridor|corrider|hallway|room|office|kitchen|building|stairwell|stairs|lobby|ward|classroom|basement|garage|warehouse|lab|cabin|carriage)']
 fire:
-  terms: ['fires?', 'flames?', 'flaming', 'blaze', 'blazing', 'burning', 'burns', 'burnt', 'ablaze', 'on fire',
+  terms: ['candles? (?:has |have |had )?(?:tipped|knocked|fallen|fell|toppled) (?:over|onto|on|into)', 'fires?', 'flames?', 'flaming', 'blaze', 'blazing', 'burning', 'burns', 'burnt', 'ablaze', 'on fire',
           'inferno', 'smoke', 'smoking', 'smoky', 'smouldering', 'smoldering', 'embers', 'sparks?', 'sparking',
           'charred', 'char(?:s|ring)?', 'alight', 'glowing red', 'red[- ]hot', 'overheat(?:s|ed|ing)', 'melting',
           'scorch(?:ed|ing)?', 'melted (?:wires?|plastic|cables?|outlet)', 'soot', 'smoky haze', '{{indoor_haze}}',
@@ -352,7 +352,7 @@ fire:
           'orange glow', '(?:red|orange|flickering) glow', 'glow(?:s|ing)? (?:orange|red)',
           'crackl(?:e|es|ing) of (?:flames|fire)']
 fire_out_of_control:
-  terms: ['(?:tall|huge|large|big|high|leaping|towering|roaring) (?:\w+ ){0,2}flames', '(?:fire|flames?|smoke) (?:\w+ )?(?:coming|pouring|shooting|leaping|bursting|billowing) (?:out of|from)',
+  terms: ['(?:tall|huge|large|big|high|leaping|towering|roaring) (?:\w+ ){0,2}tongues', 'tongues of (?:flame|fire)', '(?:tall|huge|large|big|high|leaping|towering|roaring) (?:\w+ ){0,2}flames', '(?:fire|flames?|smoke) (?:\w+ )?(?:coming|pouring|shooting|leaping|bursting|billowing) (?:out of|from)',
           '(?:stove|oven|hob|toaster|microwave|fryer|pan|grill|heater|socket|bin|kettle|dryer|washing machine|computer|printer|charger|car|van|bus|engine) (?:is |was )?(?:on fire|in flames|ablaze)',
           '(?:fire|flames) in the (?:microwave|toaster|bin|dryer|tumble dryer|fryer|wastebasket|trash can|engine)',
           '(?:alarm|alarms) (?:\w+ )?(?:and|with) (?:\w+ )?(?:haze|smoke)', '{{indoor_haze}}', 'on fire',
@@ -364,7 +364,7 @@ fire_out_of_control:
           'smoke-filled',
           'burning (?:building|car|vehicle|room|curtains?|trash|bin|couch|sofa|mattress|wires?|cables?|outlet|socket|oil|pan|debris)',
           '(?:outlet|socket|plug|charger|battery|laptop|phone|appliance|toaster|microwave|wires?|cables?|extension cord|power strip|panel|machine|engine|motor|e-?bike|scooter) (?:\w+ )?(?:smoking|sparking|burning|on fire|melting|in flames)',
-          'in flames', 'fire (?:in|on|at|inside|near|spreading|breaks|broke)', 'sparks (?:flying|coming) from',
+          'in flames', 'fire (?:in|on|at|inside|near|spreading|breaks|broke)(?! (?:a |the |an )?(?:open )?(?:fireplace|hearth|grate|fire ?pit|log burner|wood ?burner|stove|barbecue|bbq|brazier|chiminea|pizza oven))', 'sparks (?:flying|coming) from',
           '(?:smell|stench|odou?r|whiff) of (?:burning|smoke|something burning)', 'burning (?:smell|odou?r)',
           'burning (?:plastic|rubber|insulation|electrics)', 'smells? (?:of )?(?:burning|smoke|smoky|scorched)',
           'explosion', 'exploded', 'exploding',
@@ -402,7 +402,7 @@ fire_unattended:
 
 # --- spills ----------------------------------------------------------------------------------------------
 spill:
-  terms: ['spill(?:s|ed|ing|age)?', 'spilt', 'puddles?',
+  terms: ['(?:water|liquid|oil|juice|milk|soda|coffee|paint|fluid|sauce|soup|syrup|beer|wine|blood) (?:\w+ ){0,2}(?:on|over|across) (?:a|the) (?:\w+ ){0,2}(?:floor|ground|tiles)', 'stains? on the (?:\w+ )?(?:floor|carpet|tiles)', 'spill(?:s|ed|ing|age)?', 'spilt', 'puddles?',
           'pool of (?:water|liquid|oil|coffee|juice|milk|soda|fluid|chemicals?|fuel|gasoline|petrol|vomit|urine|sick)',
           'vomit', 'urine', 'wet (?:floor|tiles|spot|patch|surface|stairs|steps)', 'slick', 'slippery',
           'leak(?:s|ed|ing|y)?', 'drip(?:s|ped|ping)', 'water on the (?:floor|ground|tiles|stairs)',
@@ -443,14 +443,14 @@ spill_contained:
 
 # --- obstruction -----------------------------------------------------------------------------------------
 obstructing:
-  terms: ['block(?:ed|ing)', 'blocks (?:the|a|an|access|entry|off|our|your|his|her|their|traffic|exit|way)',
+  terms: ['in the middle of (?:the|a) (?:\w+ )?(?:loading (?:dock|bay)|warehouse aisle|goods yard)', 'block(?:ed|ing)', 'blocks (?:the|a|an|access|entry|off|our|your|his|her|their|traffic|exit|way)',
           'obstruct(?:s|ed|ing|ion)?', 'barricad(?:e|es|ed|ing)', 'in the way', 'clutter(?:ed)?',
           'piled (?:up )?(?:in front of|against|across)', 'stacked (?:up )?(?:in front of|against|across)',
           'in front of (?:the |an? )?(?:emergency |fire )?(?:exit|door|doorway|stairs|stairwell|staircase|escape)',
           'trip(?:ping)? hazards?',
           'across the (?:\w+ ){0,3}(?:floor|threshold|walkway|hallway|corridor|aisle|path|pathway|doorway|stairs|stairway|staircase|landing|steps|entrance|exit|passage|ramp|sidewalk|footpath|doors?|fire doors?|gates?)',
           'chained (?:across|shut|closed)',
-          '(?:lying|left|placed|lies|laid|stretched|strewn|spread|parked|propped|dumped|piled|stacked|sprawled|scattered|fallen|thrown|tipped) (?:across|over|against|in front of|in the middle of|blocking) (?:the |a )?(?:\w+ )?(?:walkway|hallway|corridor|aisle|path|pathway|doorway|stairs|footbridge|bridge|footpath|road|lane|track|pavement|sidewalk|cycle path|driveway|escalators?|travelators?|towpath|promenade|boardwalk|pier|jetty|bottom of the (?:stairs|escalator)|top of the (?:stairs|escalator)|stairway|staircase|landing|steps|entrance|exit|emergency exit|fire exit|fire doors?|doors?|passage|ramp|escape route|elevators?|lifts?|gates?|exits)',
+          '(?:lying|left|placed|lies|laid|stretched|strewn|spread|parked|propped|dumped|piled|stacked|sprawled|scattered|fallen|thrown|tipped|sitting|standing) (?:across|over|against|in front of|in the middle of|blocking) (?:the |a )?(?:\w+ ){0,2}(?:walkway|hallway|corridor|aisle|path|pathway|doorway|stairs|footbridge|bridge|footpath|road|lane|track|pavement|sidewalk|cycle path|driveway|escalators?|travelators?|towpath|promenade|boardwalk|pier|jetty|bottom of the (?:stairs|escalator)|top of the (?:stairs|escalator)|stairway|staircase|landing|steps|entrance|exit|emergency exit|fire exit|fire doors?|doors?|passage|ramp|escape route|elevators?|lifts?|gates?|exits)',
           '(?:cables?|cords?|wires?|hoses?) (?:\w+ )?(?:across|over|strewn|running across|on the floor)',
           'chained (?:shut|closed)', 'padlocked', 'locked (?:emergency|fire) (?:exit|door)', 'wedged', 'jammed',
           'left in the (?:middle|way)',
@@ -533,7 +533,7 @@ shared_place_words:
           'concourse', 'platform', 'gate', 'entrance', 'car park', 'parking', 'stairwell', 'reception']
 contained_debris:
   note: 'Debris inside a container ("a skip full of rubble") is waste, not a blocked route or a failing wall.'
-  regex: '\b(?:dumpsters?|bins?|skips?|containers?|trailers?|trucks?|wheelbarrows?|bags?|sacks?) (?:full of|filled with|loaded with|of)\b'
+  regex: '\b(?:dumpsters?|bins?|skips?|containers?|trailers?|trucks?|wheelbarrows?) (?:full of|filled with|loaded with|of)\b'
 
 # --- trash -----------------------------------------------------------------------------------------------
 trash:
@@ -591,7 +591,7 @@ animal_names:
 toy_blade:
   regex: '\b(?:butter|plastic|toy|rubber|wooden|foam|fake|prop|safety|cardboard|inflatable)\s+(?:\w+\s+)?(?:knife|knives|scissors|swords?|daggers?|blades?|axes?)'
 sport:
-  terms: ['balls?', 'game', 'match', 'pitch', 'batting', 'practice', 'cricket', 'softball', 'golf', 'hockey',
+  terms: ['(?:chop|split|cut)\w* (?:\w+ )?(?:wood|logs|firewood|kindling)', 'firewood', 'plumbers?', 'fixing', 'repairing', 'under (?:a|the) sink', 'balls?', 'game', 'match', 'pitch', 'batting', 'practice', 'cricket', 'softball', 'golf', 'hockey',
           'tennis',
           '(?:baseball|football|soccer|hockey|tennis|cricket|rugby) (?:players?|field|game|practice|diamond|pitch)',
           'team', 'league', 'tournament', 'drum(?:s|mer|ming)?', 'nails? into', 'piñata', 'pinata', 'gym(?:nasium)?',
@@ -630,7 +630,7 @@ medical_use:
           'into (?:a|the|his|her) (?:patient''?s?|arm|forearm|vein)', 'clinic', 'blood samples?', 'tourniquets?',
           'hcas?', 'phlebotomy', 'in (?:a|the|his|her) (?:patient''?s? )?(?:arm|forearm|vein|hand)', 'paramedics?']
 discarded:
-  terms: ['discarded', 'used (?:needle|syringe)s?', 'dropped', 'abandoned', 'on the (?:\w+ )?(?:floor|ground)',
+  terms: ['in the sand', 'on the beach', 'in (?:a|the) (?:playground|park|sandpit|sandbox)', 'discarded', 'used (?:needle|syringe)s?', 'dropped', 'abandoned', 'on the (?:\w+ )?(?:floor|ground)',
           'on (?:a|the) (?:bench|seat|pavement|sidewalk|grass)', 'in the (?:sandpit|sandbox|grass|toilets?)',
           'lying (?:around|about)', 'poking out', 'sticking out', 'overfill\w*', 'overflowing', 'spilling out']
 lying:
@@ -679,7 +679,7 @@ hot_work:
   terms: ['weld(?:er|ers|ing)?', 'grind(?:er|ers|ing)', 'angle grinder', 'cutting torch', 'blacksmith', 'forge',
           'plasma cutter']
 real_burning:
-  terms: ['flames?', 'fire', 'on fire', 'smoke', 'smoky', 'burning', 'ablaze', 'alight', 'caught fire', 'spreading']
+  terms: ['onto (?:a |the )?(?:pile of |heap of |stack of )?(?:cardboard|paper|rags|sawdust|boxes|wood shavings|packaging)', 'flames?', 'fire', 'on fire', 'smoke', 'smoky', 'burning', 'ablaze', 'alight', 'caught fire', 'spreading']
 stage_smoke:
   terms: ['(?:fog|smoke|haze|mist|bubble) machines?', 'dry ice', 'pyro(?:technics?)?', 'flame effects?',
           'flame (?:cannons?|jets?|projectors?)', 'fire[- ]?(?:breath\w*|danc\w*|juggl\w*|eat\w*|twirl\w*)',
@@ -720,3 +720,9 @@ replica_threat:
 reached_floor:
   note: 'an overflowing bin is a spill only once something reaches the floor'
   regex: '\b(?:floor|ground|puddle|pool|leak\w*)\b'
+debris_cleared:
+  note: 'sharp debris being dealt with (a spill word like "small" says nothing about a needle)'
+  terms: ['wet floor sign', 'caution sign', 'warning sign', '(?:safety |traffic |orange |yellow )?cones?', 'mopp(?:ed|ing)',
+          'being (?:cleaned|wiped|mopped|swept|cleared)', 'clean(?:s|ed|ing)? (?:it )?up', 'sweep(?:s|ing)? (?:it )?up',
+          'swept up', 'janitor', 'cleaner', 'custodian', 'dustpan', 'broom', 'roped off', 'cordoned off', 'taped off',
+          'sharps (?:bins?|containers?|box(?:es)?)']

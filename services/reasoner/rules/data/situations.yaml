@@ -289,7 +289,7 @@ exit_fastened:
 # --- someone who needs help soon -------------------------------------------------------------------------
 unwell:
   verbs: ['stagger', 'totter', 'vomit', 'retch', 'limp', 'hobble', 'wince', 'grimace']
-  words: ['dizzy', 'woozy', 'lightheaded', 'light-headed', 'unsteady', 'dazed', 'disoriented', 'disorientated',
+  words: ['head in her hands', 'head in his hands', 'head in their hands', 'dizzy', 'woozy', 'lightheaded', 'light-headed', 'unsteady', 'dazed', 'disoriented', 'disorientated',
           'being sick', 'throwing up', 'nauseous', 'feverish', 'clammy', 'unwell', 'poorly', 'nosebleed',
           'nose bleed', 'sprained', 'twisted ankle', 'grazed', 'bruised', 'doubled over', 'in pain', 'in agony',
           'holding his head', 'holding her head', 'holding his side', 'holding her side', 'pale and',
@@ -336,15 +336,17 @@ exit_clear:
 # --- something airborne coming from somewhere: smoke described without the word ---------------
 airborne:
   note: 'what a captioner calls smoke when it does not say smoke'
-  nouns: ['cloud', 'plume', 'haze', 'fume', 'vapour', 'vapor', 'column of', 'wisp', 'billow', 'pall']
+  nouns: ['cloud', 'plume', 'haze', 'fume', 'vapour', 'vapor', 'column of', 'wisp', 'billow', 'pall', 'fog']
   words: ['fumes', 'clouds']
 emerging:
   verbs: ['rise from', 'rise out of', 'rise up from', 'pour from', 'pour out of', 'billow from', 'billow out of',
           'stream from', 'stream out of', 'come from', 'come out of', 'drift from', 'drift out of', 'seep from',
           'seep out of', 'escape from', 'spill out of', 'curl from', 'curl up from', 'fill', 'hang over', 'hang in',
-          'spread through', 'spread across', 'blow out of', 'puff out of', 'gush from', 'issue from']
+          'spread through', 'spread across', 'blow out of', 'puff out of', 'gush from', 'issue from',
+          'leak from', 'leak out of', 'creep under', 'creep along']
   words: ['rising', 'billowing', 'pouring', 'filling', 'from the windows', 'from the window', 'from the roof',
-          'from the vent', 'from under the door']
+          'from the vent', 'from under the door', 'near the ceiling', 'under the ceiling',
+          'along the ceiling', 'hanging', 'hangs', 'seeping']
 airborne_dark:
   note: 'a colour or density that says burning'
   words: ['dark', 'black', 'grey', 'gray', 'thick', 'dense', 'acrid', 'brown', 'orange light', 'orange glow',
@@ -356,10 +358,14 @@ airborne_source:
           'room', 'corridor', 'hallway', 'stairwell', 'basement', 'warehouse', 'lab', 'laboratory', 'machine',
           'socket', 'bin', 'skip', 'upstairs', 'loft', 'attic', 'chimney', 'factory', 'ward', 'office', 'shed']
 airborne_natural:
-  note: 'clouds, mist and steam where they belong; dust and stage fog are not a fire'
+  note: 'clouds and mist where they belong, dust, sprays and stage fog: never a fire'
   words: ['sky', 'skies', 'mountain', 'mountains', 'horizon', 'sunset', 'sunrise', 'weather', 'rain cloud',
-          'storm cloud', 'storm clouds', 'rain clouds', 'breath', 'kettle', 'soup', 'coffee', 'tea', 'steam',
-          'steaming', 'shower', 'sauna', 'fog machine', 'smoke machine', 'haze machine', 'dry ice', 'stage',
-          'concert', 'dust', 'sand', 'flour', 'powder', 'confetti', 'bubbles', 'spray', 'sprinkler', 'mist',
-          'dawn', 'lake at', 'valley', 'sea', 'exhale', 'exhaling', 'vape', 'vaping', 'e-cigarette', 'incense',
-          'hot spring', 'geyser', 'waterfall', 'cooling tower', 'dry-ice', 'cappuccino', 'pot', 'pan of']
+          'storm cloud', 'storm clouds', 'rain clouds', 'breath', 'fog machine', 'smoke machine', 'haze machine',
+          'dry ice', 'dry-ice', 'stage', 'concert', 'dance floor', 'disco', 'nightclub', 'lasers',
+          'coloured lights', 'colored lights', 'strobe', 'dust', 'sand', 'flour', 'powder', 'confetti', 'bubbles', 'spray',
+          'sprinkler', 'mist', 'dawn', 'lake at', 'lake', 'river', 'field', 'fields', 'valley', 'sea', 'exhale',
+          'exhaling', 'vape', 'vaping', 'e-cigarette', 'incense', 'hot spring', 'geyser', 'waterfall',
+          'cooling tower']
+airborne_steam:
+  note: 'steam from cooking and washing: not smoke unless it is dark'
+  words: ['kettle', 'soup', 'coffee', 'tea', 'steam', 'steaming', 'shower', 'sauna', 'cappuccino', 'pot', 'pan of']

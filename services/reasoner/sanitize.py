@@ -5,7 +5,7 @@ Three defences, each testable on its own:
   so nothing in a caption can fake message boundaries or hide text from a reviewer;
 - `strip_quoted`: local reasoners ignore text the camera read off signs, screens and labels (quoted
   or introduced by "reading"/"saying"): a sign that says "all safe" is not evidence of safety;
-- `looks_like_injection` + the rule in `services.reasoner.guard`: when a caption carries
+- `looks_like_injection` + the rule in `services.reasoner.llm.guard`: when a caption carries
   instruction-like text, an LLM answer may never come out below the local triage.
 """
 

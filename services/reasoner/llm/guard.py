@@ -1,6 +1,6 @@
 """The rule that keeps an LLM answer honest against the local triage.
 
-Rule (tested in tests/reasoner/test_guard.py): when the caption or region caption carries
+Rule (tested in tests/reasoner/test_llm.py and test_sanitize.py): when the caption or region caption carries
 instruction-like text (`sanitize.looks_like_injection`), the LLM's final criticality may never be
 below the local triage's; if it is, the triage stands and the rationale says why. Without such
 text the LLM may lower the triage — that is its job (a toy gun, a knife on a cutting board).

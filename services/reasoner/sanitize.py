@@ -5,7 +5,7 @@ Three defences, each testable on its own:
   so nothing in a caption can fake message boundaries or hide text from a reviewer;
 - `strip_quoted`: local reasoners ignore text the camera read off signs, screens and labels (quoted
   or introduced by "reading"/"saying"): a sign that says "all safe" is not evidence of safety;
-- `looks_like_injection` + the rule in `services.reasoner.guard`: when a caption carries
+- `looks_like_injection` + the rule in `services.reasoner.llm.guard`: when a caption carries
   instruction-like text, an LLM answer may never come out below the local triage.
 """
 
@@ -80,9 +80,3 @@ def looks_like_injection(*texts: str | None) -> bool:
     """True when any text carries instruction-like content (aimed at a model, not a description)."""
     return any(t and _INJECTION.search(t) for t in texts)
 
-
-def quote_for_prompt(text: str | None) -> str:
-    """A value as a JSON string literal: quotes and backslashes escaped, so it cannot close the data block."""
-    import json
-
-    return json.dumps(clean_text(text or ""), ensure_ascii=False)

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 
 from fastapi import APIRouter, Request, Response
 
-from services.reasoner.guard import k_of
+from services.reasoner.llm.guard import k_of
 from services.reasoner.rules import RulesReasoner
 from services.reasoner.scene import SceneInput
 from services.reasoner.worker import deliver, event_for, llm_budget_s

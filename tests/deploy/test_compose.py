@@ -37,6 +37,7 @@ TLS_OVERLAY = REPO / "docker" / "compose.tls.yml"
 HEALTHCHECK = REPO / "docker" / "healthcheck.py"
 THIRD_PARTY = {"zenoh", "prometheus", "grafana", "mailpit", "ros2-bridge", "llm"}
 ROS2_PROFILE = {"ros2-bridge", "edge-ros2"}  # started only with `--profile ros2`
+LLM_PROFILE = {"llm"}  # started only with `--profile llm`
 # Variables that are not Sayso settings but are meant for the libraries underneath.
 NON_SAYSO_ENV = {"HF_HOME", "HF_HUB_OFFLINE"}
 SECRETS = {"SAYSO_API_TOKEN", "SAYSO_LLM_API_KEY", "SAYSO_SMTP_PASSWORD"}
@@ -70,7 +71,7 @@ def container_ports(service: dict[str, Any]) -> list[int]:
 
 def test_the_stack_has_the_router_four_services_and_the_observability_parts(compose: dict[str, Any]) -> None:
     assert set(compose["services"]) == {*SERVICES, *THIRD_PARTY, *ROS2_PROFILE}
-    assert {n for n, s in compose["services"].items() if s.get("profiles")} == ROS2_PROFILE
+    assert {n for n, s in compose["services"].items() if s.get("profiles")} == ROS2_PROFILE | LLM_PROFILE
     # docker-compose v1 rejects a top-level `name:`; `version:` is obsolete in v2.
     assert "name" not in compose and "version" not in compose
 

@@ -130,6 +130,7 @@ class SuppressionReason(StrEnum):
     INHIBITED = "inhibited"
     SILENCED = "silenced"
     SHED = "shed"
+    NOT_CONFIGURED = "not_configured"  # a recipient the decision names has no configured channel
 
 
 class Channel(StrEnum):
@@ -141,14 +142,15 @@ class Channel(StrEnum):
     EMAIL = "email"
     WEBHOOK = "webhook"
     API = "api"
-    CAP = "cap"
+    CAP = "cap"  # the CAP 1.2 document POSTed to the coordination endpoint
+    CAP_EMAIL = "cap_email"  # the CAP 1.2 document mailed to the coordination address
     NAV = "nav"  # nav/hazard to the robot's navigation stack (Algorithm 1); not a message
 
 
 CHANNELS_BY_RECIPIENT: dict[Recipient, tuple[Channel, ...]] = {
     Recipient.NEARBY: (Channel.SPEECH, Channel.VISUAL, Channel.ALARM),
     Recipient.REMOTE: (Channel.EMAIL, Channel.WEBHOOK),
-    Recipient.COORDINATION: (Channel.API, Channel.CAP),
+    Recipient.COORDINATION: (Channel.API, Channel.CAP, Channel.CAP_EMAIL),
 }
 
 
@@ -389,6 +391,9 @@ class Decision(Strict):
     # The deliveries the dispatcher created with this decision (set by the dispatcher; empty when
     # nothing was sent): what `?wait=true` waits for before it returns the observation document.
     delivery_ids: Annotated[list[SafeId], Field(max_length=64)] = []
+    # What this decision did not send, and why (cooldown, inhibited, silenced, not_configured): set by
+    # the dispatcher, so a caller sees that e.g. no remote channel is configured.
+    suppressed: Annotated[list[Suppression], Field(max_length=64)] = []
 
     @model_validator(mode="after")
     def _policy_holds(self) -> Decision:
@@ -425,7 +430,9 @@ class Delivery(Strict):
     target: Annotated[str, Field(max_length=500)] = ""  # address or URL, never a secret
     status: DeliveryStatus = DeliveryStatus.PENDING
     attempts: Annotated[int, Field(ge=0)] = 0
-    idempotency_key: Annotated[str, Field(min_length=1, max_length=200)]
+    # `<incident or zone-robot-zone>:<observation>:e<n>:<channel>[:renotify:<k>]`: up to ~240 characters
+    # with 64-character ids, so the bound leaves room (a longer key must never make a handler raise).
+    idempotency_key: Annotated[str, Field(min_length=1, max_length=400)]
     last_error: Annotated[str, Field(max_length=1000)] | None = None
     created_at: datetime = Field(default_factory=utcnow)
     updated_at: datetime = Field(default_factory=utcnow)
@@ -449,6 +456,7 @@ class Suppression(Strict):
     reason: SuppressionReason
     observation_id: SafeId
     channel: Channel | None = None
+    recipient: Recipient | None = None  # set for `not_configured`: the recipient nothing was routed to
     detail: Annotated[str, Field(max_length=500)] = ""
 
 

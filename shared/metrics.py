@@ -31,10 +31,23 @@ DELIVERIES = Counter(
     "sayso_deliveries_total", "Delivery attempts, by channel and outcome", ["channel", "status"]
 )
 SUPPRESSIONS = Counter(
-    "sayso_suppressions_total", "Deliveries not sent, by reason (cooldown, inhibited, silenced, shed)",
+    "sayso_suppressions_total",
+    "Deliveries not sent, by reason (cooldown, inhibited, silenced, shed, not_configured)",
     ["reason"],
 )
 QUEUE_DEPTH = Gauge("sayso_queue_depth", "Items waiting, by queue", ["queue"])
+DEAD_LETTERS = Counter(
+    "sayso_dead_letters_total",
+    "Deliveries given up, by channel and reason (refused, window, attempts, resolved, superseded, shed, "
+    "unroutable)",
+    ["channel", "reason"],
+)
+RETRY_WAITING = Gauge(
+    "sayso_delivery_retry_waiting", "Deliveries waiting for their next attempt time (backoff), by channel",
+    ["channel"],
+)
+REDRIVES = Counter("sayso_delivery_redrives_total", "Dead letters re-driven with POST /v1/deliveries/{id}/retry",
+                   ["channel"])
 MODEL_READY = Gauge("sayso_model_ready", "1 when a model is loaded and serving, else 0", ["model"])
 OBSERVATIONS = Counter("sayso_observations_total", "Observations by outcome at the edge", ["status"])
 REJECTED = Counter("sayso_rejected_total", "Requests rejected, by HTTP status", ["status"])

@@ -10,8 +10,10 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Literal
 
-from pydantic import Field, SecretStr
+from pydantic import Field, SecretStr, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
+
+from shared.contracts import Channel
 
 ZenohMode = Literal["peer", "client", "router"]
 ReasonerName = Literal["hybrid", "llm", "semantic", "rules", "baseline"]
@@ -21,7 +23,7 @@ class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="SAYSO_", extra="ignore", env_nested_delimiter=None)
 
     # --- latency budget (Eq. 14) ----------------------------------------------------------------
-    t_max_s: float = Field(20.0, gt=0, description="Latency budget T_max from capture to delivery")
+    t_max_s: float = Field(20.0, gt=0, le=86400, description="Latency budget T_max from capture to delivery")
 
     # --- HTTP ------------------------------------------------------------------------------------
     host: str = "127.0.0.1"
@@ -92,13 +94,29 @@ class Settings(BaseSettings):
 
     # --- dispatcher ------------------------------------------------------------------------------
     db_path: Path = Path("sayso.db")
-    cooldown_s: float = Field(120.0, ge=0, description="Repeats inside this fold into the incident")
-    renotify_s: float = Field(300.0, gt=0, description="Re-notify an unacknowledged High after this")
-    resolve_after_s: float = Field(600.0, gt=0, description="Resolve an incident not seen for this long")
-    queue_max: int = Field(1000, ge=1, description="Pending deliveries before Low is shed")
-    delivery_attempts: int = Field(5, ge=1)
-    delivery_backoff_s: float = Field(0.5, gt=0)
-    nav_avoid_s: float = Field(300.0, gt=0, description="How long navigation avoids a hazard zone")
+    cooldown_s: float = Field(120.0, ge=0, le=30 * 86400, description="Repeats inside this fold into the incident")
+    renotify_s: float = Field(300.0, gt=0, le=30 * 86400, description="Re-notify an unacknowledged High after this")
+    resolve_after_s: float = Field(
+        600.0, gt=0, le=30 * 86400, description="Resolve an incident not seen for this long"
+    )
+    queue_max: int = Field(1000, ge=1, description="Due deliveries waiting for a worker before Low is shed")
+    delivery_attempts: int | None = Field(
+        None, ge=1, description="Give up after this many attempts; unset: retry until the retry window ends"
+    )
+    delivery_backoff_s: float = Field(
+        0.5, gt=0, le=3600, description="First retry delay; doubled per failed attempt, with jitter"
+    )
+    delivery_backoff_max_s: float = Field(60.0, gt=0, le=86400, description="Longest delay between two attempts")
+    delivery_retry_window_s: float = Field(
+        86400.0, gt=0, le=30 * 86400,
+        description="How long a delivery is retried after it was created (its incident resolving by a "
+                    "no-hazard report ends it sooner)",
+    )
+    delivery_retry_windows: str = Field(
+        "", description="Per-channel retry windows in seconds, e.g. speech=600,email=172800; "
+                        "channels not named use SAYSO_DELIVERY_RETRY_WINDOW_S",
+    )
+    nav_avoid_s: float = Field(300.0, gt=0, le=30 * 86400, description="How long navigation avoids a hazard zone")
     smtp_host: str | None = None
     smtp_port: int = 25
     smtp_username: str | None = None
@@ -115,12 +133,46 @@ class Settings(BaseSettings):
     cap_sender: str = "sayso@localhost"
     tts: Literal["espeak-ng", "none"] = "espeak-ng"
     tts_voice: str = "en"
-    delivery_timeout_s: float = Field(5.0, gt=0, description="One delivery attempt's time limit")
+    delivery_timeout_s: float = Field(5.0, gt=0, le=3600, description="One delivery attempt's time limit")
     dispatch_workers: int = Field(2, ge=1, le=64, description="Concurrent sends per channel")
     db_sync_full: bool = Field(False, description="fsync every outbox commit (power-loss safe)")
 
     # --- logging ---------------------------------------------------------------------------------
     log_level: str = "INFO"
+
+    @field_validator("delivery_retry_windows")
+    @classmethod
+    def _check_retry_windows(cls, value: str) -> str:
+        parse_retry_windows(value)
+        return value
+
+    def retry_window_s(self, channel: str) -> float:
+        """The retry window of one channel: its entry in SAYSO_DELIVERY_RETRY_WINDOWS, else the default."""
+        return parse_retry_windows(self.delivery_retry_windows).get(channel, self.delivery_retry_window_s)
+
+
+CHANNEL_NAMES = tuple(c.value for c in Channel)
+MAX_RETRY_WINDOW_S = 30 * 86400
+
+
+def parse_retry_windows(value: str) -> dict[str, float]:
+    """`speech=600,email=172800` → {"speech": 600.0, "email": 172800.0}; a sentence for anything else."""
+    windows: dict[str, float] = {}
+    for item in (part.strip() for part in value.split(",")):
+        if not item:
+            continue
+        name, sep, seconds = item.partition("=")
+        name = name.strip()
+        if not sep or name not in CHANNEL_NAMES:
+            raise ValueError(f"{item!r} is not CHANNEL=SECONDS with CHANNEL one of {', '.join(CHANNEL_NAMES)}")
+        try:
+            window = float(seconds)
+        except ValueError:
+            raise ValueError(f"{item!r}: {seconds.strip()!r} is not a number of seconds") from None
+        if not 0 < window <= MAX_RETRY_WINDOW_S:  # also refuses NaN and infinity
+            raise ValueError(f"{item!r}: a retry window is more than 0 and at most {MAX_RETRY_WINDOW_S} s")
+        windows[name] = window
+    return windows
 
 
 @lru_cache(maxsize=1)

@@ -1,4 +1,5 @@
-"""The dispatcher's HTTP routes: incidents, acknowledgement, CAP, silences and the event stream."""
+"""The dispatcher's HTTP routes: incidents, acknowledgement, CAP, silences, the event stream, and
+(in `routes_deliveries.py`) re-driving a dead letter."""
 
 from __future__ import annotations
 
@@ -11,7 +12,8 @@ from fastapi.responses import StreamingResponse
 
 from services.dispatcher.cap import build_cap
 from services.dispatcher.engine import Dispatcher
-from services.dispatcher.store import IncidentRow
+from services.dispatcher.records import IncidentRow
+from services.dispatcher.routes_deliveries import build_deliveries_router
 from shared.contracts import IncidentState, Silence, SilenceRequest
 from shared.http import GUARDED, STREAMING, ApiError
 from shared.ids import InvalidId, check_id, new_id
@@ -132,4 +134,5 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
     outer = APIRouter()
     outer.include_router(router)
     outer.include_router(streams)
+    outer.include_router(build_deliveries_router(ready))
     return outer

@@ -1,58 +1,58 @@
-"""The dispatcher: assessments in, decisions, incidents and deliveries out.
+"""The dispatcher core: assessments in, decisions, incidents and deliveries out.
 
 `on_assessment` (the bus handler) applies the policy via `shared.decide.make_decision`, runs the
-admission stages and stores the decision with its pending deliveries before it returns, so the
-upstream acknowledgement means "stored". `on_observation` starts each observation's T_max clock;
-when it runs out, the fallback decision is delivered with `source: fallback`. A sweeper
-re-notifies unacknowledged High incidents and resolves those not seen for a while.
+admission pipeline and stores the decision with its pending deliveries before it returns, so the
+upstream acknowledgement means "stored". The T_max clock (`tmax.py`) starts at each observation and
+hands it to `fallback` when it runs out; the sweeper (`sweeper.py`) picks incidents to resolve or
+re-notify; the scheduler's workers send (`sending.py`). Every handler here is total: no value a
+contract accepts makes it raise (a raising handler would have its hand-off retried for ever).
 """
 
 from __future__ import annotations
 
 import asyncio
 import logging
+import random
 import time
-from datetime import datetime, timedelta
+from datetime import datetime
 from typing import Any
 
 import httpx
 
 from services.dispatcher.channels.base import Notifier
-from services.dispatcher.channels.coordination import ApiNotifier, CapNotifier
-from services.dispatcher.channels.email import EmailNotifier
-from services.dispatcher.channels.robot import TOPICS, RobotNotifier
 from services.dispatcher.channels.speech import EspeakSynth
-from services.dispatcher.channels.webhook import WebhookNotifier
 from services.dispatcher.clock import Clock, RealClock
 from services.dispatcher.events import EventHub
-from services.dispatcher.pipeline import (
-    Admission,
-    Plan,
-    admit,
-    build_sender,
-    deadline_for,
-    event_of,
-    new_delivery,
-    silence_stage,
+from services.dispatcher.fallback import fallback_event, fallback_phrases
+from services.dispatcher.notifiers import Deps, build_notifiers, build_synth
+from services.dispatcher.pipeline import RENOTIFY, admit, build_sender
+from services.dispatcher.records import (
+    STATE_CHANNELS,
+    DeliveryRow,
+    IncidentRow,
+    Note,
+    TriageAnnouncement,
+    Watch,
+    WatchState,
 )
+from services.dispatcher.retry import GiveUp, RetryPolicy
 from services.dispatcher.scheduler import Discipline, Scheduler
-from services.dispatcher.store import DeliveryRow, IncidentRow, Store, Watch
+from services.dispatcher.sending import give_up
+from services.dispatcher.stages.plan import Admission, AlarmMemory, Plan, PlanKind, event_of
+from services.dispatcher.store import Store
+from services.dispatcher.sweeper import Sweeper
+from services.dispatcher.timing import delivery_deadline, plus_seconds, seconds_between
+from services.dispatcher.tmax import TmaxClock
 from shared import metrics
 from shared.bus import Bus, Urgency
 from shared.contracts import (
-    CHANNELS_BY_RECIPIENT,
-    UNKNOWN_HAZARD,
-    Assessment,
     AssessmentEvent,
     Channel,
-    Context,
     Decision,
+    Delivery,
     DeliveryStatus,
-    Hazard,
     IncidentState,
-    Latency,
     Observation,
-    Recipient,
     Silence,
     Source,
     Suppression,
@@ -61,95 +61,45 @@ from shared.contracts import (
 from shared.decide import make_decision
 from shared.ids import new_id
 from shared.keys import Topic, key, robot_of
-from shared.policy import Feasibility, Level, TimeSensitivity
+from shared.policy import Level
 from shared.settings import Settings
 
 log = logging.getLogger("sayso.dispatcher")
 
-# ρ used for a fallback built from "the last known k" (inside that k's band of Eq. 8).
-RISK_FOR_LEVEL = {Level.LOW: 4.0, Level.MEDIUM: 6.0, Level.HIGH: 8.0}
-# Pre-formulated fallback alerts (the paper's "conservative pre-formulated alert"): fixed wording,
-# so their speech is rendered once at start-up and the fallback never waits for synthesis.
-UNKNOWN_MESSAGE = "Sayso could not assess in time what the robot sees here. Please check this area."
-LAST_KNOWN_MESSAGE = (
-    "Sayso could not assess this scene in time. The last alert here was {level}. Please check this area."
-)
 
+class RedriveRefused(Exception):
+    """`POST /v1/deliveries/{id}/retry` cannot re-drive this delivery: the HTTP status and why."""
 
-def fallback_phrases() -> list[tuple[str, float]]:
-    """(text, tone) of every pre-formulated fallback alert; tone = γ of its decision (Eq. 10)."""
-    phrases = [(UNKNOWN_MESSAGE, RISK_FOR_LEVEL[Level.MEDIUM])]
-    phrases += [(LAST_KNOWN_MESSAGE.format(level=k.value), RISK_FOR_LEVEL[k]) for k in Level]
-    return phrases
-
-
-def build_synth(settings: Settings) -> tuple[EspeakSynth | None, list[str]]:
-    if settings.tts != "espeak-ng":
-        return None, []
-    synth = EspeakSynth(settings.tts_voice)
-    if not synth.available():
-        return None, ["speech: espeak-ng is not installed; speech alerts carry text only (SAYSO_TTS=none)"]
-    return synth, []
-
-
-def build_notifiers(
-    settings: Settings, bus: Bus, clock: Clock, http: httpx.AsyncClient, synth: EspeakSynth | None
-) -> tuple[dict[Channel, Notifier], list[str]]:
-    """The channels that can work with these settings, and a sentence for each one that cannot."""
-    skipped: list[str] = []
-    notifiers: dict[Channel, Notifier] = {
-        ch: RobotNotifier(bus, ch, clock=clock, deadline_s=settings.delivery_timeout_s,
-                          nav_avoid_s=settings.nav_avoid_s, synth=synth if ch is Channel.SPEECH else None)
-        for ch in TOPICS
-    }
-    timeout = settings.delivery_timeout_s
-    if not settings.smtp_host:
-        skipped.append("email: SAYSO_SMTP_HOST not set")
-    elif not settings.email_remote_to:
-        skipped.append("email: SAYSO_EMAIL_REMOTE_TO not set")
-    else:
-        notifiers[Channel.EMAIL] = EmailNotifier(settings, settings.email_remote_to)
-    if settings.webhook_remote_url:
-        notifiers[Channel.WEBHOOK] = WebhookNotifier(http, settings.webhook_remote_url, timeout,
-                                                     secret=settings.webhook_secret)
-    else:
-        skipped.append("webhook: SAYSO_WEBHOOK_REMOTE_URL not set")
-    if settings.coordination_url:
-        notifiers[Channel.API] = ApiNotifier(http, settings.coordination_url, timeout)
-    else:
-        skipped.append("api: SAYSO_COORDINATION_URL not set")
-    cap_email = (EmailNotifier(settings, settings.email_coordination_to, with_cap=True)
-                 if settings.smtp_host and settings.email_coordination_to else None)
-    if settings.coordination_url or cap_email:
-        notifiers[Channel.CAP] = CapNotifier(http, settings.coordination_url, cap_email, timeout)
-    else:
-        skipped.append("cap: neither SAYSO_COORDINATION_URL nor SMTP with SAYSO_EMAIL_COORDINATION_TO set")
-    return notifiers, skipped
+    def __init__(self, status: int, message: str) -> None:
+        super().__init__(message)
+        self.status = status
 
 
 class Dispatcher:
     def __init__(
-        self, settings: Settings, bus: Bus, *, clock: Clock | None = None, discipline: Discipline = "priority"
+        self, settings: Settings, bus: Bus, *, clock: Clock | None = None, discipline: Discipline = "priority",
+        rng: random.Random | None = None,
     ) -> None:
         self.settings = settings
         self.bus = bus
         self.clock: Clock = clock or RealClock()
         self.events = EventHub(max_clients=settings.max_event_streams)
         self.discipline = discipline
+        self.policy = RetryPolicy.from_settings(settings, rng)
         self._store: Store | None = None
         self._http: httpx.AsyncClient | None = None
         self.notifiers: dict[Channel, Notifier] = {}
         self.skipped: list[str] = []
         self.scheduler: Scheduler | None = None
-        self._timers: dict[str, asyncio.Task[None]] = {}
-        self._sweeper: asyncio.Task[None] | None = None
+        self.tmax: TmaxClock | None = None
+        self.sweeper: Sweeper | None = None
         self._silences: list[Silence] = []
         self.synth: EspeakSynth | None = None
         self._warming: asyncio.Task[None] | None = None
+        self.alarm = AlarmMemory()
         # decision_id → (monotonic time it was stored, seconds its stages took before): for T_comm
         # and T_total of Eq. 14, observed when the decision's first delivery is confirmed.
         self._first_delivery: dict[str, tuple[float, float | None]] = {}
-        self._alarm_off: dict[tuple[str, str], bool] = {}  # (robot, zone) → alarm known to be off
 
     # -- lifecycle --------------------------------------------------------------------------------
 
@@ -165,39 +115,48 @@ class Dispatcher:
 
     async def start(self) -> None:
         s = self.settings
-        self._store = Store(s.db_path, sync_full=s.db_sync_full)
+        self._store = store = Store(s.db_path, sync_full=s.db_sync_full)
         self._http = httpx.AsyncClient()
         self.synth, tts_problems = build_synth(s)
-        self.notifiers, self.skipped = build_notifiers(s, self.bus, self.clock, self._http, self.synth)
-        self.skipped = tts_problems + self.skipped
-        send = build_sender(self.store, self.notifiers, self.clock, attempts=s.delivery_attempts,
-                            backoff_s=s.delivery_backoff_s, cap_sender=s.cap_sender, on_change=self._changed)
-        self.scheduler = Scheduler(send, self._shed, max_queued=s.queue_max, workers=s.dispatch_workers,
-                                   discipline=self.discipline)
-        self._silences = [Silence.model_validate_json(doc) for doc in self.store.silences()]
-        # Resume: everything the last process stored but did not finish, with the same keys.
-        pending = self.store.unfinished_deliveries()
-        for row in pending:
-            if row.delivery.channel in self.notifiers:
-                await self.scheduler.push(row)
-            else:
-                self._finish_unroutable(row)
-        if pending:
-            log.info("resuming %d pending deliveries from %s", len(pending), s.db_path)
-        for watch in self.store.waiting_watches():
-            self._arm(watch)
+        self.notifiers, skipped = build_notifiers(Deps(s, self.bus, self.clock, self._http, self.synth))
+        self.skipped = tts_problems + skipped
+        send = build_sender(store, self.notifiers, self.clock, policy=self.policy, cap_sender=s.cap_sender,
+                            on_change=self._changed)
+        self.scheduler = Scheduler(
+            send, self._shed, clock=self.clock, max_queued=s.queue_max, workers=s.dispatch_workers,
+            workers_for=lambda ch: 1 if ch in STATE_CHANNELS else s.dispatch_workers, discipline=self.discipline)
+        self._silences = [Silence.model_validate_json(doc) for doc in store.silences()]
+        await self._resume()
+        self.tmax = TmaxClock(store, self.clock, s.t_max_s, self.fallback)
+        self.tmax.start()
         self.scheduler.start()
-        loop = asyncio.get_running_loop()
-        self._sweeper = loop.create_task(self._sweep_forever())
+        self.sweeper = Sweeper(self, self.clock, s)
+        self.sweeper.start()
         if self.synth is not None:
-            self._warming = loop.create_task(self.synth.warm(fallback_phrases()))
+            self._warming = asyncio.get_running_loop().create_task(self.synth.warm(fallback_phrases()))
+
+    async def _resume(self) -> None:
+        """Everything the last process stored but did not finish: its schedule continues by time (a
+        delivery due while the process was down is tried once now, then backs off as before)."""
+        assert self.scheduler is not None
+        now, pending = self.clock.now(), self.store.unfinished_deliveries()
+        for row in pending:
+            if row.delivery.channel not in self.notifiers:
+                self._give_up(row, GiveUp.UNROUTABLE, f"channel {row.delivery.channel.value} is no longer configured")
+            elif now >= self.policy.window_end(row):
+                self._give_up(row, GiveUp.WINDOW, "its retry window ended while the dispatcher was not running")
+            else:
+                await self.scheduler.push(row, due=row.next_attempt_at)
+        if pending:
+            log.info("resuming %d pending deliveries from %s", len(pending), self.settings.db_path)
 
     async def stop(self) -> None:
-        background = [t for t in (self._sweeper, self._warming) if t is not None]
-        for task in [*self._timers.values(), *background]:
-            task.cancel()
-        await asyncio.gather(*self._timers.values(), *background, return_exceptions=True)
-        self._timers.clear()
+        for part in (self.sweeper, self.tmax):
+            if part is not None:
+                await part.stop()
+        if self._warming is not None:
+            self._warming.cancel()
+            await asyncio.gather(self._warming, return_exceptions=True)
         if self.scheduler is not None:
             await self.scheduler.stop()
         if self._http is not None:
@@ -209,16 +168,8 @@ class Dispatcher:
     # -- bus handlers -----------------------------------------------------------------------------
 
     async def on_observation(self, obs: Observation, key_expr: str) -> None:
-        """Start the T_max clock at capture: now, minus what the edge spent before publishing."""
-        if not self.started or self.store.watch(obs.observation_id) is not None:
-            return
-        spent = (obs.latency.camera_s or 0.0) + (obs.latency.heatmap_s or 0.0)
-        deadline = self.clock.now() + timedelta(seconds=self.settings.t_max_s - spent)
-        watch = Watch(obs.observation_id, obs.robot_id, obs.context.zone, deadline, "waiting",
-                      {"context": obs.context.model_dump(mode="json"), "captured_at": obs.captured_at.isoformat(),
-                       "caption": obs.caption or "", "latency": obs.latency.model_dump(mode="json")}, None)
-        self.store.save_watch(watch)
-        self._arm(watch)
+        if self.started and self.tmax is not None:
+            self.tmax.observe(obs)
 
     async def on_assessment(self, event: AssessmentEvent, key_expr: str) -> None:
         """Store the decision and its pending deliveries, then return (the bus then acknowledges)."""
@@ -229,194 +180,110 @@ class Dispatcher:
 
     async def accept(self, event: AssessmentEvent) -> Decision | None:
         """The dispatcher's entry point for one assessment (final or hybrid triage)."""
+        assert self.tmax is not None
         watch = self.store.watch(event.observation_id)
         if not event.dispatch:
             return None
         if not event.final:
             if make_decision(event).criticality >= Level.HIGH:
-                self._settle_watch(watch, "decided")
-                decided = await self._dispatch(event)
-                self._remember_triage(event, watch, decided)
+                self.tmax.settle(watch, WatchState.DECIDED)
+                decided = await self.dispatch(event)
+                self.tmax.remember_triage(event, watch, decided)
                 return decided
-            # Hold a lower triage as fallback material until the final answer or T_max.
-            if watch is None:
-                spent = event.latency.with_total().total_s or 0.0
-                deadline = self.clock.now() + timedelta(seconds=max(0.0, self.settings.t_max_s - spent))
-                watch = Watch(event.observation_id, event.robot_id, event.context.zone, deadline, "waiting",
-                              {"context": event.context.model_dump(mode="json"),
-                               "captured_at": event.captured_at.isoformat(), "caption": event.caption,
-                               "latency": event.latency.model_dump(mode="json")}, None)
-                self._arm(watch)
-            if watch.state == "waiting":
-                watch.triage = event.model_dump(mode="json")
-                self.store.save_watch(watch)
-                return None
-            return None  # already decided or fell back: a triage adds nothing
+            self.tmax.hold(event, watch)
+            return None
         late_after: Level | None = None
         supersede: str | None = None
-        if watch is not None and watch.state == "fallback":
-            late_after = Level(watch.doc["fallback_criticality"])
-            supersede = watch.doc.get("fallback_incident")
-        self._settle_watch(watch, "decided")
-        triage = watch.doc.get("triage_announced") if watch is not None else None
-        return await self._dispatch(event, late_after=late_after, supersede=supersede, triage=triage)
+        if watch is not None and watch.state is WatchState.FALLBACK:
+            late_after, supersede = watch.fallback_criticality, watch.fallback_incident
+        self.tmax.settle(watch, WatchState.DECIDED)
+        triage = watch.triage_announced if watch is not None else None
+        return await self.dispatch(event, late_after=late_after, supersede=supersede, triage=triage)
 
-    def _remember_triage(self, event: AssessmentEvent, watch: Watch | None, decided: Decision) -> None:
-        """A High triage went out at once: note its incident and deliveries under the observation, so
-        the final answer for it is filed as the same announcement (`_dispatch(triage=...)`)."""
-        announced = {"incident_id": decided.incident_id, "delivery_ids": list(decided.delivery_ids)}
-        if watch is None:  # POST /v1/assessments: no observation, so no T_max clock was started
-            watch = Watch(event.observation_id, event.robot_id, event.context.zone,
-                          self.clock.now() + timedelta(seconds=self.settings.t_max_s), "decided",
-                          {"context": event.context.model_dump(mode="json"),
-                           "captured_at": event.captured_at.isoformat(), "caption": event.caption,
-                           "latency": event.latency.model_dump(mode="json")}, None)
-        watch.doc["triage_announced"] = announced
-        self.store.save_watch(watch)
+    # -- the T_max fallback -----------------------------------------------------------------------
 
-    def _settle_watch(self, watch: Watch | None, state: str) -> None:
-        if watch is None:
-            return
-        timer = self._timers.pop(watch.observation_id, None)
-        if timer is not None and timer is not asyncio.current_task():
-            timer.cancel()
-        if watch.state == "waiting":
-            watch.state = state
-            self.store.save_watch(watch)
-
-    # -- the T_max clock --------------------------------------------------------------------------
-
-    def _arm(self, watch: Watch) -> None:
-        if watch.observation_id in self._timers:
-            return
-
-        async def expire() -> None:
-            await self.clock.sleep_until(watch.deadline)
-            self._timers.pop(watch.observation_id, None)
-            try:
-                await self._fallback(watch.observation_id)
-            except Exception:
-                log.exception("T_max fallback for %s failed", watch.observation_id)
-
-        self._timers[watch.observation_id] = asyncio.get_running_loop().create_task(expire())
-
-    async def _fallback(self, observation_id: str) -> None:
+    async def fallback(self, observation_id: str) -> None:
         watch = self.store.watch(observation_id)
-        if watch is None or watch.state != "waiting":
+        if watch is None or watch.state is not WatchState.WAITING:
             return
-        if watch.triage is not None:
-            event, reason = AssessmentEvent.model_validate(watch.triage), "triage"
-        else:
-            event, reason = self._fallback_event(watch)
+        event, reason = fallback_event(watch, self.store)
         metrics.FALLBACKS.labels(reason=reason).inc()
         # The clock started at capture (the deadline is capture + T_max): the fallback's latency is the
         # whole wait, not the few stages that ran before it (or the held triage's own latency).
-        elapsed = self.settings.t_max_s + (self.clock.now() - watch.deadline).total_seconds()
-        decision = await self._dispatch(event, source=Source.FALLBACK, note="fallback", watch=watch,
-                                        elapsed_s=max(0.0, elapsed))
+        elapsed = self.settings.t_max_s + seconds_between(watch.deadline, self.clock.now())
+        decision = await self.dispatch(event, source=Source.FALLBACK, note=Note.FALLBACK, watch=watch,
+                                       elapsed_s=max(0.0, elapsed))
         log.info("T_max passed for %s: fallback (%s) %s %s", observation_id, reason,
                  decision.criticality.value, decision.hazard)
-
-    def _fallback_event(self, watch: Watch) -> tuple[AssessmentEvent, str]:
-        """No triage: the last known k for the robot and zone, else a Medium "could not assess"."""
-        last = self.store.last_hazard_decision(watch.robot_id, watch.zone)
-        if last is not None:
-            level, tau, phi, reason = last.criticality, TimeSensitivity.SOON, Feasibility.POC, "last_known"
-            message = LAST_KNOWN_MESSAGE.format(level=level.value)
-        else:
-            level, tau, phi, reason = Level.MEDIUM, TimeSensitivity.SOON, Feasibility.POC, "unknown"
-            message = UNKNOWN_MESSAGE
-        rationale = (f"T_max fallback: no assessment in time; last known k in zone {watch.zone} was "
-                     f"{last.criticality.value} ({last.hazard})" if last else
-                     "T_max fallback: no assessment in time and nothing known about this zone")
-        event = AssessmentEvent(
-            observation_id=watch.observation_id, robot_id=watch.robot_id,
-            context=Context.model_validate(watch.doc["context"]),
-            captured_at=datetime.fromisoformat(watch.doc["captured_at"]),
-            assessment=Assessment(hazard=UNKNOWN_HAZARD, criticality_level=level, time_sensitivity=tau,
-                                  feasibility=phi, risk_score=RISK_FOR_LEVEL[level], message=message,
-                                  rationale=rationale),
-            source=Source.FALLBACK, caption=watch.doc.get("caption", ""),
-            latency=Latency.model_validate(watch.doc.get("latency", {})),
-        )
-        return event, reason
 
     # -- decisions → incidents → deliveries ---------------------------------------------------------
 
     def _admission(self) -> Admission:
-        return Admission(self.store, self.settings.cooldown_s, frozenset(self.notifiers), self.active_silences)
+        return Admission(self.store, self.settings.cooldown_s, frozenset(self.notifiers), self.active_silences,
+                         self.alarm)
 
-    async def _dispatch(
-        self, event: AssessmentEvent, *, source: Source | None = None, note: str = "announce",
+    async def dispatch(
+        self, event: AssessmentEvent, *, source: Source | None = None, note: Note = Note.ANNOUNCE,
         late_after: Level | None = None, supersede: str | None = None, watch: Watch | None = None,
-        elapsed_s: float | None = None, triage: dict[str, Any] | None = None,
+        elapsed_s: float | None = None, triage: TriageAnnouncement | None = None,
     ) -> Decision:
         now = self.clock.now()
         decision = make_decision(event, source=source)
         if elapsed_s is not None:  # T_total measured by the clock, not summed from stages (the fallback)
             decision.latency = decision.latency.model_copy(update={"total_s": round(elapsed_s, 6)})
-        plan = admit(Plan(decision, now, late_after=late_after, note=note,
-                          announced_by_triage=triage.get("incident_id") if triage else None), self._admission())
-        self._track_alarm(plan)
+        plan = admit(Plan(decision, now, late_after=late_after, note=note, supersede=supersede,
+                          announced_by_triage=triage.incident_id if triage else None), self._admission())
         if plan.incident is not None:
             decision.incident_id = plan.incident.incident.incident_id
             plan.incident.incident.suppressed.extend(plan.suppressed)
-        if supersede and plan.incident is not None and supersede != plan.incident.incident.incident_id:
-            old = self.store.incident(supersede)
-            if old is not None and old.incident.hazard == UNKNOWN_HAZARD and \
-                    old.incident.state is not IncidentState.RESOLVED:
-                old.incident.state, old.incident.updated_at = IncidentState.RESOLVED, now
-                old.incident.history.append(event_of(plan, "resolved", False,
-                                                     f"superseded by the late assessment: {decision.hazard}"))
-                plan.resolved.append(old)
+        decision.suppressed = list(plan.suppressed)
         decision_id = new_id()
-        rows: list[DeliveryRow] = []
-        event_no = len(plan.incident.incident.history) - 1 if plan.incident else 0
-        deadline = deadline_for(decision, self.settings.t_max_s, now)
         with self.store.transaction():
-            for touched in ([plan.incident] if plan.incident else []) + plan.resolved:
-                self.store.save_incident(touched)
-            for channel, recipient in plan.routes:
-                row = new_delivery(plan, channel, recipient, self.notifiers[channel].target(), event_no,
-                                   decision_id, deadline)
-                if self.store.add_delivery(row):
-                    rows.append(row)
-            # The decision names its deliveries, so an observer (the edge's ?wait=true) knows what to wait for;
-            # a final answer that confirms its triage's announcement names the triage's.
+            rows, retired = self._store_plan(plan, decision_id, delivery_deadline(decision.captured_at, now,
+                                                                                  self.settings.t_max_s))
+            # The decision names its deliveries, so an observer (the edge's ?wait=true) knows what to wait
+            # for; a final answer that confirms its triage's announcement names the triage's.
             decision.delivery_ids = [r.delivery.delivery_id for r in rows]
             if plan.confirms_triage and triage is not None:
-                decision.delivery_ids = [str(i) for i in triage.get("delivery_ids", [])]
+                decision.delivery_ids = list(triage.delivery_ids)
             self.store.add_decision(decision_id, decision, event.overlay_jpeg, now)
             if watch is not None:
-                watch.state = "fallback"
-                watch.doc["fallback_criticality"] = decision.criticality.value
-                watch.doc["fallback_incident"] = decision.incident_id
+                watch.state = WatchState.FALLBACK
+                watch.fallback_criticality, watch.fallback_incident = decision.criticality, decision.incident_id
                 self.store.save_watch(watch)
         if rows:
             self._first_delivery[decision_id] = (time.monotonic(), decision.latency.total_s)
             if len(self._first_delivery) > 10_000:  # decisions whose deliveries all failed
                 del self._first_delivery[next(iter(self._first_delivery))]
-        self._announce(decision, plan, rows)
-        assert self.scheduler is not None
-        for row in rows:
-            await self.scheduler.push(row)
+        self._announce(decision, plan)
+        await self._queue(rows, retired)
         return decision
 
-    def _track_alarm(self, plan: Plan) -> None:
-        """Algorithm 1 resets the zone's alarm on every "no hazard": send the reset unless this process
-        already knows the alarm there is off (so a robot reporting a clear zone each frame costs nothing)."""
-        d = plan.decision
-        zone = (d.robot_id, d.zone)
-        routed = {c for c, _ in plan.routes}
-        if d.hazard == Hazard.NONE:
-            known_off = self._alarm_off.get(zone) is True
-            if Channel.ALARM not in routed and not known_off and Channel.ALARM in self.notifiers:
-                plan.routes.append((Channel.ALARM, Recipient.NEARBY))
-            self._alarm_off[zone] = True
-        elif Channel.ALARM in routed:
-            self._alarm_off[zone] = False
+    def _store_plan(self, plan: Plan, decision_id: str, deadline: datetime) -> tuple[list[DeliveryRow],
+                                                                                      list[DeliveryRow]]:
+        """Inside the caller's transaction: the incidents the plan touched, the deliveries it retires
+        (dead-lettered) and the new ones (stored pending). Returns (new, retired)."""
+        for touched in ([plan.incident] if plan.incident else []) + plan.resolved:
+            self.store.save_incident(touched)
+        retired = [r.row for r in plan.retire if give_up(self.store, r.row, r.reason, r.detail, plan.now)]
+        rows: list[DeliveryRow] = []
+        for channel, recipient in plan.routes:
+            row = plan.delivery(channel, recipient, self.notifiers[channel].target(), decision_id, deadline,
+                                retry_until=plus_seconds(plan.now, self.settings.retry_window_s(channel.value)))
+            if self.store.add_delivery(row):
+                rows.append(row)
+        return rows, retired
 
-    def _announce(self, decision: Decision, plan: Plan, rows: list[DeliveryRow]) -> None:
+    async def _queue(self, rows: list[DeliveryRow], retired: list[DeliveryRow]) -> None:
+        assert self.scheduler is not None
+        if retired:
+            self.scheduler.discard({r.delivery.delivery_id for r in retired})
+        for row in retired + rows:
+            self._changed(row)
+        for row in rows:
+            await self.scheduler.push(row)
+
+    def _announce(self, decision: Decision, plan: Plan) -> None:
         metrics.DECISIONS.labels(criticality=decision.criticality.value, source=decision.source.value).inc()
         try:
             self.bus.publish(key(decision.robot_id, Topic.DECISION), decision,
@@ -426,11 +293,9 @@ class Dispatcher:
         self.events.publish("decision", decision.model_dump(mode="json"))
         changed = [plan.incident] if plan.incident and not plan.confirms_triage else []
         for touched in changed + plan.resolved:
-            kind = touched.incident.history[-1].kind if touched.incident.history else plan.kind
+            kind = touched.incident.history[-1].kind if touched.incident.history else plan.kind.value
             metrics.INCIDENTS.labels(kind=kind).inc()
             self.events.publish("incident", {"kind": kind, **touched.incident.model_dump(mode="json")})
-        for row in rows:
-            self._changed(row)
 
     def _changed(self, row: DeliveryRow) -> None:
         d = row.delivery
@@ -446,13 +311,19 @@ class Dispatcher:
             log.debug("could not publish delivery %s: %s", d.delivery_id, exc)
         self.events.publish("delivery", d.model_dump(mode="json"))
 
+    def _give_up(self, row: DeliveryRow, reason: GiveUp, detail: str) -> bool:
+        if give_up(self.store, row, reason, detail, self.clock.now()):
+            self._changed(row)
+            return True
+        return False
+
     def _shed(self, row: DeliveryRow) -> None:
         """Overload: this delivery is not sent. Say so in the delivery, the incident and a metric."""
         d = row.delivery
-        d.status, d.updated_at = DeliveryStatus.DEAD_LETTER, self.clock.now()
-        d.last_error = "shed: the delivery queue was full and this was the least urgent item"
         with self.store.transaction():
-            self.store.update_delivery(d)
+            if not give_up(self.store, row, GiveUp.SHED,
+                           "the delivery queue was full and this was the least urgent item", self.clock.now()):
+                return
             inc = self.store.incident(d.incident_id) if d.incident_id else None
             if inc is not None:
                 inc.incident.suppressed.append(Suppression(
@@ -462,11 +333,35 @@ class Dispatcher:
         metrics.SUPPRESSIONS.labels(reason=SuppressionReason.SHED.value).inc()
         self._changed(row)
 
-    def _finish_unroutable(self, row: DeliveryRow) -> None:
+    # -- re-driving a dead letter -------------------------------------------------------------------
+
+    async def redrive(self, delivery_id: str) -> Delivery:
+        """Send a dead-lettered delivery again, with the same idempotency key, in a new retry window."""
+        row = self.store.delivery(delivery_id)
+        if row is None:
+            raise RedriveRefused(404, f"No delivery {delivery_id!r}; an incident's deliveries are listed in "
+                                      "GET /v1/incidents/{id}.")
         d = row.delivery
-        d.status, d.updated_at = DeliveryStatus.DEAD_LETTER, self.clock.now()
-        d.last_error = f"channel {d.channel.value} is no longer configured"
-        self.store.update_delivery(d)
+        if d.status is not DeliveryStatus.DEAD_LETTER:
+            raise RedriveRefused(409, f"Delivery {delivery_id} is {d.status.value}, not dead_letter; only a "
+                                      "dead-lettered delivery can be re-driven (a pending or retrying one is "
+                                      "retried by itself).")
+        if d.channel not in self.notifiers:
+            raise RedriveRefused(409, f"Delivery {delivery_id} is for channel {d.channel.value}, which is not "
+                                      "configured now (see GET /readyz); configure it, restart, then retry.")
+        now = self.clock.now()
+        d.status, d.last_error, d.updated_at = DeliveryStatus.PENDING, None, now
+        row.next_attempt_at, row.base_attempts = now, d.attempts
+        row.retry_until = plus_seconds(now, self.policy.window_s(row))
+        if not self.store.redrive(row):
+            raise RedriveRefused(409, f"Delivery {delivery_id} changed while it was being re-driven; "
+                                      "look at it again (GET /v1/incidents/{id}).")
+        metrics.REDRIVES.labels(channel=d.channel.value).inc()
+        log.info("delivery %s (%s) on %s re-driven", delivery_id, d.idempotency_key, d.channel.value)
+        self._changed(row)
+        assert self.scheduler is not None
+        await self.scheduler.push(row)
+        return d
 
     # -- acknowledgement, re-notification, resolution -----------------------------------------------
 
@@ -478,42 +373,23 @@ class Dispatcher:
         metrics.INCIDENTS.labels(kind="acknowledged").inc()
         return row
 
-    async def _sweep_forever(self) -> None:
-        s = self.settings
-        interval = min(max(min(s.renotify_s, s.resolve_after_s, 30.0) / 4, 0.05), 30.0)
-        while True:
-            await self.clock.sleep(interval)
-            try:
-                await self.sweep()
-            except Exception:
-                log.exception("incident sweep failed")
-
     async def sweep(self) -> None:
-        now, s = self.clock.now(), self.settings
-        # A late answer more than resolve_after_s after its deadline is treated as a fresh one.
-        self.store.forget_watches(now - timedelta(seconds=s.resolve_after_s))
-        for row in self.store.active_incidents():
-            inc = row.incident
-            if (now - row.last_seen_at).total_seconds() >= s.resolve_after_s:
-                await self._resolve_stale(row, now)
-            elif (inc.criticality is Level.HIGH and inc.state is IncidentState.OPEN
-                  and (now - row.announced_at).total_seconds() >= s.renotify_s):
-                await self._renotify(row, now)
+        assert self.sweeper is not None
+        await self.sweeper.sweep()
 
-    async def _resolve_stale(self, row: IncidentRow, now: datetime) -> None:
+    async def resolve_stale(self, row: IncidentRow, now: datetime) -> None:
         found = self.store.latest_decision(row.incident.incident_id)
         if found is None:
             return
-        _, decision = found
-        plan = Plan(decision, now)
+        plan = Plan(found[1], now)
         row.incident.state, row.incident.updated_at = IncidentState.RESOLVED, now
-        row.incident.history.append(event_of(plan, "resolved", False,
+        row.incident.history.append(event_of(plan, PlanKind.RESOLVED, False,
                                              f"not seen for {self.settings.resolve_after_s:g}s"))
         self.store.save_incident(row)
         metrics.INCIDENTS.labels(kind="resolved").inc()
         self.events.publish("incident", {"kind": "resolved", **row.incident.model_dump(mode="json")})
 
-    async def _renotify(self, row: IncidentRow, now: datetime) -> None:
+    async def renotify(self, row: IncidentRow, now: datetime) -> None:
         """An unacknowledged High: remind remote and coordination again, numbered, until acknowledged."""
         found = self.store.latest_decision(row.incident.incident_id)
         if found is None:
@@ -521,30 +397,19 @@ class Dispatcher:
         decision_id, decision = found
         row.renotified += 1
         row.announced_at = now
-        plan = Plan(decision, now, incident=row, kind="update", note=f"renotify:{row.renotified}")
-        waited = (now - row.incident.opened_at).total_seconds()
-        row.incident.history.append(event_of(plan, "update", True,
-                                             f"re-notified ({row.renotified}): unacknowledged for {waited:.0f}s"))
+        plan = Plan(decision, now, incident=row, kind=PlanKind.UPDATE, note=Note.RENOTIFY, reminder=row.renotified)
+        waited = seconds_between(row.incident.opened_at, now)
+        plan.entry = event_of(plan, PlanKind.UPDATE, True, f"re-notified ({row.renotified}): unacknowledged for "
+                                                             f"{waited:.0f}s")
+        row.incident.history.append(plan.entry)
         row.incident.updated_at = now
-        plan.routes = [(ch, rcp) for rcp in (Recipient.REMOTE, Recipient.COORDINATION)
-                       for ch in CHANNELS_BY_RECIPIENT[rcp] if ch in self.notifiers]
-        plan = silence_stage(plan, self._admission())
+        plan = admit(plan, self._admission(), RENOTIFY)
         row.incident.suppressed.extend(plan.suppressed)
-        event_no = len(row.incident.history) - 1
-        rows: list[DeliveryRow] = []
         with self.store.transaction():
-            self.store.save_incident(row)
-            for channel, recipient in plan.routes:
-                d = new_delivery(plan, channel, recipient, self.notifiers[channel].target(), event_no,
-                                 decision_id, now + timedelta(seconds=self.settings.t_max_s))
-                if self.store.add_delivery(d):
-                    rows.append(d)
+            rows, retired = self._store_plan(plan, decision_id, plus_seconds(now, self.settings.t_max_s))
         metrics.INCIDENTS.labels(kind="renotify").inc()
         self.events.publish("incident", {"kind": "renotify", **row.incident.model_dump(mode="json")})
-        for d in rows:
-            self._changed(d)
-            assert self.scheduler is not None
-            await self.scheduler.push(d)
+        await self._queue(rows, retired)
 
     # -- silences ---------------------------------------------------------------------------------
 

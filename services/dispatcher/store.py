@@ -1,24 +1,26 @@
 """The durable outbox: decisions, incidents, deliveries, attempts, silences and T_max watches in
-SQLite (WAL).
+SQLite (WAL). All the dispatcher's SQL lives here, behind narrow methods (a PostgreSQL backend can
+implement the same ones).
 
 A decision and its pending deliveries are written in one transaction before the bus handler returns,
-so the upstream acknowledgement means "stored". After a crash (kill -9) every delivery that is not
-`delivered` or `dead_letter` is loaded again and sent with the same idempotency key.
+so the upstream acknowledgement means "stored". Each delivery carries its schedule (`next_attempt_at`,
+`retry_until`), so after a crash (kill -9) every delivery that is not `delivered` or `dead_letter` is
+loaded again and its retries continue by time, with the same idempotency key.
 WAL with synchronous=NORMAL survives a process crash; SAYSO_DB_SYNC_FULL adds fsync per commit for
-power loss.
+power loss. `PRAGMA user_version` is the schema version; older files are migrated on open.
 """
 
 from __future__ import annotations
 
 import json
 import sqlite3
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 from typing import Any
 
+from services.dispatcher.records import UNFINISHED, DeliveryRow, IncidentRow, Note, Watch
 from shared.contracts import (
     Channel,
     Decision,
@@ -29,6 +31,8 @@ from shared.contracts import (
     Recipient,
 )
 from shared.policy import Level
+
+SCHEMA_VERSION = 2
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS decisions (
@@ -76,7 +80,12 @@ CREATE TABLE IF NOT EXISTS deliveries (
     deadline TEXT NOT NULL,
     note TEXT NOT NULL DEFAULT '',
     created_at TEXT NOT NULL,
-    updated_at TEXT NOT NULL
+    updated_at TEXT NOT NULL,
+    next_attempt_at TEXT,
+    retry_until TEXT,
+    event_no INTEGER,
+    reminder INTEGER NOT NULL DEFAULT 0,
+    base_attempts INTEGER NOT NULL DEFAULT 0
 );
 CREATE INDEX IF NOT EXISTS deliveries_status ON deliveries (status);
 CREATE INDEX IF NOT EXISTS deliveries_incident ON deliveries (incident_id);
@@ -104,40 +113,17 @@ CREATE TABLE IF NOT EXISTS watches (
 CREATE INDEX IF NOT EXISTS watches_state ON watches (state);
 """
 
+# Columns that version 2 added to `deliveries` (a version-1 file gets them with ALTER TABLE).
+ADDED_DELIVERY_COLUMNS = {
+    "next_attempt_at": "TEXT",
+    "retry_until": "TEXT",
+    "event_no": "INTEGER",
+    "reminder": "INTEGER NOT NULL DEFAULT 0",
+    "base_attempts": "INTEGER NOT NULL DEFAULT 0",
+}
+
 OPEN_STATES = (IncidentState.OPEN.value, IncidentState.ACKNOWLEDGED.value)
-
-
-@dataclass
-class DeliveryRow:
-    """A delivery plus what the worker needs to send it (not part of the public document)."""
-
-    delivery: Delivery
-    decision_id: str
-    robot_id: str
-    priority: int  # criticality rank: 2 High, 1 Medium, 0 Low
-    deadline: datetime
-    note: str  # "announce", "renotify:N", "reset", "fallback", ...
-
-
-@dataclass
-class IncidentRow:
-    incident: Incident
-    last_seen_at: datetime
-    announced_at: datetime
-    renotified: int
-
-
-@dataclass
-class Watch:
-    """An observation whose T_max clock is running."""
-
-    observation_id: str
-    robot_id: str
-    zone: str
-    deadline: datetime
-    state: str  # waiting | decided | fallback
-    doc: dict[str, Any]  # context, captured_at, caption
-    triage: dict[str, Any] | None
+UNFINISHED_STATES = tuple(s.value for s in UNFINISHED)
 
 
 def _ts(value: datetime) -> str:
@@ -146,6 +132,18 @@ def _ts(value: datetime) -> str:
 
 def _dt(value: str) -> datetime:
     return datetime.fromisoformat(value)
+
+
+def _opt_dt(value: str | None) -> datetime | None:
+    return datetime.fromisoformat(value) if value else None
+
+
+def event_no_of(idempotency_key: str) -> int:
+    """The `e<N>` part of a version-1 key (`<scope>:<observation>:e<N>:<channel>[...]`): migration only."""
+    for part in idempotency_key.split(":"):
+        if part.startswith("e") and part[1:].isdigit():
+            return int(part[1:])
+    return 0
 
 
 class Store:
@@ -158,8 +156,36 @@ class Store:
         self._db.execute("PRAGMA journal_mode=WAL")
         self._db.execute(f"PRAGMA synchronous={'FULL' if sync_full else 'NORMAL'}")
         self._db.execute("PRAGMA busy_timeout=5000")
-        self._db.executescript(SCHEMA)
+        self._migrate()
         self._depth = 0
+
+    def _migrate(self) -> None:
+        """Create the tables, or bring a file from an earlier version up to SCHEMA_VERSION (additive)."""
+        version = int(self._db.execute("PRAGMA user_version").fetchone()[0])
+        if version >= SCHEMA_VERSION:
+            return
+        self._db.execute("BEGIN IMMEDIATE")
+        try:
+            have = {r["name"] for r in self._db.execute("PRAGMA table_info(deliveries)")}
+            if have:  # a version-1 file: add the schedule and the structured note to `deliveries`
+                for column, decl in ADDED_DELIVERY_COLUMNS.items():
+                    if column not in have:
+                        self._db.execute(f"ALTER TABLE deliveries ADD COLUMN {column} {decl}")
+                self._db.execute(
+                    "UPDATE deliveries SET reminder = CAST(substr(note, 10) AS INTEGER), note = 'renotify' "
+                    "WHERE note LIKE 'renotify:%'")
+                legacy = self._db.execute("SELECT delivery_id, idempotency_key FROM deliveries WHERE event_no IS NULL")
+                for r in legacy.fetchall():
+                    self._db.execute("UPDATE deliveries SET event_no=? WHERE delivery_id=?",
+                                     (event_no_of(r["idempotency_key"]), r["delivery_id"]))
+            for statement in SCHEMA.split(";"):
+                if statement.strip():
+                    self._db.execute(statement)
+            self._db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+        except BaseException:
+            self._db.execute("ROLLBACK")
+            raise
+        self._db.execute("COMMIT")
 
     def close(self) -> None:
         self._db.close()
@@ -280,20 +306,54 @@ class Store:
         """Insert a pending delivery; False when its idempotency key exists already."""
         d = row.delivery
         cur = self._db.execute(
-            "INSERT OR IGNORE INTO deliveries VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+            "INSERT OR IGNORE INTO deliveries (delivery_id, decision_id, observation_id, incident_id, robot_id, "
+            "channel, recipient, target, status, attempts, idempotency_key, last_error, priority, deadline, note, "
+            "created_at, updated_at, next_attempt_at, retry_until, event_no, reminder, base_attempts) "
+            "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
             (
                 d.delivery_id, row.decision_id, d.observation_id, d.incident_id, row.robot_id, d.channel.value,
                 d.recipient.value, d.target, d.status.value, d.attempts, d.idempotency_key, d.last_error,
-                row.priority, _ts(row.deadline), row.note, _ts(d.created_at), _ts(d.updated_at),
+                row.priority, _ts(row.deadline), row.note.value, _ts(d.created_at), _ts(d.updated_at),
+                _ts(row.next_attempt_at) if row.next_attempt_at else None,
+                _ts(row.retry_until) if row.retry_until else None, row.event_no, row.reminder, row.base_attempts,
             ),
         )
         return cur.rowcount == 1
 
-    def update_delivery(self, d: Delivery) -> None:
+    def update_delivery(self, row: DeliveryRow) -> None:
+        """Store a delivery's status, attempts, error and schedule as they are now."""
+        d = row.delivery
         self._db.execute(
-            "UPDATE deliveries SET status=?, attempts=?, last_error=?, updated_at=? WHERE delivery_id=?",
-            (d.status.value, d.attempts, d.last_error, _ts(d.updated_at), d.delivery_id),
+            "UPDATE deliveries SET status=?, attempts=?, last_error=?, updated_at=?, next_attempt_at=? "
+            "WHERE delivery_id=?",
+            (d.status.value, d.attempts, d.last_error, _ts(d.updated_at),
+             _ts(row.next_attempt_at) if row.next_attempt_at else None, d.delivery_id),
         )
+
+    def update_unfinished(self, row: DeliveryRow) -> bool:
+        """As `update_delivery`, but only while the stored delivery is still pending or retrying (a
+        retry must not overwrite a dead letter or a re-drive decided meanwhile). False when it was not."""
+        d = row.delivery
+        cur = self._db.execute(
+            "UPDATE deliveries SET status=?, attempts=?, last_error=?, updated_at=?, next_attempt_at=? "
+            "WHERE delivery_id=? AND status IN (?,?)",
+            (d.status.value, d.attempts, d.last_error, _ts(d.updated_at),
+             _ts(row.next_attempt_at) if row.next_attempt_at else None, d.delivery_id, *UNFINISHED_STATES),
+        )
+        return cur.rowcount == 1
+
+    def redrive(self, row: DeliveryRow) -> bool:
+        """Open a new retry window for a dead letter: pending, due now, attempts counted from here."""
+        d = row.delivery
+        cur = self._db.execute(
+            "UPDATE deliveries SET status=?, last_error=?, updated_at=?, next_attempt_at=?, retry_until=?, "
+            "base_attempts=? WHERE delivery_id=? AND status=?",
+            (d.status.value, d.last_error, _ts(d.updated_at),
+             _ts(row.next_attempt_at) if row.next_attempt_at else None,
+             _ts(row.retry_until) if row.retry_until else None, row.base_attempts, d.delivery_id,
+             DeliveryStatus.DEAD_LETTER.value),
+        )
+        return cur.rowcount == 1
 
     def record_attempt(self, delivery_id: str, attempt: int, at: datetime, error: str | None) -> None:
         self._db.execute(
@@ -302,7 +362,7 @@ class Store:
 
     def attempts(self, delivery_id: str) -> list[dict[str, Any]]:
         rows = self._db.execute(
-            "SELECT attempt, at, ok, error FROM attempts WHERE delivery_id=? ORDER BY attempt", (delivery_id,)
+            "SELECT attempt, at, ok, error FROM attempts WHERE delivery_id=? ORDER BY attempt, rowid", (delivery_id,)
         )
         return [dict(r) for r in rows]
 
@@ -313,12 +373,45 @@ class Store:
             status=DeliveryStatus(r["status"]), attempts=r["attempts"], idempotency_key=r["idempotency_key"],
             last_error=r["last_error"], created_at=_dt(r["created_at"]), updated_at=_dt(r["updated_at"]),
         )
-        return DeliveryRow(d, r["decision_id"], r["robot_id"], r["priority"], _dt(r["deadline"]), r["note"])
+        note = Note(r["note"]) if r["note"] in Note.__members__.values() else Note.ANNOUNCE
+        return DeliveryRow(d, r["decision_id"], r["robot_id"], r["priority"], _dt(r["deadline"]), note,
+                           reminder=r["reminder"], event_no=r["event_no"] or 0,
+                           next_attempt_at=_opt_dt(r["next_attempt_at"]), retry_until=_opt_dt(r["retry_until"]),
+                           base_attempts=r["base_attempts"])
+
+    def delivery(self, delivery_id: str) -> DeliveryRow | None:
+        r = self._db.execute("SELECT * FROM deliveries WHERE delivery_id=?", (delivery_id,)).fetchone()
+        return self._delivery_row(r) if r else None
 
     def unfinished_deliveries(self) -> list[DeliveryRow]:
         rows = self._db.execute(
             "SELECT * FROM deliveries WHERE status IN (?,?) ORDER BY priority DESC, created_at, rowid",
-            (DeliveryStatus.PENDING.value, DeliveryStatus.RETRYING.value),
+            UNFINISHED_STATES,
+        )
+        return [self._delivery_row(r) for r in rows]
+
+    def unfinished_for_incidents(self, incident_ids: Iterable[str]) -> list[DeliveryRow]:
+        """The pending or retrying deliveries filed under these incidents."""
+        ids = list(incident_ids)
+        if not ids:
+            return []
+        marks = ",".join("?" * len(ids))
+        rows = self._db.execute(
+            f"SELECT * FROM deliveries WHERE status IN (?,?) AND incident_id IN ({marks}) ORDER BY created_at",
+            (*UNFINISHED_STATES, *ids),
+        )
+        return [self._delivery_row(r) for r in rows]
+
+    def unfinished_in_zone(self, robot_id: str, zone: str, channels: Iterable[Channel]) -> list[DeliveryRow]:
+        """The pending or retrying deliveries on these channels for one robot's zone (by their decision)."""
+        names = [c.value for c in channels]
+        if not names:
+            return []
+        marks = ",".join("?" * len(names))
+        rows = self._db.execute(
+            "SELECT d.* FROM deliveries d JOIN decisions c ON c.decision_id = d.decision_id "
+            f"WHERE d.status IN (?,?) AND d.robot_id=? AND c.zone=? AND d.channel IN ({marks}) ORDER BY d.created_at",
+            (*UNFINISHED_STATES, robot_id, zone, *names),
         )
         return [self._delivery_row(r) for r in rows]
 
@@ -355,19 +448,25 @@ class Store:
 
     # -- T_max watches ----------------------------------------------------------------------------
 
+    WATCH_DOC = frozenset({"context", "captured_at", "caption", "latency", "triage_announced",
+                           "fallback_criticality", "fallback_incident"})
+
     def save_watch(self, w: Watch) -> None:
         self._db.execute(
             "INSERT OR REPLACE INTO watches VALUES (?,?,?,?,?,?,?)",
             (
-                w.observation_id, w.robot_id, w.zone, _ts(w.deadline), w.state, json.dumps(w.doc),
-                json.dumps(w.triage) if w.triage is not None else None,
+                w.observation_id, w.robot_id, w.zone, _ts(w.deadline), w.state.value,
+                w.model_dump_json(include=set(self.WATCH_DOC)),
+                w.triage.model_dump_json() if w.triage is not None else None,
             ),
         )
 
     def _watch(self, r: sqlite3.Row) -> Watch:
+        doc = json.loads(r["doc"])
         triage = json.loads(r["triage"]) if r["triage"] else None
-        return Watch(r["observation_id"], r["robot_id"], r["zone"], _dt(r["deadline"]), r["state"],
-                     json.loads(r["doc"]), triage)
+        return Watch.model_validate({**doc, "observation_id": r["observation_id"], "robot_id": r["robot_id"],
+                                     "zone": r["zone"], "deadline": r["deadline"], "state": r["state"],
+                                     "triage": triage})
 
     def watch(self, observation_id: str) -> Watch | None:
         r = self._db.execute("SELECT * FROM watches WHERE observation_id=?", (observation_id,)).fetchone()

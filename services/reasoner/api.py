@@ -62,9 +62,11 @@ class DispatcherAnswers:
             return
         expected, future = waiting
         # A hybrid High triage is dispatched too; its decision may arrive late. Take only the
-        # decision made from the final verdict (same hazard, k, source and message).
-        same = (decision.hazard, decision.criticality, decision.source, decision.message) == (
-            expected.hazard, expected.criticality, expected.source, expected.message)
+        # decision made from the final verdict (same hazard, k and source). Not the message: the
+        # dispatcher rewrites it to say only what its routing does (no "staff have been notified"
+        # without a configured channel), so it differs from the reasoner's text.
+        same = (decision.hazard, decision.criticality, decision.source) == (
+            expected.hazard, expected.criticality, expected.source)
         if same and not future.done():
             future.set_result(decision)
 

@@ -28,7 +28,7 @@ from shared.contracts import (
 )
 from shared.ids import new_id
 from shared.settings import Settings
-from tests.dispatcher.harness import Receiver, Robot, SmtpServer
+from tests.dispatcher.harness import Receiver, Robot, SmtpServer, until
 
 DATA = Path(__file__).parent / "data"
 
@@ -74,7 +74,7 @@ def settings(tmp_path: Path, smtp: SmtpServer, webhook: Receiver, coordination: 
         email_remote_to="oncall@example.org", email_coordination_to="security@example.org",
         webhook_remote_url=f"{webhook.url}/hook", coordination_url=f"{coordination.url}/coordination",
         cooldown_s=120, renotify_s=300, resolve_after_s=3600, t_max_s=20, delivery_backoff_s=0.01,
-        delivery_attempts=3, delivery_timeout_s=2.0, queue_max=1000,
+        delivery_timeout_s=2.0, queue_max=1000,
     )
 
 
@@ -96,6 +96,28 @@ class Running:
     async def advance(self, seconds: float) -> None:
         await self.clock.advance(seconds)
         await settle()
+
+    async def sent(self, timeout: float = 15.0) -> None:
+        """Wait (real time) until no attempt is due or under way: deliveries are real I/O."""
+        scheduler = self.dispatcher.scheduler
+        assert scheduler is not None
+        await until(lambda: not scheduler.busy(), timeout, "due attempts done")
+
+    async def drive(self, virtual_s: float, until: Callable[[], bool] | None = None, step_s: float = 0.5,
+                    what: str = "condition") -> float:
+        """Move virtual time on in steps, letting each step's due attempts finish on the real clock,
+        until `until()` holds (then return the virtual seconds it took) or `virtual_s` have passed."""
+        elapsed = 0.0
+        while True:
+            await self.sent()
+            if until is not None and until():
+                return elapsed
+            if elapsed >= virtual_s:
+                if until is not None:
+                    raise AssertionError(f"{what} not reached in {virtual_s} s of virtual time")
+                return elapsed
+            await self.advance(step_s)
+            elapsed += step_s
 
 
 @pytest.fixture

@@ -43,6 +43,10 @@ class Received:
         return json.loads(self.body)
 
 
+def message_ids(messages: list[EmailMessage]) -> list[str]:
+    return [str(m["Message-ID"]) for m in messages]
+
+
 class Receiver:
     """POST anywhere: records every request; processes each Idempotency-Key once.
 
@@ -119,11 +123,12 @@ class _Mailbox:
     def __init__(self) -> None:
         self.messages: list[EmailMessage] = []
         self.refuse: set[str] = set()
+        self.refuse_reply = "550 no such user here"
 
     async def handle_RCPT(self, server: Any, session: Any, envelope: Any, address: str,
                           rcpt_options: Any) -> str:
         if address in self.refuse:
-            return "550 no such user here"
+            return self.refuse_reply
         envelope.rcpt_tos.append(address)
         return "250 OK"
 
@@ -139,6 +144,7 @@ class SmtpServer:
         self.mailbox = _Mailbox()
         self.port = free_port()
         self.controller = Controller(self.mailbox, hostname="127.0.0.1", port=self.port)
+        self.running = False
 
     @property
     def messages(self) -> list[EmailMessage]:
@@ -146,10 +152,22 @@ class SmtpServer:
 
     def start(self) -> SmtpServer:
         self.controller.start()
+        self.running = True
         return self
 
     def stop(self) -> None:
-        self.controller.stop()
+        if self.running:
+            self.controller.stop()
+            self.running = False
+
+    def down(self) -> None:
+        """The mail server goes away: connections to its port are refused."""
+        self.stop()
+
+    def up(self) -> None:
+        """...and comes back on the same port, with the mailbox it had."""
+        self.controller = Controller(self.mailbox, hostname="127.0.0.1", port=self.port)
+        self.start()
 
 
 @dataclass
@@ -163,11 +181,14 @@ class Robot:
     nav: list[NavHazard] = field(default_factory=list)
     delay_s: float = 0.0
     offline: bool = False
+    offline_robots: set[str] = field(default_factory=set)  # these robots do not acknowledge
+    offline_topics: set[Topic] = field(default_factory=set)  # nor these keys (e.g. a broken loudspeaker)
 
     def serve(self) -> Robot:
-        def handler(store: list[Any]) -> Callable[[Any, str], Any]:
+        def handler(store: list[Any], topic: Topic) -> Callable[[Any, str], Any]:
             async def handle(msg: BaseModel, _key: str) -> None:
-                if self.offline:
+                if (self.offline or getattr(msg, "robot_id", None) in self.offline_robots
+                        or topic in self.offline_topics):
                     raise RuntimeError("robot offline")
                 if self.delay_s:
                     await asyncio.sleep(self.delay_s)
@@ -175,10 +196,10 @@ class Robot:
 
             return handle
 
-        self.bus.serve(all_robots(Topic.SPEECH), SpeechAlert, handler(self.speech))
-        self.bus.serve(all_robots(Topic.VISUAL), VisualAlert, handler(self.visual))
-        self.bus.serve(all_robots(Topic.ALARM), AlarmState, handler(self.alarm))
-        self.bus.serve(all_robots(Topic.NAV_HAZARD), NavHazard, handler(self.nav))
+        self.bus.serve(all_robots(Topic.SPEECH), SpeechAlert, handler(self.speech, Topic.SPEECH))
+        self.bus.serve(all_robots(Topic.VISUAL), VisualAlert, handler(self.visual, Topic.VISUAL))
+        self.bus.serve(all_robots(Topic.ALARM), AlarmState, handler(self.alarm, Topic.ALARM))
+        self.bus.serve(all_robots(Topic.NAV_HAZARD), NavHazard, handler(self.nav, Topic.NAV_HAZARD))
         return self
 
     def total(self) -> int:

@@ -11,7 +11,8 @@ from pathlib import Path
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from services.dispatcher.pipeline import Admission, Plan, admit
+from services.dispatcher.pipeline import admit
+from services.dispatcher.stages.plan import Admission, Plan
 from services.dispatcher.store import Store
 from shared.contracts import CHANNELS_BY_RECIPIENT, Channel, Recipient
 from shared.decide import make_decision

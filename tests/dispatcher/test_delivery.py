@@ -51,6 +51,8 @@ async def test_high_reaches_every_recipient_and_speaks(
     assert speech.wav.startswith(b"RIFF") and b"WAVE" in speech.wav[:16] and len(speech.wav) > 10_000
     assert speech.character.value == "urgent" and speech.rate_wpm >= 210 and speech.volume >= 160
     assert speech.text == decision.message
+    # Every recipient is configured and routed here: the message says so, in the dispatcher's words.
+    assert decision.message.endswith("Staff and responders are being notified.") and not decision.suppressed
     assert robot.alarm[0].on is True
     assert robot.visual[0].color == "red" and robot.visual[0].active
     assert robot.nav[0].active and robot.nav[0].avoid_until > running.clock.now()
@@ -60,7 +62,7 @@ async def test_high_reaches_every_recipient_and_speaks(
                 what="statuses stored")
     channels = {r.delivery.channel for r in running.dispatcher.store.deliveries(incident_id=decision.incident_id)}
     assert channels == {Channel.SPEECH, Channel.VISUAL, Channel.ALARM, Channel.NAV, Channel.EMAIL,
-                        Channel.WEBHOOK, Channel.API, Channel.CAP}
+                        Channel.WEBHOOK, Channel.API, Channel.CAP, Channel.CAP_EMAIL}
 
 
 async def test_low_reaches_only_nearby_without_alarm(

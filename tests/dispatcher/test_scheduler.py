@@ -7,8 +7,9 @@ from collections.abc import Callable
 from datetime import UTC, datetime, timedelta
 from typing import Any
 
+from services.dispatcher.clock import RealClock
+from services.dispatcher.records import DeliveryRow
 from services.dispatcher.scheduler import Discipline, Scheduler
-from services.dispatcher.store import DeliveryRow
 from shared.contracts import Channel, Delivery, DeliveryStatus, Recipient, SuppressionReason
 from shared.settings import Settings
 from tests.dispatcher.conftest import Running, assessment, low
@@ -30,7 +31,7 @@ async def _run(discipline: Discipline) -> list[str]:
         await gate.wait()  # a slow channel: nothing leaves until the gate opens
         order.append(r.delivery.observation_id)
 
-    sched = Scheduler(send, lambda r: None, max_queued=100, workers=1, discipline=discipline)
+    sched = Scheduler(send, lambda r: None, clock=RealClock(), max_queued=100, workers=1, discipline=discipline)
     sched.start()
     for n in range(20):
         await sched.push(row(n, 0))
@@ -63,7 +64,8 @@ async def test_overload_sheds_low_first_and_never_high() -> None:
     async def send(r: DeliveryRow) -> None:
         await gate.wait()
 
-    sched = Scheduler(send, lambda r: shed.append(r.delivery.observation_id), max_queued=3, workers=1)
+    sched = Scheduler(send, lambda r: shed.append(r.delivery.observation_id), clock=RealClock(), max_queued=3,
+                      workers=1)
     for n, p in enumerate([0, 1, 0]):
         await sched.push(row(n, p))
     await sched.push(row(10, 2))  # full: a Low goes (o0 and o2 tie; the first found)

@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Protocol
 
+from services.dispatcher.records import Note
 from shared.contracts import Decision, Delivery, Incident
 
 
@@ -24,14 +25,10 @@ class NotifyContext:
 
     incident: Incident | None = None
     overlay_jpeg: bytes | None = None
-    note: str = "announce"  # announce | renotify:N | reset | fallback
+    note: Note = Note.ANNOUNCE
+    reminder: int = 0  # the re-notification number (0 for a first announcement)
     cap_xml: str | None = None
     extra: dict[str, str] = field(default_factory=dict)
-
-    @property
-    def reminder(self) -> int:
-        """The re-notification number (0 for a first announcement)."""
-        return int(self.note.split(":")[1]) if self.note.startswith("renotify:") else 0
 
 
 class Notifier(Protocol):

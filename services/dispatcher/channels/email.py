@@ -57,6 +57,8 @@ class EmailNotifier:
     async def notify(self, delivery: Delivery, decision: Decision, ctx: NotifyContext) -> None:
         s = self.settings
         assert s.smtp_host is not None
+        if self.with_cap and ctx.cap_xml is None:
+            raise NotifyError("no CAP document for this delivery", recoverable=False)
         msg = compose(s.email_from, self.to, decision, ctx)
         msg["Message-ID"] = f"<{delivery.idempotency_key.replace(':', '.')}@sayso>"  # same key → same id
         try:
@@ -66,7 +68,11 @@ class EmailNotifier:
                 start_tls=s.smtp_starttls, timeout=s.delivery_timeout_s,
             )
         except aiosmtplib.SMTPRecipientsRefused as exc:
-            raise NotifyError(f"mail server refused {self.target()}", recoverable=False) from exc
+            # 4xx (mailbox busy, greylisting) may pass later; 5xx (no such user) will not.
+            codes = [r.code for r in exc.recipients]
+            said = "; ".join(f"{r.recipient}: {r.code} {r.message}" for r in exc.recipients)
+            raise NotifyError(f"mail server refused {self.target()} ({said})",
+                              recoverable=bool(codes) and all(c < 500 for c in codes)) from exc
         except aiosmtplib.SMTPResponseException as exc:
             # 4xx is temporary (greylisting, full queue), 5xx permanent.
             raise NotifyError(f"mail server said {exc.code} {exc.message}", recoverable=exc.code < 500) from exc

@@ -30,7 +30,7 @@ TOLERANCE_S = 300  # how far a receiver should accept the timestamp from its own
 def document(delivery: Delivery, decision: Decision, ctx: NotifyContext) -> dict[str, Any]:
     return {
         "version": "1",
-        "kind": ctx.note.split(":")[0],
+        "kind": ctx.note.value,  # announce | renotify | reset | fallback
         "reminder": ctx.reminder,
         "idempotency_key": delivery.idempotency_key,
         "title": subject_line(decision, ctx),

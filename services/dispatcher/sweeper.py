@@ -1,0 +1,73 @@
+"""The sweeper: every few seconds, resolve incidents not seen for `SAYSO_RESOLVE_AFTER_S` and remind
+remote and coordination of unacknowledged High incidents every `SAYSO_RENOTIFY_S`. It chooses; the
+dispatcher acts (`resolve_stale`, `renotify`)."""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import logging
+from datetime import datetime
+from typing import Protocol
+
+from services.dispatcher.clock import Clock
+from services.dispatcher.records import IncidentRow
+from services.dispatcher.store import Store
+from services.dispatcher.timing import plus_seconds, seconds_between
+from shared.contracts import IncidentState
+from shared.policy import Level
+from shared.settings import Settings
+
+log = logging.getLogger("sayso.dispatcher.sweeper")
+
+
+class Actions(Protocol):
+    @property
+    def store(self) -> Store: ...
+
+    async def resolve_stale(self, row: IncidentRow, now: datetime) -> None: ...
+
+    async def renotify(self, row: IncidentRow, now: datetime) -> None: ...
+
+
+class Sweeper:
+    def __init__(self, actions: Actions, clock: Clock, settings: Settings) -> None:
+        self.actions = actions
+        self.clock = clock
+        self.settings = settings
+        self._task: asyncio.Task[None] | None = None
+
+    @property
+    def interval_s(self) -> float:
+        s = self.settings
+        return min(max(min(s.renotify_s, s.resolve_after_s, 30.0) / 4, 0.05), 30.0)
+
+    def start(self) -> None:
+        self._task = asyncio.get_running_loop().create_task(self._forever())
+
+    async def stop(self) -> None:
+        if self._task is not None:
+            self._task.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await self._task
+            self._task = None
+
+    async def _forever(self) -> None:
+        while True:
+            await self.clock.sleep(self.interval_s)
+            try:
+                await self.sweep()
+            except Exception:
+                log.exception("incident sweep failed")
+
+    async def sweep(self) -> None:
+        now, s, store = self.clock.now(), self.settings, self.actions.store
+        # A late answer more than resolve_after_s after its deadline is treated as a fresh one.
+        store.forget_watches(plus_seconds(now, -s.resolve_after_s))
+        for row in store.active_incidents():
+            inc = row.incident
+            if seconds_between(row.last_seen_at, now) >= s.resolve_after_s:
+                await self.actions.resolve_stale(row, now)
+            elif (inc.criticality is Level.HIGH and inc.state is IncidentState.OPEN
+                  and seconds_between(row.announced_at, now) >= s.renotify_s):
+                await self.actions.renotify(row, now)

@@ -1,0 +1,71 @@
+CREATE TABLE IF NOT EXISTS decisions (
+    decision_id TEXT PRIMARY KEY,
+    observation_id TEXT NOT NULL,
+    robot_id TEXT NOT NULL,
+    zone TEXT NOT NULL,
+    hazard TEXT NOT NULL,
+    criticality TEXT NOT NULL,
+    incident_id TEXT,
+    created_at TEXT NOT NULL,
+    doc TEXT NOT NULL,
+    overlay BLOB
+);
+CREATE INDEX IF NOT EXISTS decisions_zone ON decisions (robot_id, zone, created_at);
+CREATE TABLE IF NOT EXISTS incidents (
+    incident_id TEXT PRIMARY KEY,
+    robot_id TEXT NOT NULL,
+    zone TEXT NOT NULL,
+    hazard TEXT NOT NULL,
+    criticality TEXT NOT NULL,
+    state TEXT NOT NULL,
+    opened_at TEXT NOT NULL,
+    updated_at TEXT NOT NULL,
+    last_seen_at TEXT NOT NULL,
+    announced_at TEXT NOT NULL,
+    renotified INTEGER NOT NULL DEFAULT 0,
+    doc TEXT NOT NULL
+);
+CREATE INDEX IF NOT EXISTS incidents_key ON incidents (robot_id, zone, hazard, state);
+CREATE TABLE IF NOT EXISTS deliveries (
+    delivery_id TEXT PRIMARY KEY,
+    decision_id TEXT NOT NULL,
+    observation_id TEXT NOT NULL,
+    incident_id TEXT,
+    robot_id TEXT NOT NULL,
+    channel TEXT NOT NULL,
+    recipient TEXT NOT NULL,
+    target TEXT NOT NULL,
+    status TEXT NOT NULL,
+    attempts INTEGER NOT NULL DEFAULT 0,
+    idempotency_key TEXT NOT NULL UNIQUE,
+    last_error TEXT,
+    priority INTEGER NOT NULL,
+    deadline TEXT NOT NULL,
+    note TEXT NOT NULL DEFAULT '',
+    created_at TEXT NOT NULL,
+    updated_at TEXT NOT NULL
+);
+CREATE INDEX IF NOT EXISTS deliveries_status ON deliveries (status);
+CREATE INDEX IF NOT EXISTS deliveries_incident ON deliveries (incident_id);
+CREATE TABLE IF NOT EXISTS attempts (
+    delivery_id TEXT NOT NULL,
+    attempt INTEGER NOT NULL,
+    at TEXT NOT NULL,
+    ok INTEGER NOT NULL,
+    error TEXT
+);
+CREATE TABLE IF NOT EXISTS silences (
+    silence_id TEXT PRIMARY KEY,
+    doc TEXT NOT NULL,
+    ends_at TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS watches (
+    observation_id TEXT PRIMARY KEY,
+    robot_id TEXT NOT NULL,
+    zone TEXT NOT NULL,
+    deadline TEXT NOT NULL,
+    state TEXT NOT NULL,
+    doc TEXT NOT NULL,
+    triage TEXT
+);
+CREATE INDEX IF NOT EXISTS watches_state ON watches (state);

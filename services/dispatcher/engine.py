@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import math
 import random
 import time
 from datetime import datetime
@@ -65,6 +66,10 @@ from shared.policy import Level
 from shared.settings import Settings
 
 log = logging.getLogger("sayso.dispatcher")
+
+# A capture-to-decision time above this is a broken measurement (an edge reporting 1e308 s), not a
+# latency: kept in the decision as reported, but not added to sayso_total_seconds.
+MAX_PLAUSIBLE_S = 86400.0
 
 
 class RedriveRefused(Exception):
@@ -231,6 +236,9 @@ class Dispatcher:
         decision = make_decision(event, source=source)
         if elapsed_s is not None:  # T_total measured by the clock, not summed from stages (the fallback)
             decision.latency = decision.latency.model_copy(update={"total_s": round(elapsed_s, 6)})
+        elif decision.latency.total_s is not None and not math.isfinite(decision.latency.total_s):
+            # Stages of 1e308 s each sum to infinity: not a measurement, and not valid in a document.
+            decision.latency = decision.latency.model_copy(update={"total_s": None})
         plan = admit(Plan(decision, now, late_after=late_after, note=note, supersede=supersede,
                           announced_by_triage=triage.incident_id if triage else None), self._admission())
         if plan.incident is not None:
@@ -303,7 +311,7 @@ class Dispatcher:
             stored_at, before = self._first_delivery.pop(row.decision_id)
             comm = time.monotonic() - stored_at
             metrics.STAGE_SECONDS.labels(stage="comm").observe(comm)
-            if before is not None:
+            if before is not None and before <= MAX_PLAUSIBLE_S:  # one absurd value would swamp the sum
                 metrics.TOTAL_SECONDS.observe(before + comm)
         try:
             self.bus.publish(key(row.robot_id, Topic.DELIVERY), d)

@@ -104,6 +104,18 @@ def give_up(store: Store, row: DeliveryRow, reason: GiveUp, detail: str, at: dat
 
 def retry_stage(attempt: Callable[[DeliveryRow], Awaitable[Outcome]], store: Store, clock: Clock,
                 policy: RetryPolicy, on_change: OnChange) -> Send:
+    failing: set[tuple[Channel, str]] = set()  # receivers whose last attempt failed: logged once per outage
+
+    def health(row: DeliveryRow, error: str | None) -> None:
+        receiver = (row.delivery.channel, row.delivery.target)
+        if error is not None and receiver not in failing:
+            failing.add(receiver)
+            log.warning("%s deliveries to %s are failing, retried with backoff until they pass or their "
+                        "window ends: %s", receiver[0].value, receiver[1], error)
+        elif error is None and receiver in failing:
+            failing.discard(receiver)
+            log.info("%s deliveries to %s pass again", receiver[0].value, receiver[1])
+
     async def send(queued: DeliveryRow) -> datetime | None:
         # The stored row, not the queued copy: it may have been delivered, dead-lettered, superseded
         # or re-driven since it was queued.
@@ -115,6 +127,7 @@ def retry_stage(attempt: Callable[[DeliveryRow], Awaitable[Outcome]], store: Sto
         outcome = await attempt(row)
         now = clock.now()
         d.updated_at = now
+        health(row, outcome.error)
         if outcome.error is None:
             d.status, d.last_error, row.next_attempt_at = DeliveryStatus.DELIVERED, None, None
             with store.transaction():
@@ -134,9 +147,9 @@ def retry_stage(attempt: Callable[[DeliveryRow], Awaitable[Outcome]], store: Sto
                 changed = store.update_unfinished(row)
         if not changed:
             return None  # finished by someone else meanwhile (retired, re-driven): nothing to schedule
-        if not isinstance(verdict, GiveUp) and row.attempts_in_window == 1:
-            log.warning("delivery %s on %s failed, retrying until %s: %s", d.delivery_id, d.channel.value,
-                        policy.window_end(row).isoformat(timespec="seconds"), outcome.error)
+        if not isinstance(verdict, GiveUp):
+            log.debug("delivery %s on %s failed (attempt %d), next at %s: %s", d.delivery_id, d.channel.value,
+                      d.attempts, verdict.isoformat(timespec="seconds"), outcome.error)
         on_change(row)
         return None if isinstance(verdict, GiveUp) else verdict
 

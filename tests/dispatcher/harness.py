@@ -67,8 +67,10 @@ class Receiver:
         self.port = free_port()
         self.url = f"http://127.0.0.1:{self.port}"
         app = Starlette(routes=[Route("/{path:path}", self._handle, methods=["POST"])])
+        # A request the dispatcher abandoned when it stopped (cancelled mid-send) must not hold the
+        # receiver's shutdown for uvicorn's keep-alive wait.
         self.server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=self.port, log_level="error",
-                                                    lifespan="off"))
+                                                    lifespan="off", timeout_graceful_shutdown=1))
         self.thread = threading.Thread(target=self.server.run, daemon=True)
 
     async def _handle(self, request: Request) -> Response:

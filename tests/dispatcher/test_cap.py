@@ -9,9 +9,10 @@ import pytest
 import xmlschema
 
 from services.dispatcher.cap import build_cap
+from shared.contracts import Channel, DeliveryStatus
 from shared.policy import Feasibility, Level, TimeSensitivity
 from tests.dispatcher.conftest import DATA, Running, assessment, medium
-from tests.dispatcher.harness import Robot
+from tests.dispatcher.harness import Receiver, Robot, SmtpServer
 
 NS = {"cap": "urn:oasis:names:tc:emergency:cap:1.2"}
 
@@ -106,3 +107,30 @@ async def test_resolved_incident_is_all_clear(running: Running, robot: Robot, sc
     assert _field(root, "cap:msgType") == "Update"
     assert _field(root, "cap:info/cap:responseType") == "AllClear"
     assert _field(root, "cap:info/cap:urgency") == "Past"
+
+
+async def test_the_cap_post_and_the_cap_mail_are_two_deliveries(running: Running, robot: Robot,
+                                                                coordination: Receiver, smtp: SmtpServer) -> None:
+    """Finding 6: one CapNotifier posted and mailed, so each failed mail re-posted (16 duplicate POSTs in
+    one outage) and an incident said `cap: dead_letter` although its POST had arrived. Now each is a
+    delivery with its own key and status: the POST goes once while the mail server is down."""
+    smtp.down()
+    d = await running.dispatcher.accept(assessment(clock=running.clock))
+    assert d is not None and d.incident_id
+    await running.drive(30)  # half a minute of mail outage, several mail attempts
+    rows = {r.delivery.channel: r for r in running.dispatcher.store.deliveries(incident_id=d.incident_id)}
+    cap, mail = rows[Channel.CAP], rows[Channel.CAP_EMAIL]
+    assert cap.delivery.status is DeliveryStatus.DELIVERED and cap.delivery.attempts == 1
+    assert mail.delivery.status is DeliveryStatus.RETRYING and mail.delivery.attempts >= 3
+    assert cap.delivery.idempotency_key.endswith(":cap") and mail.delivery.idempotency_key.endswith(":cap_email")
+    posts = [r for r in coordination.requests if r.content_type.startswith("application/cap+xml")]
+    assert len(posts) == 1 and posts[0].key == cap.delivery.idempotency_key
+    smtp.up()
+    await running.drive(60, lambda: any(m["To"] == "security@example.org" for m in smtp.messages),
+                        what="the CAP mail once the server is back")
+    (mailed,) = [m for m in smtp.messages if m["To"] == "security@example.org"]
+    attached = [a for a in mailed.iter_attachments() if a.get_content_type() == "application/cap+xml"]
+    assert len(attached) == 1 and attached[0].get_content().decode() == posts[0].body.decode()  # the same document
+    assert len([r for r in coordination.requests if r.content_type.startswith("application/cap+xml")]) == 1
+    doc = running.dispatcher.incident_document(running.dispatcher.store.incident(d.incident_id))  # type: ignore[arg-type]
+    assert {x["channel"]: x["status"] for x in doc["deliveries"]}["cap"] == "delivered"

@@ -205,3 +205,45 @@ async def test_clear_zone_resets_the_alarm_once_not_every_frame(running: Running
     await running.dispatcher.accept(clear())
     await until(lambda: len(robot.alarm) == 3, what="alarm off again")
     assert robot.alarm[-1].on is False
+
+
+async def test_only_the_current_zone_state_reaches_a_robot_that_was_away(
+    make_dispatcher: Callable[..., Any], settings: Settings, robot: Robot
+) -> None:
+    """With retries that last hours, old alerts must not arrive out of order when a robot comes back:
+    a "no hazard" report retires what was pending for the incidents it resolves (their speech is
+    about a hazard that is gone), and a newer alarm / light / navigation state for the zone
+    supersedes an older one still waiting (or a late retry could switch the alarm off under a High)."""
+    from shared.contracts import DeliveryStatus
+
+    running: Running = await make_dispatcher(settings.model_copy(update={"delivery_timeout_s": 0.2}))
+    robot.offline = True
+    first = await running.dispatcher.accept(assessment(clock=running.clock))
+    await running.sent()
+    clear = await running.dispatcher.accept(assessment(hazard="none", rho=1.0, d=Level.LOW,
+                                                       tau=TimeSensitivity.NEAR_FUTURE, phi=Feasibility.ROBOT,
+                                                       clock=running.clock, message="All clear."))
+    await running.sent()
+    again = await running.dispatcher.accept(assessment(hazard="fire_smoke", clock=running.clock))
+    await running.sent()
+    assert first and clear and again
+    store = running.dispatcher.store
+
+    def status(observation_id: str) -> dict[Channel, tuple[DeliveryStatus, str]]:
+        return {r.delivery.channel: (r.delivery.status, r.delivery.last_error or "")
+                for r in store.deliveries(observation_id=observation_id)}
+
+    old = status(first.observation_id)
+    assert old[Channel.SPEECH][0] is DeliveryStatus.DEAD_LETTER and "resolved:" in old[Channel.SPEECH][1]
+    assert "reports no hazard" in old[Channel.SPEECH][1]
+    assert old[Channel.WEBHOOK][0] is DeliveryStatus.DELIVERED  # it had gone out before the clear report
+    reset = status(clear.observation_id)
+    assert {reset[ch][0] for ch in (Channel.ALARM, Channel.VISUAL, Channel.NAV)} == {DeliveryStatus.DEAD_LETTER}
+    assert all("superseded:" in reset[ch][1] for ch in (Channel.ALARM, Channel.VISUAL, Channel.NAV))
+    robot.offline = False
+    await running.drive(10, lambda: all(s is DeliveryStatus.DELIVERED
+                                        for s, _ in status(again.observation_id).values()),
+                        what="the current alerts after the robot is back")
+    assert [a.on for a in robot.alarm] == [True] and robot.alarm[0].observation_id == again.observation_id
+    assert [v.observation_id for v in robot.visual] == [again.observation_id]
+    assert [s.observation_id for s in robot.speech] == [again.observation_id]

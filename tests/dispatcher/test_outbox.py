@@ -20,8 +20,8 @@ import pytest
 from shared.bus import Bus, BusConfig
 from shared.contracts import Channel, DeliveryStatus
 from shared.keys import Topic, key
-from tests.dispatcher.conftest import Running, medium
-from tests.dispatcher.harness import Receiver, Robot, free_port, until
+from tests.dispatcher.conftest import Running, assessment, medium
+from tests.dispatcher.harness import Receiver, Robot, SmtpServer, free_port, until
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -138,3 +138,70 @@ async def test_assessment_on_another_robots_key_is_dropped(running: Running, rob
     event = medium(robot="r1", clock=running.clock)
     await running.bus.deliver(key("r2", Topic.ASSESSMENT), event, deadline_s=10)  # acked, not acted on
     assert running.dispatcher.store.deliveries(observation_id=event.observation_id) == []
+
+
+@pytest.mark.slow
+async def test_kill_9_with_40_pending_and_receivers_down_after_the_restart_loses_nothing(
+        tmp_path: Path, router_endpoint: str) -> None:
+    """Finding 2 as it was found: kill -9 with 40 remote deliveries pending (10 Highs × email,
+    webhook, API, CAP), restart while every receiver is still down for another 0.6 s. The stored
+    schedule continues by time: nothing is dead-lettered and each key is delivered once."""
+    hook, coord, smtp = Receiver().start(), Receiver().start(), SmtpServer().start()
+    hook.fail_next = coord.fail_next = 10**6
+    smtp.down()
+    try:
+        db_path = tmp_path / "outbox.db"
+        env = {**os.environ, "SAYSO_ZENOH_MODE": "client", "SAYSO_ZENOH_CONNECT": router_endpoint,
+               "SAYSO_DB_PATH": str(db_path), "SAYSO_WEBHOOK_REMOTE_URL": f"{hook.url}/hook",
+               "SAYSO_COORDINATION_URL": f"{coord.url}/coordination", "SAYSO_SMTP_HOST": "127.0.0.1",
+               "SAYSO_SMTP_PORT": str(smtp.port), "SAYSO_EMAIL_REMOTE_TO": "oncall@example.org",
+               "SAYSO_TTS": "none", "SAYSO_DELIVERY_BACKOFF_S": "0.05", "SAYSO_DELIVERY_BACKOFF_MAX_S": "0.4",
+               "SAYSO_LOG_LEVEL": "WARNING", "PYTHONPATH": str(ROOT)}
+        for name in ("SAYSO_EMAIL_COORDINATION_TO", "SAYSO_API_TOKEN", "SAYSO_DELIVERY_ATTEMPTS"):
+            env.pop(name, None)
+        port = free_port()
+        proc = _start_dispatcher(env, port)
+        bus = Bus(BusConfig(mode="client", connect=[router_endpoint], ack_timeout_s=1.0))
+        await bus.connect()
+        Robot(bus).serve()
+        remote = "channel IN ('email', 'webhook', 'api', 'cap')"
+
+        def query(sql: str) -> list[tuple[object, ...]]:
+            with contextlib.closing(sqlite3.connect(db_path)) as db:
+                return db.execute(sql).fetchall()
+
+        try:
+            await _ready(port, proc)
+            for n in range(10):
+                await bus.deliver(key("r1", Topic.ASSESSMENT), assessment(zone=f"zone-{n}"), deadline_s=20)
+            # Far past the old budget (5 attempts in 0.75 s with this backoff): 6 attempts each.
+            def failing() -> bool:
+                ((least, count),) = query(f"SELECT min(attempts), count(*) FROM deliveries WHERE {remote}")
+                return count == 40 and int(str(least)) >= 6
+
+            await until(failing, timeout=30, what="40 deliveries failing")
+            os.kill(proc.pid, signal.SIGKILL)
+            proc.wait(10)
+            assert query(f"SELECT count(*) FROM deliveries WHERE {remote} AND status='retrying'") == [(40,)]
+
+            proc = _start_dispatcher(env, port)
+            await _ready(port, proc)
+            await asyncio.sleep(0.6)  # the receivers stay down for 0.6 s after the restart
+            assert query(f"SELECT count(*) FROM deliveries WHERE {remote} AND status='retrying'") == [(40,)]
+            hook.fail_next = coord.fail_next = 0
+            smtp.up()
+            await until(lambda: query(f"SELECT count(*) FROM deliveries WHERE {remote} AND status='delivered'")
+                        == [(40,)], timeout=30, what="every delivery after the outage")
+            keys = {k for (k,) in query(f"SELECT idempotency_key FROM deliveries WHERE {remote}")}
+            assert len(keys) == 40
+            assert len(hook.processed) == 10 and len(coord.processed) == 20 and len(smtp.messages) == 10
+            assert len({m["Message-ID"] for m in smtp.messages}) == 10
+        finally:
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGTERM)
+                proc.wait(10)
+            await bus.close()
+    finally:
+        hook.stop()
+        coord.stop()
+        smtp.stop()

@@ -237,7 +237,7 @@ async def test_url_secrets_stay_out_of_targets_errors_and_logs(make_dispatcher: 
     assert r.delivery.target == f"{webhook.url}/hook"
     ours = "\n".join(rec.getMessage() for rec in caplog.records if rec.name.startswith("sayso"))
     # (httpx's own per-request line is held at WARNING by `sayso`'s logging setup in services/cli.py)
-    assert "dead-lettered" in ours and "retrying until" in ours
+    assert "dead-lettered" in ours and "are failing" in ours
     attempts = running.dispatcher.store.attempts(r.delivery.delivery_id)
     shown = [r.delivery.model_dump_json(), ours, *(str(a["error"]) for a in attempts)]
     assert "403" in (r.delivery.last_error or "") and "503" in str(attempts[0]["error"])  # still says what

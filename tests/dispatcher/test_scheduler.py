@@ -107,3 +107,57 @@ async def test_shed_is_recorded_in_the_incident_and_metric(
                             for r in running.dispatcher.store.deliveries(incident_id=high.incident_id)
                             if r.delivery.channel in (Channel.SPEECH, Channel.ALARM)), what="High delivered")
     assert high_rows and lows
+
+
+async def test_a_retry_waits_by_time_not_in_a_worker_and_a_due_high_goes_first() -> None:
+    """One worker per lane. A delivery whose next attempt is 10 s away does not hold that worker:
+    the next one is sent at once. When several are due together, the High goes before the Low."""
+    from services.dispatcher.clock import VirtualClock, settle
+
+    clock = VirtualClock()
+    order: list[str] = []
+
+    async def send(r: DeliveryRow) -> datetime | None:
+        order.append(r.delivery.observation_id)
+        return None
+
+    sched = Scheduler(send, lambda r: None, clock=clock, max_queued=100, workers=1)
+    sched.start()
+    try:
+        await sched.push(row(1, 0), due=clock.now() + timedelta(seconds=10))
+        for n in (2, 3, 4):
+            await sched.push(row(n, 0), due=clock.now() + timedelta(seconds=5))
+        await sched.push(row(5, 2), due=clock.now() + timedelta(seconds=5))  # a High, due with the Lows
+        await sched.push(row(6, 0))  # due now
+        await settle()
+        assert order == ["o6"] and sched.waiting() == 5
+        await clock.advance(4.9)
+        assert order == ["o6"]
+        await clock.advance(0.1)
+        assert order == ["o6", "o5", "o2", "o3", "o4"]  # the High first, then the Lows in arrival order
+        await clock.advance(5)
+        assert order[-1] == "o1" and sched.waiting() == 0 and not sched.busy()
+    finally:
+        await sched.stop()
+
+
+async def test_a_failed_attempt_comes_back_when_its_retry_is_due() -> None:
+    from services.dispatcher.clock import VirtualClock, settle
+
+    clock = VirtualClock()
+    attempts: list[datetime] = []
+
+    async def send(r: DeliveryRow) -> datetime | None:
+        attempts.append(clock.now())
+        return clock.now() + timedelta(seconds=3) if len(attempts) < 3 else None  # fail twice, then pass
+
+    sched = Scheduler(send, lambda r: None, clock=clock, max_queued=100, workers=1)
+    sched.start()
+    try:
+        await sched.push(row(1, 1))
+        await settle()
+        await clock.advance(10)
+        assert [(a - attempts[0]).total_seconds() for a in attempts] == [0, 3, 6]
+        assert not sched.busy() and sched.waiting() == 0 and not sched.queued_ids
+    finally:
+        await sched.stop()

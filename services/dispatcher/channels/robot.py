@@ -3,6 +3,7 @@ speech (`alert/speech`), visual state (`alert/visual`), alarm (`alarm`) and navi
 
 from __future__ import annotations
 
+import logging
 from datetime import timedelta
 
 from pydantic import BaseModel
@@ -30,6 +31,8 @@ TOPICS = {
     Channel.ALARM: Topic.ALARM,
     Channel.NAV: Topic.NAV_HAZARD,
 }
+log = logging.getLogger("sayso.dispatcher.robot")
+
 LOOK = {  # criticality → (colour, pattern) of the robot's light
     Level.LOW: ("amber", "steady"),
     Level.MEDIUM: ("orange", "slow_blink"),
@@ -57,7 +60,7 @@ class RobotNotifier:
         if self.channel is Channel.SPEECH:
             text = message_text(decision, ctx)
             rate, amp = rate_wpm(decision.tone), volume(decision.tone)
-            wav = await self.synth.synth(text, rate=rate, amplitude=amp) if self.synth else b""
+            wav = await self._wav(text, rate, amp)
             return SpeechAlert(
                 observation_id=decision.observation_id, robot_id=decision.robot_id, zone=decision.zone,
                 text=text, character=decision.character, tone=decision.tone, rate_wpm=rate, volume=amp, wav=wav,
@@ -82,6 +85,17 @@ class RobotNotifier:
             hazard=decision.hazard, criticality=decision.criticality, active=not clear,
             avoid_until=now if clear else now + timedelta(seconds=self.nav_avoid_s),
         )
+
+    async def _wav(self, text: str, rate: int, amplitude: int) -> bytes:
+        """The spoken message; when synthesis fails, the alert still goes, as text the robot can show
+        or speak itself (a message nobody hears is worse than one without our audio)."""
+        if self.synth is None:
+            return b""
+        try:
+            return await self.synth.synth(text, rate=rate, amplitude=amplitude)
+        except NotifyError as exc:
+            log.warning("speech synthesis failed, sending the alert as text only: %s", exc)
+            return b""
 
     async def notify(self, delivery: Delivery, decision: Decision, ctx: NotifyContext) -> None:
         message = await self.payload(decision, ctx)

@@ -1,0 +1,90 @@
+"""An outbox written by the previous version (schema 1, `data/schema_v1.sql`, copied from it) opens:
+`deliveries` gains its schedule columns, the old `renotify:N` notes and `e<N>` keys are read into
+their fields, and what was pending is resumed and sent with the same idempotency keys."""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from collections.abc import Callable
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from services.dispatcher.records import Note, WatchState
+from services.dispatcher.store import SCHEMA_VERSION, Store
+from shared.decide import make_decision
+from shared.settings import Settings
+from tests.dispatcher.conftest import DATA, Running, medium
+from tests.dispatcher.harness import Receiver, Robot, until
+
+T = "2026-01-01T11:59:00+00:00"
+
+
+def _v1_outbox(path: Path) -> tuple[str, str]:
+    """A schema-1 file with one decision, its incident, two unfinished webhook deliveries (an
+    announcement and a second reminder) and a T_max watch, as the previous version wrote them."""
+    event = medium(robot="r1", zone="hall")
+    decision = make_decision(event)
+    decision.incident_id = "inc1"
+    doc = json.loads(decision.model_dump_json())
+    doc.pop("suppressed")  # the previous version's decision documents have no such field
+    incident = {"incident_id": "inc1", "robot_id": "r1", "zone": "hall", "hazard": "spill", "criticality": "Medium",
+                "state": "open", "opened_at": T, "updated_at": T, "history": [], "suppressed": []}
+    db = sqlite3.connect(path)
+    db.executescript((DATA / "schema_v1.sql").read_text())
+    db.execute("INSERT INTO decisions VALUES (?,?,?,?,?,?,?,?,?,?)",
+               ("dec1", decision.observation_id, "r1", "hall", "spill", "Medium", "inc1", T, json.dumps(doc), None))
+    db.execute("INSERT INTO incidents VALUES (?,?,?,?,?,?,?,?,?,?,?,?)",
+               ("inc1", "r1", "hall", "spill", "Medium", "open", T, T, T, T, 2, json.dumps(incident)))
+    obs = decision.observation_id
+    announce, reminder = f"inc1:{obs}:e0:webhook", f"inc1:{obs}:e3:webhook:renotify:2"
+    for delivery_id, key, note, status in (("d1", announce, "announce", "pending"),
+                                           ("d2", reminder, "renotify:2", "retrying")):
+        db.execute("INSERT INTO deliveries VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+                   (delivery_id, "dec1", obs, "inc1", "r1", "webhook", "remote", "http://x/hook", status, 1, key,
+                    "answered 503", 1, T, note, T, T))
+    watch = {"context": {"location_type": "corridor", "zone": "hall", "people_count": 0, "vulnerable_present": False},
+             "captured_at": T, "caption": "a wet floor", "latency": {"camera_s": 0.5}, "fallback_criticality": "Medium",
+             "fallback_incident": "inc1"}
+    db.execute("INSERT INTO watches VALUES (?,?,?,?,?,?,?)", ("obs9", "r1", "hall", T, "fallback", json.dumps(watch),
+                                                              None))
+    db.commit()
+    db.close()
+    return announce, reminder
+
+
+def test_a_version_1_outbox_is_migrated_on_open(tmp_path: Path) -> None:
+    path = tmp_path / "sayso.db"
+    announce, reminder = _v1_outbox(path)
+    store = Store(path)
+    try:
+        columns = {r[1] for r in store._db.execute("PRAGMA table_info(deliveries)")}
+        assert {"next_attempt_at", "retry_until", "event_no", "reminder", "base_attempts"} <= columns
+        assert store._db.execute("PRAGMA user_version").fetchone()[0] == SCHEMA_VERSION
+        rows = {r.delivery.idempotency_key: r for r in store.unfinished_deliveries()}
+        assert rows[announce].note is Note.ANNOUNCE and rows[announce].reminder == 0 and rows[announce].event_no == 0
+        assert rows[reminder].note is Note.RENOTIFY and rows[reminder].reminder == 2 and rows[reminder].event_no == 3
+        assert rows[reminder].retry_until is None and rows[reminder].delivery.attempts == 1
+        watch = store.watch("obs9")
+        assert watch is not None and watch.state is WatchState.FALLBACK and watch.caption == "a wet floor"
+        assert watch.fallback_incident == "inc1" and watch.captured_at == datetime(2026, 1, 1, 11, 59, tzinfo=UTC)
+        found = store.decision("dec1")
+        assert found is not None and found[0].suppressed == []
+    finally:
+        store.close()
+    Store(path).close()  # opening a migrated file again changes nothing
+
+
+async def test_a_migrated_outbox_resumes_its_deliveries(tmp_path: Path, make_dispatcher: Callable[..., Any],
+                                                        robot: Robot, webhook: Receiver) -> None:
+    path = tmp_path / "sayso.db"
+    announce, reminder = _v1_outbox(path)
+    running: Running = await make_dispatcher(Settings(db_path=path, tts="none",
+                                                      webhook_remote_url=f"{webhook.url}/hook"))
+    await until(lambda: set(webhook.processed) == {announce, reminder}, what="both resumed")
+    sent = webhook.processed[reminder].json()
+    assert sent["kind"] == "renotify" and sent["reminder"] == 2 and sent["message"].startswith("Reminder 2")
+    assert webhook.processed[announce].json()["kind"] == "announce"
+    await running.sent()
+    assert {r.delivery.status.value for r in running.dispatcher.store.all_deliveries()} == {"delivered"}

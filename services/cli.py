@@ -38,6 +38,7 @@ BENCHMARKS = {
     "priority": "services.dispatcher.bench:main_priority",
     "fallback": "services.dispatcher.bench:main_fallback",
     "pipeline": "services.bench_pipeline:main",
+    "ros2": "services.edge_capture.ros2.bench:main",
 }
 
 
@@ -105,7 +106,14 @@ def build_server_app(names: Sequence[str], settings: Any) -> Any:
 
     def bus_problems() -> list[Problem]:
         status = bus.status()
-        return [Problem("bus", status, fatal=not bus.connected)] if status else []
+        found = [Problem("bus", status, fatal=not bus.connected)] if status else []
+        if bus.dead.count and bus.dead.latest is not None:  # not fatal: the bus goes on; an operator should look
+            where = bus.dead.path or "memory"
+            found.append(Problem("bus", f"{bus.dead.count} dead bus messages since start, kept in {where} (latest: "
+                                        f"{bus.dead.latest.summary()})"))
+        if bus.dead.problem:
+            found.append(Problem("bus", bus.dead.problem))
+        return found
 
     app = build_app(
         components,
@@ -182,11 +190,13 @@ def make_parser() -> argparse.ArgumentParser:
     serve.add_argument("service", choices=SERVICES)
     serve.add_argument("--host", default=os.environ.get("SAYSO_HOST", "0.0.0.0"))
     serve.add_argument("--port", type=int, default=None, help="default: edge 8001, perception 8002, ...")
-    serve.add_argument("--source", default=None, help="edge only: camera:0 | folder:PATH | video:PATH")
+    serve.add_argument("--source", default=None, help="edge only: camera:0 | folder:PATH | video:PATH | ros2:/TOPIC")
     serve.add_argument("--fps", type=float, default=1.0, help="edge only: frames per second from --source")
     serve.add_argument("--robot", default=None, help="edge only: robot id for --source frames")
     serve.add_argument("--zone", default=None, help="edge only: zone for --source frames")
     serve.add_argument("--location-type", default=None, help="edge only: location type for --source frames")
+    serve.add_argument("--ros2-config", default=None, help="edge only, ros2: sources: the robot's YAML / JSON "
+                       "config (namespace, zone, site map; default SAYSO_ROS2_CONFIG)")
     serve.set_defaults(func=cmd_serve_dispatch)
 
     router = sub.add_parser("router", help="a zenoh router in Python, for hosts without zenohd")
@@ -224,6 +234,7 @@ def cmd_serve_dispatch(args: argparse.Namespace) -> int:
                 *([f"--robot={args.robot}"] if args.robot else []),
                 *([f"--zone={args.zone}"] if args.zone else []),
                 *([f"--location-type={args.location_type}"] if args.location_type else []),
+                *([f"--ros2-config={args.ros2_config}"] if args.ros2_config else []),
             ],
         )
     return cmd_serve(args)

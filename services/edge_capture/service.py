@@ -8,10 +8,12 @@ the component serves at once, degraded until the model is ready (or for good if 
 from __future__ import annotations
 
 import asyncio
+from collections.abc import Callable
 
 from fastapi import APIRouter
 
 from services.edge_capture.api import make_router
+from services.edge_capture.catchup import CatchUp
 from services.edge_capture.documents import DocumentStore
 from services.edge_capture.explainer import Explainer
 from services.edge_capture.intake import Limits
@@ -47,8 +49,10 @@ class EdgeComponent:
         self.intake_slots = asyncio.Semaphore(2)
         self.documents = DocumentStore(settings.edge_documents_max)
         self.pipeline = EdgePipeline(settings, bus, self.explainer, self.documents)
+        self.catchup = CatchUp(bus, self.documents, settings.edge_catchup_s)
         self.robot_side = RobotSide(split_endpoints(settings.edge_robots))
         self.extra_problems: list[Problem] = []  # e.g. a patrol source that would not open
+        self.problem_sources: list[Callable[[], list[Problem]]] = []  # e.g. the ROS 2 link's live state
         self._router: APIRouter | None = None
 
     def router(self) -> APIRouter:
@@ -61,14 +65,18 @@ class EdgeComponent:
         self.bus.subscribe(all_robots(Topic.DECISION), Decision, self.documents.on_decision)
         self.bus.subscribe(all_robots(Topic.DELIVERY), Delivery, self.documents.on_delivery)
         self.robot_side.register(self.bus)
+        self.catchup.start()
         self.explainer.start_loading()
 
     async def stop(self) -> None:
+        await self.catchup.stop()
         await self.pipeline.stop()
         self.explainer.close()
 
     def problems(self) -> list[Problem]:
         found = list(self.extra_problems)
+        for source in self.problem_sources:
+            found.extend(source())
         cam = self.explainer.problem()
         if cam is not None:
             found.append(Problem("edge", cam))

@@ -225,7 +225,9 @@ async def test_hybrid_final_after_a_dispatched_high_triage_carries_its_deliverie
             row = store.incident(d["incident_id"])
             assert row is not None
             assert [e.kind for e in row.incident.history if e.observation_id == oid] == ["new"]
-            assert [s for s in row.incident.suppressed if s.observation_id == oid] == []
+            # No cooldown filed against itself (the only suppressions: no remote or coordination channel
+            # is configured in this test, which the triage's announcement records as `not_configured`).
+            assert {s.reason.value for s in row.incident.suppressed if s.observation_id == oid} <= {"not_configured"}
     finally:
         await dispatcher.stop()
 

@@ -11,7 +11,7 @@ from pydantic import BaseModel
 from services.dispatcher.channels.base import NotifyContext, NotifyError, message_text
 from services.dispatcher.channels.speech import EspeakSynth, rate_wpm, volume
 from services.dispatcher.clock import Clock
-from shared.bus import Bus, BusNotConnected, NotAcknowledged, Urgency
+from shared.bus import Bus, BusNotConnected, MessageRejected, NotAcknowledged, Urgency
 from shared.contracts import (
     AlarmState,
     Channel,
@@ -106,5 +106,7 @@ class RobotNotifier:
                 key(decision.robot_id, TOPICS[self.channel]), message,
                 urgency=Urgency.for_level(decision.criticality), deadline_s=self.deadline_s,
             )
-        except (NotAcknowledged, BusNotConnected) as exc:
+        except MessageRejected as exc:  # the robot cannot read this message: sending it again will not help
+            raise NotifyError(f"robot {decision.robot_id} rejected the alert: {exc}", recoverable=False) from exc
+        except (NotAcknowledged, BusNotConnected) as exc:  # offline, or its handler failing for now
             raise NotifyError(f"robot {decision.robot_id} did not acknowledge: {exc}", recoverable=True) from exc

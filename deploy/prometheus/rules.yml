@@ -95,14 +95,19 @@ groups:
   - name: sayso-delivery
     rules:
       - alert: SaysoDeliveriesDeadLettered
-        expr: sum by (channel) (increase(sayso_deliveries_total{status="dead_letter"}[10m])) > 0
+        # Given up for a reason someone must fix (a receiver refusing, or down for a whole retry window);
+        # moot ones (resolved, superseded, acknowledged) and overload (shed) are not paged.
+        expr: >-
+          sum by (channel) (increase(sayso_dead_letters_total{reason=~"refused|window|attempts|unroutable"}[10m]))
+          > 0
         labels:
           severity: critical
         annotations:
           summary: "{{ $value | humanize }} {{ $labels.channel }} deliveries dead-lettered in 10 minutes"
           description: >-
-            A channel failed every retry. The alert is kept in the outbox (GET /v1/incidents shows it);
-            fix the channel (SMTP, webhook, coordination URL) and it is sent with the same idempotency key.
+            A receiver refused alerts or stayed down for their whole retry window. They are kept in the
+            outbox (GET /v1/incidents shows them, with last_error); fix the channel (SMTP, webhook,
+            coordination URL), then POST /v1/deliveries/{id}/retry sends each with the same idempotency key.
 
       - alert: SaysoQueueDepthHigh
         # 800 = 80% of SAYSO_QUEUE_MAX (default 1000), above which Low deliveries are shed.

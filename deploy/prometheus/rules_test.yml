@@ -183,11 +183,13 @@ tests:
                 (HF_HUB_OFFLINE, no network, wrong SAYSO_CAPTIONER / SAYSO_CAM_MODEL).
 
   # --- delivery ------------------------------------------------------------------------------------
-  - name: a dead-lettered e-mail alerts, delivered ones do not
+  - name: a dead-lettered e-mail alerts, moot dead letters and delivered ones do not
     interval: 1m
     input_series:
-      - series: 'sayso_deliveries_total{job="sayso",service="dispatcher",channel="email",status="dead_letter"}'
+      - series: 'sayso_dead_letters_total{job="sayso",service="dispatcher",channel="email",reason="window"}'
         values: '0 0 0 0 0 1 1 1 1 1 1'
+      - series: 'sayso_dead_letters_total{job="sayso",service="dispatcher",channel="alarm",reason="superseded"}'
+        values: '0+2x10'
       - series: 'sayso_deliveries_total{job="sayso",service="dispatcher",channel="speech",status="delivered"}'
         values: '0+5x10'
     alert_rule_test:
@@ -203,8 +205,9 @@ tests:
             exp_annotations:
               summary: "1 email deliveries dead-lettered in 10 minutes"
               description: >-
-                A channel failed every retry. The alert is kept in the outbox (GET /v1/incidents shows it);
-                fix the channel (SMTP, webhook, coordination URL) and it is sent with the same idempotency key.
+                A receiver refused alerts or stayed down for their whole retry window. They are kept in the
+                outbox (GET /v1/incidents shows them, with last_error); fix the channel (SMTP, webhook,
+                coordination URL), then POST /v1/deliveries/{id}/retry sends each with the same idempotency key.
 
   - name: queue depth near the shedding limit
     interval: 1m

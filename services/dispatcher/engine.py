@@ -374,9 +374,20 @@ class Dispatcher:
     # -- acknowledgement, re-notification, resolution -----------------------------------------------
 
     def acknowledge(self, row: IncidentRow) -> IncidentRow:
+        """Someone has it: no more reminders, and the ones still waiting to be sent (an outage) are
+        not sent, since "not yet acknowledged" is no longer true."""
         row.incident.state = IncidentState.ACKNOWLEDGED
-        row.incident.updated_at = self.clock.now()
-        self.store.save_incident(row)
+        row.incident.updated_at = now = self.clock.now()
+        with self.store.transaction():
+            self.store.save_incident(row)
+            waiting = [r for r in self.store.unfinished_for_incidents([row.incident.incident_id])
+                       if r.note is Note.RENOTIFY]
+            retired = [r for r in waiting if give_up(self.store, r, GiveUp.ACKNOWLEDGED,
+                                                     "not sent: the incident was acknowledged first", now)]
+        if retired and self.scheduler is not None:
+            self.scheduler.discard({r.delivery.delivery_id for r in retired})
+        for r in retired:
+            self._changed(r)
         self.events.publish("incident", {"kind": "acknowledged", **row.incident.model_dump(mode="json")})
         metrics.INCIDENTS.labels(kind="acknowledged").inc()
         return row

@@ -6,7 +6,7 @@ decision does — its incident, its routes, what is muted and why, what it says,
     incident → supersede → route → inhibit → silence → alarm → honesty → retire
 
 A re-notification of an unacknowledged High runs a shorter chain: route to remote and coordination
-→ silence. Sending runs in the scheduler's workers, one attempt at a time:
+→ silence → retire the earlier reminders still waiting. Sending runs in the scheduler's workers, one attempt at a time:
 
     retry → attempt → notify
 """
@@ -22,14 +22,14 @@ from services.dispatcher.stages.honesty import honesty_stage
 from services.dispatcher.stages.incident import incident_stage, supersede_stage
 from services.dispatcher.stages.mute import inhibit_stage, silence_stage
 from services.dispatcher.stages.plan import Admission, Plan, Stage
-from services.dispatcher.stages.retire import retire_stage
+from services.dispatcher.stages.retire import retire_reminders_stage, retire_stage
 from services.dispatcher.stages.routing import renotify_route_stage, route_stage
 from services.dispatcher.store import Store
 from shared.contracts import Channel
 
 ADMISSION: tuple[Stage, ...] = (incident_stage, supersede_stage, route_stage, inhibit_stage, silence_stage,
                                 alarm_stage, honesty_stage, retire_stage)
-RENOTIFY: tuple[Stage, ...] = (renotify_route_stage, silence_stage)
+RENOTIFY: tuple[Stage, ...] = (renotify_route_stage, silence_stage, retire_reminders_stage)
 
 
 def admit(plan: Plan, ctx: Admission, stages: tuple[Stage, ...] = ADMISSION) -> Plan:

@@ -24,7 +24,8 @@ class GiveUp(StrEnum):
     WINDOW = "window"  # its retry window ended while the receiver still failed
     ATTEMPTS = "attempts"  # SAYSO_DELIVERY_ATTEMPTS attempts made
     RESOLVED = "resolved"  # its incident was resolved by a no-hazard report first
-    SUPERSEDED = "superseded"  # a newer alarm / light / navigation state for the zone replaced it
+    SUPERSEDED = "superseded"  # a newer alarm / light / navigation state for the zone, or reminder, replaced it
+    ACKNOWLEDGED = "acknowledged"  # a reminder whose incident was acknowledged before it could be sent
     SHED = "shed"  # overload: the least urgent due item
     UNROUTABLE = "unroutable"  # its channel is no longer configured
 

@@ -288,6 +288,9 @@ def test_queue_alert_fires_before_the_dispatcher_starts_shedding() -> None:
     assert threshold == 0.8 * Settings.model_fields["queue_max"].default
 
 
-def test_dead_letter_alert_matches_the_contract_status() -> None:
+def test_dead_letter_alert_pages_on_the_reasons_someone_must_fix() -> None:
+    """The dispatcher's dead-letter reasons (docs/dispatcher.md): a receiver refusing or down for a whole
+    window pages; moot ones (resolved, superseded, acknowledged) and overload (shed) do not."""
     expr = rule("SaysoDeliveriesDeadLettered")["expr"]
-    assert ("sayso_deliveries_total", "status", "=", DeliveryStatus.DEAD_LETTER.value) in matchers(expr)
+    (reason,) = [m for m in matchers(expr) if m[0] == "sayso_dead_letters_total" and m[1] == "reason"]
+    assert reason[2] == "=~" and set(reason[3].split("|")) == {"refused", "window", "attempts", "unroutable"}

@@ -247,3 +247,37 @@ async def test_only_the_current_zone_state_reaches_a_robot_that_was_away(
     assert [a.on for a in robot.alarm] == [True] and robot.alarm[0].observation_id == again.observation_id
     assert [v.observation_id for v in robot.visual] == [again.observation_id]
     assert [s.observation_id for s in robot.speech] == [again.observation_id]
+
+
+async def test_reminders_during_an_outage_do_not_pile_up_or_outlive_the_ack(
+    running: Running, robot: Robot, smtp: SmtpServer, webhook: Receiver
+) -> None:
+    """Mail down for two re-notification periods: the second reminder replaces the first one still
+    waiting, and the acknowledgement retires the second ("not yet acknowledged" is no longer true)."""
+    from shared.contracts import DeliveryStatus
+
+    d = await running.dispatcher.accept(assessment(clock=running.clock))
+    assert d is not None and d.incident_id
+    await until(lambda: len(smtp.messages) == 2, what="the first announcement")
+    smtp.down()
+    await running.drive(610, step_s=10)  # reminders 1 and 2 while the mail server is down
+    store = running.dispatcher.store
+
+    def reminders(n: int) -> list[tuple[Channel, DeliveryStatus, str]]:
+        return [(r.delivery.channel, r.delivery.status, r.delivery.last_error or "")
+                for r in store.deliveries(incident_id=d.incident_id) if r.reminder == n]
+
+    assert {(ch, st) for ch, st, _ in reminders(1) if ch is Channel.EMAIL} == {(Channel.EMAIL,
+                                                                                DeliveryStatus.DEAD_LETTER)}
+    assert all("superseded by reminder 2" in err for ch, _, err in reminders(1)
+               if ch in (Channel.EMAIL, Channel.CAP_EMAIL))
+    assert {st for ch, st, _ in reminders(2) if ch is Channel.EMAIL} == {DeliveryStatus.RETRYING}
+    row = store.incident(d.incident_id)
+    assert row is not None
+    running.dispatcher.acknowledge(row)
+    assert all(st is DeliveryStatus.DEAD_LETTER and "acknowledged" in err
+               for ch, st, err in reminders(2) if ch in (Channel.EMAIL, Channel.CAP_EMAIL))
+    smtp.up()
+    await running.drive(120, step_s=10)
+    assert len(smtp.messages) == 2 and not any("reminder" in m["Subject"] for m in smtp.messages)
+    assert len(webhook.processed) == 3  # the webhook was up: the announcement and both reminders

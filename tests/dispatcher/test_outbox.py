@@ -53,6 +53,22 @@ def router_endpoint() -> Iterator[str]:
     proc.wait(10)
 
 
+def _env(router_endpoint: str, db_path: Path, **settings: str) -> dict[str, str]:
+    """`sayso serve dispatcher`'s environment: this router and outbox, no TTS, fast retries, and only the
+    channels given (whatever the calling shell has set is dropped)."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("SAYSO_")}
+    return {**env, "SAYSO_ZENOH_MODE": "client", "SAYSO_ZENOH_CONNECT": router_endpoint,
+            "SAYSO_DB_PATH": str(db_path), "SAYSO_TTS": "none", "SAYSO_DELIVERY_BACKOFF_S": "0.05",
+            "SAYSO_LOG_LEVEL": "WARNING", "PYTHONPATH": str(ROOT), **settings}
+
+
+async def _robot_side(router_endpoint: str) -> tuple[Bus, Robot]:
+    """The edge side on the same router, acknowledging the nearby channels."""
+    bus = Bus(BusConfig(mode="client", connect=[router_endpoint], ack_timeout_s=1.0))
+    await bus.connect()
+    return bus, Robot(bus).serve()
+
+
 def _start_dispatcher(env: dict[str, str], port: int) -> subprocess.Popen[bytes]:
     return subprocess.Popen([sys.executable, "-m", "services.cli", "serve", "dispatcher", "--host", "127.0.0.1",
                              "--port", str(port)], cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
@@ -79,17 +95,10 @@ async def test_kill_9_mid_delivery_loses_nothing_and_duplicates_nothing(tmp_path
     slow = Receiver(delay_s=0.4).start()
     try:
         db_path = tmp_path / "outbox.db"
-        env = {**os.environ, "SAYSO_ZENOH_MODE": "client", "SAYSO_ZENOH_CONNECT": router_endpoint,
-               "SAYSO_DB_PATH": str(db_path), "SAYSO_WEBHOOK_REMOTE_URL": f"{slow.url}/hook",
-               "SAYSO_TTS": "none", "SAYSO_DISPATCH_WORKERS": "1", "SAYSO_DELIVERY_BACKOFF_S": "0.05",
-               "SAYSO_LOG_LEVEL": "WARNING", "PYTHONPATH": str(ROOT)}
-        for name in ("SAYSO_SMTP_HOST", "SAYSO_COORDINATION_URL", "SAYSO_API_TOKEN"):
-            env.pop(name, None)
+        env = _env(router_endpoint, db_path, SAYSO_WEBHOOK_REMOTE_URL=f"{slow.url}/hook", SAYSO_DISPATCH_WORKERS="1")
         port = free_port()
         proc = _start_dispatcher(env, port)
-        bus = Bus(BusConfig(mode="client", connect=[router_endpoint], ack_timeout_s=1.0))
-        await bus.connect()
-        robot = Robot(bus).serve()  # the edge side, acknowledging the nearby channels
+        bus, robot = await _robot_side(router_endpoint)
         try:
             await _ready(port, proc)
             events = [medium(zone=f"zone-{n}") for n in range(6)]
@@ -151,19 +160,13 @@ async def test_kill_9_with_40_pending_and_receivers_down_after_the_restart_loses
     smtp.down()
     try:
         db_path = tmp_path / "outbox.db"
-        env = {**os.environ, "SAYSO_ZENOH_MODE": "client", "SAYSO_ZENOH_CONNECT": router_endpoint,
-               "SAYSO_DB_PATH": str(db_path), "SAYSO_WEBHOOK_REMOTE_URL": f"{hook.url}/hook",
-               "SAYSO_COORDINATION_URL": f"{coord.url}/coordination", "SAYSO_SMTP_HOST": "127.0.0.1",
-               "SAYSO_SMTP_PORT": str(smtp.port), "SAYSO_EMAIL_REMOTE_TO": "oncall@example.org",
-               "SAYSO_TTS": "none", "SAYSO_DELIVERY_BACKOFF_S": "0.05", "SAYSO_DELIVERY_BACKOFF_MAX_S": "0.4",
-               "SAYSO_LOG_LEVEL": "WARNING", "PYTHONPATH": str(ROOT)}
-        for name in ("SAYSO_EMAIL_COORDINATION_TO", "SAYSO_API_TOKEN", "SAYSO_DELIVERY_ATTEMPTS"):
-            env.pop(name, None)
+        env = _env(router_endpoint, db_path, SAYSO_WEBHOOK_REMOTE_URL=f"{hook.url}/hook",
+                   SAYSO_COORDINATION_URL=f"{coord.url}/coordination", SAYSO_SMTP_HOST="127.0.0.1",
+                   SAYSO_SMTP_PORT=str(smtp.port), SAYSO_EMAIL_REMOTE_TO="oncall@example.org",
+                   SAYSO_DELIVERY_BACKOFF_MAX_S="0.4")
         port = free_port()
         proc = _start_dispatcher(env, port)
-        bus = Bus(BusConfig(mode="client", connect=[router_endpoint], ack_timeout_s=1.0))
-        await bus.connect()
-        Robot(bus).serve()
+        bus, _ = await _robot_side(router_endpoint)
         remote = "channel IN ('email', 'webhook', 'api', 'cap')"
 
         def query(sql: str) -> list[tuple[object, ...]]:

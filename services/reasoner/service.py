@@ -10,7 +10,7 @@ from fastapi import APIRouter
 
 from services.reasoner.api import build_router
 from services.reasoner.engine import BEST_LOCAL, ConfigError, Engine, default_mode
-from services.reasoner.llm import safe_url
+from services.reasoner.llm.client import safe_url
 from services.reasoner.worker import SceneWorker
 from shared.bus import Bus
 from shared.http import Problem
@@ -51,6 +51,7 @@ class ReasonerComponent:
 
     async def _probe_loop(self) -> None:
         assert self.engine.llm is not None
+        await self.engine.start()  # a local GGUF loads here, off the event loop; remote: nothing to do
         while True:
             problem = await self.engine.llm.probe()
             if problem:

@@ -1,6 +1,6 @@
 """The rule that keeps an LLM answer honest against the local triage.
 
-Rule (tested in tests/reasoner/test_guard.py): when the caption or region caption carries
+Rule (tested in tests/reasoner/test_llm.py and test_sanitize.py): when the caption or region caption carries
 instruction-like text (`sanitize.looks_like_injection`), the LLM's final criticality may never be
 below the local triage's; if it is, the triage stands and the rationale says why. Without such
 text the LLM may lower the triage — that is its job (a toy gun, a knife on a cutting board).
@@ -8,6 +8,7 @@ text the LLM may lower the triage — that is its job (a toy gun, a knife on a c
 
 from __future__ import annotations
 
+from services.reasoner.messages import message_for, register
 from services.reasoner.sanitize import looks_like_injection
 from services.reasoner.scene import SceneInput
 from shared import policy
@@ -25,3 +26,12 @@ def guard(llm: Assessment, triage: Assessment, scene: SceneInput) -> tuple[Asses
                 "the triage stands. ")
         return triage.model_copy(update={"rationale": (note + triage.rationale)[:1000]}), True
     return llm, False
+
+
+def keep_register(answer: Assessment, scene: SceneInput) -> Assessment:
+    """An LLM message in the wrong register for its own k (a calm line for a High, an alarm for a
+    Low) is replaced by the template: the register people hear must match what the robot decided."""
+    k = k_of(answer)
+    if register(answer.message) is k:
+        return answer
+    return answer.model_copy(update={"message": message_for(answer.hazard, k, scene.context.zone)})

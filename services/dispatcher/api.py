@@ -1,4 +1,5 @@
-"""The dispatcher's HTTP routes: incidents, acknowledgement, CAP, silences and the event stream."""
+"""The dispatcher's HTTP routes: incidents, acknowledgement, CAP, silences, the event stream, and
+(in `routes_deliveries.py`) re-driving a dead letter."""
 
 # No `from __future__ import annotations` here: FastAPI reads these dependencies' annotations at run time,
 # and they name values local to the functions that build them.
@@ -14,7 +15,8 @@ from pydantic import BaseModel
 
 from services.dispatcher.cap import build_cap
 from services.dispatcher.engine import Dispatcher
-from services.dispatcher.store import IncidentRow
+from services.dispatcher.records import IncidentRow
+from services.dispatcher.routes_deliveries import build_deliveries_router
 from shared.contracts import Incident, IncidentState, Silence, SilenceRequest
 from shared.http import GUARDED, STREAMING, ApiError, error_responses
 from shared.http.deps import IncidentId, OptionalRobotId, OptionalZone, SilenceId
@@ -135,4 +137,5 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
     outer = APIRouter()
     outer.include_router(router)
     outer.include_router(streams)
+    outer.include_router(build_deliveries_router(ready))
     return outer

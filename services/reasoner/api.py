@@ -104,9 +104,11 @@ class DispatcherAnswers:
 
 def files(expected: Decision, decision: Decision) -> bool:
     """A hybrid High triage is dispatched too, and its decision may arrive late: only the decision made
-    from the final verdict (same hazard, k, source and message) answers the request."""
-    return (decision.hazard, decision.criticality, decision.source, decision.message) == (
-        expected.hazard, expected.criticality, expected.source, expected.message)
+    from the final verdict (same hazard, k and source) answers the request. Not the message: the
+    dispatcher rewrites it to say only what its routing does (no "staff have been notified" without a
+    configured channel), so it differs from the reasoner's text."""
+    return (decision.hazard, decision.criticality, decision.source) == (
+        expected.hazard, expected.criticality, expected.source)
 
 
 def register_answers(bus: Bus) -> DispatcherAnswers:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from datetime import UTC, datetime, timedelta, timezone
 from typing import Any
 
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 from prometheus_client import REGISTRY
 
@@ -116,8 +116,12 @@ async def test_no_valid_message_makes_a_handler_raise(running: Running, robot: R
                             captured_at=data.draw(times), assessment=data.draw(assessments()),
                             source=data.draw(st.sampled_from([Source.LLM, Source.RULES])),
                             final=data.draw(st.booleans()), latency=data.draw(latencies))
-    if obs.observation_id == event.observation_id:
-        return
+    store = running.dispatcher.store
+    # The dispatcher is shared by the examples: ids an earlier example used would make this one a
+    # late answer for that one, which is a different story (tests/dispatcher/test_tmax.py).
+    fresh = [i for i in (obs.observation_id, event.observation_id)
+             if store.watch(i) is None and not store.deliveries(observation_id=i)]
+    assume(obs.observation_id != event.observation_id and len(fresh) == 2)
     await running.dispatcher.on_observation(obs, f"sayso/{robot_id}/observation")
     await running.dispatcher.on_assessment(event, f"sayso/{robot_id}/assessment")
     await running.drive(21)  # past T_max: the observation's fallback, the held triage's too

@@ -2,7 +2,8 @@
 
 This is the only module that imports all four services: `sayso up` builds them in one process on
 one zenoh session; `sayso serve NAME` builds one, as a compose container runs it. Each service
-exposes `services.<name>.service:create_component(settings, bus) -> Component`.
+exposes `services.<name>.service:create_component(settings, bus) -> Component`, whose `wiring()` lists
+its bus receivers; this module registers them (shared/topology.py) and the hand-off routes.
 Commands whose implementation has not landed exit 2 with 'not available yet'.
 """
 
@@ -88,6 +89,7 @@ def build_components(names: Sequence[str], settings: Any, bus: Any) -> list[Any]
 
 def build_server_app(names: Sequence[str], settings: Any) -> Any:
     """The FastAPI app for `sayso up` (all four) or `sayso serve NAME` (one), with its bus."""
+    from shared import topology
     from shared.bus import Bus, BusConfig
     from shared.http import Problem, build_app
 
@@ -100,6 +102,9 @@ def build_server_app(names: Sequence[str], settings: Any) -> Any:
             pass  # without the ml extra each loader reports the missing package in /readyz
     bus = Bus(BusConfig.from_settings(settings))
     components = build_components(names, settings, bus)
+    # The bus topology (shared/topology.py): hand-offs go to the owner among each stage's live replicas,
+    # and each component's wiring is declared here, once it has started (its handlers need what start opens).
+    topology.declare_routes(bus)
 
     async def start_bus() -> None:
         bus.start_background()
@@ -120,6 +125,7 @@ def build_server_app(names: Sequence[str], settings: Any) -> Any:
         settings,
         on_startup=[start_bus],
         on_shutdown=[bus.close],
+        on_started=lambda component: topology.register(bus, component.wiring()),
         extra_problems=bus_problems,
         title="Sayso" if len(names) > 1 else f"Sayso {names[0]}",
     )

@@ -20,6 +20,12 @@
 - `Bus.query` / `Bus.answer`: a plain zenoh get for stored state (the dispatcher answers
   `sayso/<robot>/decision?observation_id=...` from its store), so a receiver can ask for what it
   missed while a link was down. `Bus.on_reconnect` tells it when to ask.
+- Replicas (`shared/replicas.py`): `serve(..., stage=S)` makes this process a replica of stage S (a
+  liveliness token, and a queryable on the replica-addressed key beside the plain one); `route(topic, S)`
+  makes every acked send on that topic go to the owner of its robot among S's live replicas (rendezvous
+  hashing), held in custody until the topic's settling put, and handed to the new owner when the holder's
+  token goes. With no replica known (none declared yet, or an older receiver), a send goes to every
+  receiver on the plain key, as before.
 
 Nothing here knows what the messages mean; services do.
 """
@@ -44,10 +50,11 @@ from typing import Any, TypeVar
 import zenoh
 from pydantic import BaseModel
 
-from shared import metrics
+from shared import metrics, replicas
 from shared.codec import DecodeError, decode, encode
 from shared.dead_messages import DeadMessage, DeadMessages
 from shared.policy import Level
+from shared.replicas import Custody, Held
 from shared.settings import Settings
 
 log = logging.getLogger("sayso.bus")
@@ -123,6 +130,8 @@ class BusConfig:
     handler_attempts: int = 3  # a handler that raises this often for one message: dead message
     handler_timeout_s: float = 5.0  # one handler run past this counts as a failure
     dead_path: Path | None = None  # where dead messages are kept (None: memory only)
+    replica_id: str = ""  # this process as a replica (liveliness token, addressed key); empty: generated
+    custody_s: float = 300.0  # how long an acknowledged hand-off is kept for a re-send if its holder dies
 
     @classmethod
     def from_settings(cls, s: Settings) -> BusConfig:
@@ -138,6 +147,8 @@ class BusConfig:
             handler_attempts=s.bus_handler_attempts,
             handler_timeout_s=s.bus_handler_timeout_s,
             dead_path=s.bus_dead_path if s.bus_dead_path is not None else s.db_path.with_name("sayso-bus-dead.db"),
+            replica_id=s.replica_id,
+            custody_s=s.bus_custody_s,
         )
 
     def to_zenoh(self) -> zenoh.Config:
@@ -226,7 +237,7 @@ async def _no_handler(_msg: BaseModel, _key: str) -> None:
 
 @dataclass
 class _Declaration:
-    kind: str  # "subscriber" | "queryable" | "answer"
+    kind: str  # "subscriber" | "queryable" | "answer" | "token"
     pattern: str
     model_type: type[BaseModel]
     handler: Handler[Any]
@@ -234,6 +245,22 @@ class _Declaration:
     entity: Any = None
     queue: asyncio.Queue[tuple[BaseModel, str]] | None = None
     worker: asyncio.Task[None] | None = None
+    scope: str = ""  # receipts are shared by the plain and the replica-addressed queryable of one serve()
+
+
+@dataclass
+class _Route:
+    """Acked sends on one topic go to the owner among `stage`'s live replicas (shared/replicas.py)."""
+
+    topic: str
+    stage: str
+    settled_by: str | None  # the put pattern that settles custody, e.g. sayso/*/scene
+    custody: Custody
+    members: set[str] = field(default_factory=set)
+    known: asyncio.Event = field(default_factory=asyncio.Event)  # the first liveliness get has answered
+    watcher: Any = None
+    settler: Any = None
+    lost_at: dict[str, float] = field(default_factory=dict)  # replica → when its token went
 
 
 class Bus:
@@ -254,6 +281,10 @@ class Bus:
         self._query_tasks: set[asyncio.Task[None]] = set()
         self._publishers: dict[tuple[str, Urgency], tuple[zenoh.Session, zenoh.Publisher]] = {}
         self.last_error: str | None = None
+        self.replica_id = replicas.check_replica_id(self.config.replica_id or replicas.new_replica_id())
+        self._routes: dict[str, _Route] = {}
+        self._stages: set[str] = set()  # stages this process is a replica of
+        self._takeovers: set[asyncio.Task[None]] = set()
 
     # -- lifecycle --------------------------------------------------------------------------------
 
@@ -282,6 +313,8 @@ class Bus:
         self._session = session
         for decl in self._declarations:
             self._declare(decl)
+        for route in self._routes.values():
+            self._watch_members(route)
         metrics.BUS_CONNECTED.set(1)
         self._peers_seen = self._links()
         self._watching = self._loop.create_task(self._watch_links())
@@ -339,8 +372,16 @@ class Bus:
         for task in (self._connecting, self._watching):
             if task is not None:
                 task.cancel()
-        for task in [*self._receipts.running(), *self._query_tasks]:
+        for task in [*self._receipts.running(), *self._query_tasks, *self._takeovers]:
             task.cancel()
+        # Tokens first: senders move this replica's robots elsewhere while it winds down.
+        self._declarations.sort(key=lambda d: d.kind != "token")
+        for route in self._routes.values():
+            for entity in (route.watcher, route.settler):
+                if entity is not None:
+                    with contextlib.suppress(Exception):
+                        entity.undeclare()
+            route.watcher = route.settler = None
         for decl in self._declarations:
             if decl.worker is not None:
                 decl.worker.cancel()
@@ -406,32 +447,50 @@ class Bus:
         Raises NotAcknowledged after `deadline_s` (None: keep trying until cancelled), and
         MessageRejected / MessageDead at once when a receiver answers for good that it cannot
         decode the message or has given up on it: the one case retrying would never end.
+        On a routed topic (`route`) each try goes to the robot's owner among the stage's live replicas,
+        so a retry after the owner died goes to the new one; once acknowledged the message is held in
+        custody until settled downstream.
         """
         payload, attachment = encode(message)
+        acks, holder = await self._send_acked(key, payload, attachment, urgency, deadline_s, min_acks,
+                                              type(message).__name__)
+        route = self._route_of(key)
+        item_id = getattr(message, "observation_id", None)
+        if route is not None and holder is not None and route.settled_by is not None and isinstance(item_id, str):
+            self._hold(route, item_id, Held(key, payload, attachment, urgency, holder))
+        return acks
+
+    async def _send_acked(self, key: str, payload: bytes, attachment: bytes | None, urgency: Urgency,
+                          deadline_s: float | None, min_acks: int, what: str) -> tuple[int, str | None]:
+        """The retry loop of an acked send: (acks, the replica that acknowledged it, if addressed)."""
         msg_id = f"{time.time_ns():x}{random.getrandbits(32):08x}"
         started = time.monotonic()
         delay = 0.05
         topic = _topic(key)
+        route = self._route_of(key)
         while True:
             answers = _Answers()
+            holder = None
             if self.connected:
                 try:
-                    answers = await self._query(key, msg_id, payload, attachment, urgency)
+                    holder = await self._owner(route, key) if route is not None else None
+                    target = replicas.addressed(key, holder) if holder is not None else key
+                    answers = await self._query(target, msg_id, payload, attachment, urgency)
                 except Exception as exc:
                     self.last_error = str(exc)
                     log.debug("acked publish on %s failed: %s", key, exc)
             if answers.acks >= min_acks:
                 metrics.BUS_MESSAGES.labels(topic=topic, direction="out").inc()
-                return answers.acks
+                return answers.acks, holder
             if answers.rejected is not None:
                 metrics.BUS_REFUSED.labels(topic=topic, reason="invalid").inc()
                 log.error("%s on %s was rejected by its receiver as invalid (%s); not sent again",
-                          type(message).__name__, key, answers.rejected)
+                          what, key, answers.rejected)
                 raise MessageRejected(f"the receiver on {key} rejected the message: {answers.rejected}")
             if answers.dead:
                 metrics.BUS_REFUSED.labels(topic=topic, reason="dead").inc()
                 log.error("%s on %s failed in its receiver's handler too often; it is stored there as a dead "
-                          "message and not sent again", type(message).__name__, key)
+                          "message and not sent again", what, key)
                 raise MessageDead(f"not acknowledged as handled on {key}: the receiver's handler kept failing for it, "
                                   "so it is stored there as a dead message")
             metrics.BUS_RETRIES.labels(topic=topic).inc()
@@ -439,6 +498,118 @@ class Bus:
                 raise NotAcknowledged(f"no acknowledgement for {key} within {deadline_s:.1f}s")
             await asyncio.sleep(delay * (0.5 + random.random()))
             delay = min(delay * 2, 1.0)
+
+    # -- replicas: membership, ownership, custody (shared/replicas.py) ------------------------------
+
+    def route(self, topic: str, stage: str, settled_by: str | None = None) -> None:
+        """Acked sends on `sayso/<robot>/<topic>` go to the robot's owner among `stage`'s replicas; with
+        `settled_by` (a put pattern naming the same observation_id) they are held until it is seen."""
+        if topic in self._routes:
+            return
+        route = self._routes[topic] = _Route(topic, stage, settled_by, Custody(self.config.custody_s))
+        if self.connected:
+            self._watch_members(route)
+
+    def members(self, stage: str) -> frozenset[str]:
+        """The live replicas of `stage` this process knows of (only for stages it routes to)."""
+        for route in self._routes.values():
+            if route.stage == stage:
+                return frozenset(route.members)
+        return frozenset()
+
+    def custody(self, topic: str) -> int:
+        """Hand-offs on `topic` acknowledged and not yet settled downstream (held for a re-send)."""
+        route = self._routes.get(topic)
+        return len(route.custody) if route is not None else 0
+
+    def _route_of(self, key: str) -> _Route | None:
+        return self._routes.get(_topic(key)) if self._routes else None
+
+    async def _owner(self, route: _Route, key: str) -> str | None:
+        if not route.known.is_set():  # just connected: wait (briefly) for the first liveliness answer
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(route.known.wait(), timeout=self.config.ack_timeout_s)
+        parts = key.split("/")
+        return replicas.owner(route.members, parts[1]) if len(parts) > 2 else None
+
+    def _watch_members(self, route: _Route) -> None:
+        session = self._require()
+        loop = self._loop
+        assert loop is not None
+        pattern = replicas.members_pattern(route.stage)
+
+        def on_token(sample: zenoh.Sample) -> None:
+            alive = sample.kind == zenoh.SampleKind.PUT
+            loop.call_soon_threadsafe(self._member_changed, route, replicas.replica_of_token(str(sample.key_expr)),
+                                      alive)
+
+        route.watcher = session.liveliness().declare_subscriber(pattern, on_token, history=True)
+
+        def seed() -> None:
+            try:
+                for reply in session.liveliness().get(pattern, timeout=self.config.ack_timeout_s):
+                    if reply.ok is not None:
+                        loop.call_soon_threadsafe(self._member_changed, route,
+                                                  replicas.replica_of_token(str(reply.ok.key_expr)), True)
+            except Exception as exc:
+                log.debug("liveliness get on %s failed: %s", pattern, exc)
+            finally:
+                loop.call_soon_threadsafe(route.known.set)
+
+        self._pool.submit(seed)
+
+    def _member_changed(self, route: _Route, replica_id: str, alive: bool) -> None:
+        if alive:
+            if replica_id not in route.members:
+                route.members.add(replica_id)
+                log.info("replica %s of %s joined (%d live)", replica_id, route.stage, len(route.members))
+        elif replica_id in route.members:
+            route.members.discard(replica_id)
+            route.lost_at[replica_id] = time.monotonic()
+            taken = route.custody.held_by(replica_id)
+            log.warning("replica %s of %s is gone (%d live); handing its %d unfinished hand-offs to their new owners",
+                        replica_id, route.stage, len(route.members), len(taken))
+            for item_id, held in taken:
+                task = asyncio.get_running_loop().create_task(self._take_over(route, item_id, held, replica_id))
+                self._takeovers.add(task)
+                task.add_done_callback(self._takeovers.discard)
+        metrics.REPLICAS.labels(stage=route.stage).set(len(route.members))
+        metrics.CUSTODY.labels(stage=route.stage).set(len(route.custody))
+
+    async def _take_over(self, route: _Route, item_id: str, held: Held, lost: str) -> None:
+        """Hand what a lost replica held to the robot's new owner, and hold it again."""
+        try:
+            _, holder = await self._send_acked(held.key, held.payload, held.attachment, held.urgency,
+                                               self.config.custody_s, 1, route.topic)
+        except NotAcknowledged as exc:
+            log.error("a hand-off on %s held by lost replica %s could not be handed over: %s", held.key, lost, exc)
+            return
+        metrics.TAKEOVERS.labels(stage=route.stage).inc()
+        metrics.TAKEOVER_SECONDS.labels(stage=route.stage).observe(time.monotonic() - route.lost_at.get(lost, 0.0))
+        if holder is not None:
+            self._hold(route, item_id, Held(held.key, held.payload, held.attachment, held.urgency, holder))
+
+    def _hold(self, route: _Route, item_id: str, held: Held) -> None:
+        if route.settled_by is not None and route.settler is None and self.connected:
+            self._watch_settled(route)
+        route.custody.hold(item_id, held)
+        metrics.CUSTODY.labels(stage=route.stage).set(len(route.custody))
+
+    def _watch_settled(self, route: _Route) -> None:
+        """Declared on the first held hand-off: a process that never sends on a route never receives its puts."""
+        assert route.settled_by is not None and self._loop is not None
+        loop = self._loop
+
+        def on_sample(sample: zenoh.Sample) -> None:
+            item_id = replicas.payload_id(sample.payload.to_bytes())
+            if item_id is not None:
+                loop.call_soon_threadsafe(self._release, route, item_id)
+
+        route.settler = self._require().declare_subscriber(route.settled_by, on_sample)
+
+    def _release(self, route: _Route, item_id: str) -> None:
+        if route.custody.settle(item_id):
+            metrics.CUSTODY.labels(stage=route.stage).set(len(route.custody))
 
     async def deliver(
         self, key: str, message: BaseModel, *, urgency: Urgency = Urgency.DATA, deadline_s: float | None = None
@@ -539,9 +710,18 @@ class Bus:
         """Call `handler(message, key)` in the event loop for every valid message on `pattern`."""
         self._register(_Declaration("subscriber", pattern, model_type, handler))
 
-    def serve(self, pattern: str, model_type: type[M], handler: Handler[M]) -> None:
-        """Receive acked messages: reply only after `handler` has finished without error."""
-        self._register(_Declaration("queryable", pattern, model_type, handler))
+    def serve(self, pattern: str, model_type: type[M], handler: Handler[M], *, stage: str | None = None) -> None:
+        """Receive acked messages: reply only after `handler` has finished without error. With `stage`,
+        as one of that stage's interchangeable replicas: a liveliness token, and the replica-addressed
+        key beside the plain one (one receipt for both, so a message is handled once either way)."""
+        self._register(_Declaration("queryable", pattern, model_type, handler, scope=pattern))
+        if stage is not None:
+            self._register(_Declaration("queryable", replicas.addressed(pattern, self.replica_id), model_type,
+                                        handler, scope=pattern))
+            if stage not in self._stages:
+                self._stages.add(stage)
+                self._register(_Declaration("token", replicas.token_key(stage, self.replica_id), BaseModel,
+                                            _no_handler))
 
     def _register(self, decl: _Declaration) -> None:
         self._declarations.append(decl)
@@ -573,12 +753,14 @@ class Bus:
                 loop.call_soon_threadsafe(self._spawn, self._answer_get(decl, query, params))
 
             decl.entity = session.declare_queryable(decl.pattern, on_get)
+        elif decl.kind == "token":
+            decl.entity = session.liveliness().declare_token(decl.pattern)
         else:
 
             def on_query(query: zenoh.Query) -> None:
                 # Decode here (zenoh's thread, no event loop work for garbage); handle in the loop and
                 # reply from there, so this thread never waits for a handler.
-                key = str(query.key_expr)
+                key = replicas.unaddressed(str(query.key_expr))
                 msg_id = str(query.parameters.get(_MSG_ID) or "") or f"anon-{random.getrandbits(64):x}"
                 payload = query.payload.to_bytes() if query.payload is not None else b""
                 att = query.attachment.to_bytes() if query.attachment is not None else None
@@ -592,7 +774,7 @@ class Bus:
                     return
                 metrics.BUS_MESSAGES.labels(topic=_topic(key), direction="in").inc()
                 loop.call_soon_threadsafe(
-                    self._spawn, self._handle_acked(decl, query, msg, key, f"{decl.pattern}|{msg_id}", payload, att))
+                    self._spawn, self._handle_acked(decl, query, msg, key, f"{decl.scope}|{msg_id}", payload, att))
 
             decl.entity = session.declare_queryable(decl.pattern, on_query)
 

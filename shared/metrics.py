@@ -83,6 +83,21 @@ BUS_REFUSED = Counter(
     "Acked sends a receiver answered for good without handling them (dead, invalid): not sent again",
     ["topic", "reason"],
 )
+REPLICAS = Gauge("sayso_replicas", "Live replicas of a stage, as this process sees them (liveliness tokens)",
+                 ["stage"])
+CUSTODY = Gauge(
+    "sayso_bus_custody",
+    "Hand-offs this process sent to a stage's replica, acknowledged, not yet settled downstream (re-sent if "
+    "the replica dies)", ["stage"],
+)
+TAKEOVERS = Counter(
+    "sayso_bus_takeovers_total", "Hand-offs re-sent to a new owner after the replica holding them died", ["stage"]
+)
+TAKEOVER_SECONDS = Histogram(
+    "sayso_bus_takeover_seconds",
+    "From a replica's liveliness loss to its unfinished hand-off being acknowledged by the new owner",
+    ["stage"], buckets=(0.05, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 5.0, 10.0, 30.0),
+)
 INCIDENTS = Counter("sayso_incidents_total", "Incident transitions", ["kind"])
 ROS2_FRAMES = Counter(
     "sayso_ros2_frames_total",

@@ -64,6 +64,14 @@ class Settings(BaseSettings):
     bus_handler_timeout_s: float = Field(
         5.0, gt=0, description="One bus handler run past this counts as a failed attempt"
     )
+    replica_id: str = Field(
+        "", pattern=r"^[A-Za-z0-9_-]{0,64}$",
+        description="This process as a replica of its stage (liveliness token sayso/@replicas/<stage>/<id>); empty: "
+        "<host>-<pid>-<random>, new at every start",
+    )
+    bus_custody_s: float = Field(
+        300.0, gt=0, description="Keep an acknowledged hand-off this long, to re-send it if its replica dies first"
+    )
     bus_dead_path: Path | None = Field(
         None, description="SQLite file of this process's dead bus messages; default: sayso-bus-dead.db beside "
         "SAYSO_DB_PATH"

@@ -15,15 +15,15 @@ from collections.abc import Callable
 from pydantic import BaseModel
 
 from services.dispatcher.store import Store
-from shared.bus import Bus
 from shared.contracts import DecisionRecord
 from shared.ids import InvalidId, check_id
-from shared.keys import LOOKUP_PARAM, Topic, all_robots, key
+from shared.keys import LOOKUP_PARAM, Topic, key
+from shared.topology import Answer, Wire
 
 MAX_IDS = 256  # ids one get may ask for; more are ignored (the asker batches)
 
 
-def register_lookup(bus: Bus, store: Callable[[], Store | None]) -> None:
+def lookup_wiring(store: Callable[[], Store | None]) -> list[Wire]:
     """Answer gets on every robot's decision key from the store `store()` returns (None: not started)."""
 
     async def answer(key_expr: str, params: dict[str, str]) -> list[tuple[str, BaseModel]]:
@@ -45,5 +45,5 @@ def register_lookup(bus: Bus, store: Callable[[], Store | None]) -> None:
                             DecisionRecord(decision=decision, deliveries=deliveries[-256:])))
         return replies
 
-    bus.answer(all_robots(Topic.DECISION), answer)
+    return [Answer(Topic.DECISION, answer)]
 

@@ -7,12 +7,12 @@ from fastapi import APIRouter
 from services.dispatcher.api import build_router
 from services.dispatcher.clock import Clock
 from services.dispatcher.engine import Dispatcher
-from services.dispatcher.lookup import register_lookup
+from services.dispatcher.lookup import lookup_wiring
 from shared.bus import Bus
-from shared.contracts import AssessmentEvent, Observation
 from shared.http import Problem
-from shared.keys import Topic, all_robots
+from shared.keys import Topic
 from shared.settings import Settings
+from shared.topology import HandOff, Subscription, Wire
 
 
 class DispatcherComponent:
@@ -26,13 +26,18 @@ class DispatcherComponent:
     def router(self) -> APIRouter:
         return build_router(lambda: self.dispatcher)
 
+    def wiring(self) -> list[Wire]:
+        return [
+            # The acknowledgement upstream is sent only after on_assessment has stored the decision.
+            HandOff(Topic.ASSESSMENT, self.dispatcher.on_assessment),
+            # Every dispatcher sees every observation: the T_max clock runs in each, fires once (store.py).
+            Subscription(Topic.OBSERVATION, self.dispatcher.on_observation),
+            # What the decision broadcast did not bring, the edge and the reasoner ask for (lookup.py).
+            *lookup_wiring(lambda: self.dispatcher.store if self.dispatcher.started else None),
+        ]
+
     async def start(self) -> None:
         await self.dispatcher.start()
-        # The acknowledgement upstream is sent only after on_assessment has stored the decision.
-        self.bus.serve(all_robots(Topic.ASSESSMENT), AssessmentEvent, self.dispatcher.on_assessment)
-        self.bus.subscribe(all_robots(Topic.OBSERVATION), Observation, self.dispatcher.on_observation)
-        # What the decision broadcast did not bring, the edge and the reasoner ask for (lookup.py).
-        register_lookup(self.bus, lambda: self.dispatcher.store if self.dispatcher.started else None)
 
     async def stop(self) -> None:
         await self.dispatcher.stop()

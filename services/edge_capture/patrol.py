@@ -181,6 +181,7 @@ def make_parser() -> argparse.ArgumentParser:
 def main(argv: list[str]) -> int:
     import uvicorn
 
+    from shared import topology
     from shared.bus import Bus, BusConfig
     from shared.http import build_app
     from shared.ids import InvalidId, check_id
@@ -244,7 +245,9 @@ def main(argv: list[str]) -> int:
         status = bus.status()
         return [Problem("bus", status, fatal=not bus.connected)] if status else []
 
+    topology.declare_routes(bus)
     app = build_app([edge], settings, on_startup=[start], on_shutdown=[stop], extra_problems=bus_problems,
+                    on_started=lambda component: topology.register(bus, edge.wiring()),
                     title="Sayso edge (patrol)")
     uvicorn.run(app, host=args.host, port=args.port, log_level=settings.log_level.lower(), access_log=False)
     return 0

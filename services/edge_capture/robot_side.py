@@ -19,9 +19,10 @@ from typing import Any
 
 from pydantic import BaseModel
 
-from shared.bus import Bus
 from shared.contracts import AlarmState, NavHazard, SpeechAlert, VisualAlert, utcnow
+from shared.ids import check_id
 from shared.keys import PREFIX, Topic, all_robots, key
+from shared.topology import HandOff, Wire
 
 log = logging.getLogger("sayso.edge.robot")
 
@@ -63,15 +64,11 @@ class RobotSide:
     def patterns(self, topic: Topic) -> list[str]:
         return [key(r, topic) for r in self.robots] if self.robots else [all_robots(topic)]
 
-    def register(self, bus: Bus) -> None:
-        for pattern in self.patterns(Topic.SPEECH):
-            bus.serve(pattern, SpeechAlert, self.on_speech)
-        for pattern in self.patterns(Topic.VISUAL):
-            bus.serve(pattern, VisualAlert, self.on_visual)
-        for pattern in self.patterns(Topic.ALARM):
-            bus.serve(pattern, AlarmState, self.on_alarm)
-        for pattern in self.patterns(Topic.NAV_HAZARD):
-            bus.serve(pattern, NavHazard, self.on_nav)
+    def wiring(self) -> list[Wire]:
+        """The nearby channels of this edge's robots (all, in all-in-one mode), acknowledged once held."""
+        robots = tuple(check_id(r, "SAYSO_EDGE_ROBOTS") for r in self.robots)
+        return [HandOff(Topic.SPEECH, self.on_speech, robots), HandOff(Topic.VISUAL, self.on_visual, robots),
+                HandOff(Topic.ALARM, self.on_alarm, robots), HandOff(Topic.NAV_HAZARD, self.on_nav, robots)]
 
     def state(self, robot_id: str) -> RobotState:
         return self._state.setdefault(robot_id, RobotState())

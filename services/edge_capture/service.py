@@ -20,10 +20,10 @@ from services.edge_capture.intake import Limits
 from services.edge_capture.pipeline import EdgePipeline
 from services.edge_capture.robot_side import RobotSide
 from shared.bus import Bus, split_endpoints
-from shared.contracts import Decision, Delivery, Scene
 from shared.http import Problem
-from shared.keys import Topic, all_robots
+from shared.keys import Topic
 from shared.settings import Settings
+from shared.topology import Subscription, Wire
 
 
 class EdgeComponent:
@@ -60,11 +60,14 @@ class EdgeComponent:
             self._router = make_router(self)
         return self._router
 
+    def wiring(self) -> list[Wire]:
+        """Scenes, decisions and delivery updates for the observation documents; the robots' nearby alerts."""
+        return [Subscription(Topic.SCENE, self.documents.on_scene),
+                Subscription(Topic.DECISION, self.documents.on_decision),
+                Subscription(Topic.DELIVERY, self.documents.on_delivery),
+                *self.robot_side.wiring()]
+
     async def start(self) -> None:
-        self.bus.subscribe(all_robots(Topic.SCENE), Scene, self.documents.on_scene)
-        self.bus.subscribe(all_robots(Topic.DECISION), Decision, self.documents.on_decision)
-        self.bus.subscribe(all_robots(Topic.DELIVERY), Delivery, self.documents.on_delivery)
-        self.robot_side.register(self.bus)
         self.catchup.start()
         self.explainer.start_loading()
 

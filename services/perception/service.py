@@ -22,15 +22,17 @@ from services.perception.worker import PerceptionWorker
 from shared.bus import Bus, split_endpoints
 from shared.http import GUARDED, Problem
 from shared.settings import Settings
+from shared.topology import Wire
 
 
 class PerceptionComponent:
     name = "perception"
 
-    def __init__(self, settings: Settings, bus: Bus) -> None:
+    def __init__(self, settings: Settings, bus: Bus, captioner: Captioner | None = None) -> None:
         self.settings = settings
         self.bus = bus
-        self.captioner = Captioner(
+        # `captioner`: another model behind the same interface (`sayso bench scale` gives one of fixed cost).
+        self.captioner = captioner or Captioner(
             settings.captioner, device=settings.device, max_new_tokens=settings.caption_max_tokens
         )
         self.batcher: DynamicBatcher[Image.Image, str] = DynamicBatcher(
@@ -60,9 +62,11 @@ class PerceptionComponent:
 
         return router
 
+    def wiring(self) -> list[Wire]:
+        return self.worker.wiring()
+
     async def start(self) -> None:
         self.batcher.start()
-        self.worker.register()
         loop = asyncio.get_running_loop()
 
         def load() -> None:

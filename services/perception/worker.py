@@ -35,6 +35,7 @@ from shared import metrics
 from shared.bus import Bus
 from shared.contracts import Observation, Scene
 from shared.keys import PREFIX, Topic, all_robots, key, robot_of
+from shared.topology import HandOff, Wire
 
 log = logging.getLogger("sayso.perception.worker")
 
@@ -92,6 +93,7 @@ class PerceptionWorker:
         self.max_pending = max_pending
         self.model_settled = model_settled  # set once loading has finished, either way
         self.patterns = observation_patterns(robots)
+        self.robots = tuple(r.strip() for r in robots if r.strip())
         self.stats = WorkerStats()
         self._tasks: set[asyncio.Task[None]] = set()
         self._seen: OrderedDict[str, None] = OrderedDict()
@@ -100,9 +102,9 @@ class PerceptionWorker:
     def pending(self) -> int:
         return len(self._tasks)
 
-    def register(self) -> None:
-        for pattern in self.patterns:
-            self.bus.serve(pattern, Observation, self.accept)
+    def wiring(self) -> list[Wire]:
+        """Observations in: every robot as one of perception's replicas, or the robots of SAYSO_PERCEPTION_ROBOTS."""
+        return [HandOff(Topic.OBSERVATION, self.accept, self.robots)]
 
     async def drain(self) -> None:
         """Wait until every acknowledged observation has been published or dropped."""

@@ -35,8 +35,9 @@ from shared.contracts import AssessmentRequest, Decision, DecisionRecord, Latenc
 from shared.decide import make_decision
 from shared.http import AUTHENTICATED, ApiError, BodyLimit, admitted, check_captured_at, limited_route
 from shared.ids import new_id
-from shared.keys import Topic, all_robots, decision_lookup
+from shared.keys import Topic, decision_lookup
 from shared.policy import Level
+from shared.topology import Subscription, Wire
 
 if TYPE_CHECKING:
     from services.reasoner.service import ReasonerComponent
@@ -111,10 +112,9 @@ def files(expected: Decision, decision: Decision) -> bool:
         expected.hazard, expected.criticality, expected.source)
 
 
-def register_answers(bus: Bus) -> DispatcherAnswers:
-    answers = DispatcherAnswers()
-    bus.subscribe(all_robots(Topic.DECISION), Decision, answers.on_decision)
-    return answers
+def answers_wiring(answers: DispatcherAnswers) -> list[Wire]:
+    """The decision broadcast, for `dispatch: true` requests to find their filed decision."""
+    return [Subscription(Topic.DECISION, answers.on_decision)]
 
 
 def triage_level(inp: SceneInput) -> Level:
@@ -133,8 +133,7 @@ def build_router(component: ReasonerComponent) -> APIRouter:
                       "An assessment request is a caption of at most 2000 characters and a few context "
                       "fields; send less.")
     router = APIRouter(tags=["reasoner"], route_class=limited_route(limit))
-    # Declared now, so the subscription is in place before the first `dispatch: true` request.
-    answers = register_answers(component.bus)
+    answers = component.answers
 
     # Admission is by criticality (shared.http.limits): only the token is checked before the body is
     # read, then the rules triage ranks the request, and a Medium or High is never refused.

@@ -8,13 +8,14 @@ import logging
 
 from fastapi import APIRouter
 
-from services.reasoner.api import build_router
+from services.reasoner.api import DispatcherAnswers, answers_wiring, build_router
 from services.reasoner.engine import BEST_LOCAL, ConfigError, Engine, default_mode
 from services.reasoner.llm.client import safe_url
 from services.reasoner.worker import SceneWorker
 from shared.bus import Bus
 from shared.http import Problem
 from shared.settings import Settings
+from shared.topology import Wire
 
 log = logging.getLogger("sayso.reasoner")
 
@@ -36,13 +37,16 @@ class ReasonerComponent:
             log.error("%s", self.config_problem)
             self.engine = Engine(BEST_LOCAL)
         self.worker = SceneWorker(bus, self.engine, settings)
+        self.answers = DispatcherAnswers()  # what `dispatch: true` requests wait on (api.py)
         self._probe: asyncio.Task[None] | None = None
 
     def router(self) -> APIRouter:
         return build_router(self)
 
+    def wiring(self) -> list[Wire]:
+        return [*self.worker.wiring(), *answers_wiring(self.answers)]
+
     async def start(self) -> None:
-        self.worker.register()
         if self.engine.uses_semantic or self.engine.uses_backstop:
             self.engine.semantic.start_loading()
         if self.engine.llm is not None:

@@ -20,8 +20,9 @@ from services.reasoner.scene import SceneInput
 from shared import metrics
 from shared.bus import Bus, Urgency
 from shared.contracts import AssessmentEvent, Latency, Scene
-from shared.keys import Topic, all_robots, key
+from shared.keys import Topic, key
 from shared.settings import Settings
+from shared.topology import HandOff, Wire
 
 log = logging.getLogger("sayso.reasoner.worker")
 
@@ -67,8 +68,8 @@ class SceneWorker:
         self._tasks: set[asyncio.Task[None]] = set()
         self._seen: OrderedDict[str, None] = OrderedDict()
 
-    def register(self) -> None:
-        self.bus.serve(all_robots(Topic.SCENE), Scene, self._on_scene)
+    def wiring(self) -> list[Wire]:
+        return [HandOff(Topic.SCENE, self._on_scene)]
 
     async def _on_scene(self, scene: Scene, _key: str) -> None:
         if scene.observation_id in self._seen:

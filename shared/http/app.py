@@ -58,6 +58,8 @@ class Component(Protocol):
 
     def problems(self) -> list[Problem]: ...
 
+    def wiring(self) -> Sequence[Any]: ...  # its bus receivers (shared/topology.py), registered by the root
+
 
 Hook = Callable[[], Awaitable[None]]
 
@@ -80,6 +82,7 @@ def build_app(
     *,
     on_startup: Sequence[Hook] = (),
     on_shutdown: Sequence[Hook] = (),
+    on_started: Callable[[Component], None] | None = None,
     extra_problems: Callable[[], list[Problem]] | None = None,
     title: str = "Sayso",
 ) -> FastAPI:
@@ -91,6 +94,8 @@ def build_app(
             await hook()
         for c in components:
             await c.start()
+            if on_started is not None:  # e.g. the composition root registers its bus wiring
+                on_started(c)
         try:
             yield
         finally:

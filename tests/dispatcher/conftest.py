@@ -14,6 +14,7 @@ import pytest
 from services.dispatcher.clock import VirtualClock, settle
 from services.dispatcher.engine import Dispatcher
 from services.dispatcher.service import DispatcherComponent
+from shared import topology
 from shared.bus import Bus, BusConfig
 from shared.contracts import (
     Assessment,
@@ -126,7 +127,7 @@ async def make_dispatcher(bus: Bus, clock: VirtualClock) -> AsyncIterator[Callab
 
     async def make(settings: Settings) -> Running:
         component = DispatcherComponent(settings, bus, clock=clock)
-        await component.start()
+        await topology.start(component, bus)
         started.append(component)
         return Running(component, clock, bus)
 

@@ -19,6 +19,7 @@ from PIL import Image
 
 from services.edge_capture.service import EdgeComponent, create_component
 from services.edge_capture.tiny import write_tiny_cam
+from shared import topology
 from shared.bus import Bus, BusConfig
 from shared.http import build_app
 from shared.settings import Settings
@@ -93,7 +94,8 @@ async def make_edge(tiny_cam: Path) -> AsyncIterator[EdgeFactory]:
         async def close_bus() -> None:
             await bus.close()
 
-        app = build_app([component], settings, on_shutdown=[close_bus])
+        app = build_app([component], settings, on_shutdown=[close_bus],
+                        on_started=lambda c: topology.register(bus, component.wiring()))
         lifespan = app.router.lifespan_context(app)
         await lifespan.__aenter__()
         client = httpx.AsyncClient(transport=httpx.ASGITransport(app=app), base_url="http://edge")

@@ -15,6 +15,7 @@ from services.perception.captioner import Captioner
 from services.perception.crop import salient_crop
 from services.perception.service import PerceptionComponent, create_component
 from services.perception.worker import PerceptionWorker, decode_image
+from shared import topology
 from shared.bus import Bus, NotAcknowledged
 from shared.contracts import Box, Latency
 from shared.http import build_app
@@ -33,7 +34,7 @@ async def start(bus: Bus) -> AsyncIterator[Start]:
 
     async def go(captioner: Path | str, **overrides: Any) -> PerceptionComponent:
         component = create_component(make_settings(captioner, **overrides), bus)
-        await component.start()
+        await topology.start(component, bus)
         await asyncio.wait_for(component.model_settled.wait(), 30)
         started.append(component)
         return component
@@ -210,7 +211,7 @@ async def test_a_full_queue_refuses_so_the_edge_keeps_the_observation(
     batcher: DynamicBatcher[Any, str] = DynamicBatcher(tiny_captioner, max_batch=4, max_wait_s=0, max_queue=4)
     worker = PerceptionWorker(bus, tiny_captioner, batcher, max_pending=1, model_settled=settled)
     batcher.start()
-    worker.register()
+    topology.register(bus, worker.wiring())
     try:
         first, second = observation(seed=1), observation(seed=2)
         await send(bus, first)

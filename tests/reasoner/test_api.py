@@ -9,6 +9,7 @@ import httpx
 import pytest
 
 from services.reasoner.service import create_component
+from shared import topology
 from shared.bus import Bus
 from shared.http import build_app
 from shared.settings import Settings
@@ -22,7 +23,7 @@ BODY = {"robot_id": "r1", "zone": "corridor-2f", "location_type": "corridor",
 async def client_for(settings: Settings, bus: Bus) -> AsyncIterator[httpx.AsyncClient]:
     component = create_component(settings, bus)
     app = build_app([component], settings)
-    await component.start()
+    await topology.start(component, bus)
     transport = httpx.ASGITransport(app=app)
     async with httpx.AsyncClient(transport=transport, base_url="http://reasoner") as c:
         yield c
@@ -158,7 +159,7 @@ async def test_dispatch_returns_the_incident_the_dispatcher_filed_it_under(bus: 
     from services.dispatcher.service import DispatcherComponent
 
     dispatcher = DispatcherComponent(Settings(db_path=tmp_path / "d.db", tts="none"), bus)
-    await dispatcher.start()
+    await topology.start(dispatcher, bus)
     try:
         async for api in client_for(Settings(reasoner="rules"), bus):
             r = await api.post("/v1/assessments", json={**BODY, "dispatch": True})
@@ -208,7 +209,7 @@ async def test_hybrid_final_after_a_dispatched_high_triage_carries_its_deliverie
     from services.dispatcher.service import DispatcherComponent
 
     dispatcher = DispatcherComponent(Settings(db_path=tmp_path / "d.db", tts="none"), bus)
-    await dispatcher.start()
+    await topology.start(dispatcher, bus)
     store = dispatcher.dispatcher.store
     try:
         async for api in client_for(Settings(reasoner="hybrid", llm_base_url=fake_llm.base_url), bus):

@@ -7,6 +7,7 @@ from datetime import UTC, datetime
 
 from services.reasoner.service import create_component
 from services.reasoner.worker import llm_budget_s
+from shared import topology
 from shared.bus import Bus
 from shared.contracts import AssessmentEvent, Context, Latency, Scene, Source
 from shared.keys import Topic, all_robots, key
@@ -48,7 +49,7 @@ class Inbox:
 async def test_local_mode_sends_one_final_assessment_with_overlay_and_latency(bus: Bus) -> None:
     inbox = Inbox(bus)
     component = create_component(Settings(reasoner="rules"), bus)
-    await component.start()
+    await topology.start(component, bus)
     await bus.deliver(key("robot1", Topic.SCENE), a_scene("a man holding a knife near other people"),
                       deadline_s=5)
     events = await inbox.wait_final()
@@ -66,7 +67,7 @@ async def test_hybrid_sends_triage_then_llm_final(bus: Bus, fake_llm: FakeLLM) -
     the semantic model) as the final answer."""
     inbox = Inbox(bus)
     component = create_component(Settings(llm_base_url=fake_llm.base_url, llm_max_retries=0), bus)
-    await component.start()
+    await topology.start(component, bus)
     assert component.engine.mode == "hybrid" and component.engine.semantic.wait_ready(120)
     await bus.deliver(key("robot1", Topic.SCENE), a_scene(UNREAD_POSTURE), deadline_s=5)
     events = await inbox.wait_final()
@@ -83,7 +84,7 @@ async def test_hybrid_does_not_ask_the_llm_where_a_rule_decided(bus: Bus, fake_l
     fake_llm.answer = dict(TOY)
     inbox = Inbox(bus)
     component = create_component(Settings(llm_base_url=fake_llm.base_url, llm_max_retries=0), bus)
-    await component.start()
+    await topology.start(component, bus)
     await bus.deliver(key("robot1", Topic.SCENE), a_scene("a man holding a knife near other people"), deadline_s=5)
     events = await inbox.wait_final()
     await component.stop()
@@ -96,7 +97,7 @@ async def test_hybrid_with_a_dead_llm_sends_the_triage_again_as_final(bus: Bus, 
     inbox = Inbox(bus)
     settings = Settings(llm_base_url=fake_llm.base_url, llm_max_retries=0, t_max_s=3)
     component = create_component(settings, bus)
-    await component.start()
+    await topology.start(component, bus)
     await bus.deliver(key("robot1", Topic.SCENE), a_scene(UNREAD_POSTURE), deadline_s=5)
     events = await inbox.wait_final()
     await component.stop()
@@ -108,7 +109,7 @@ async def test_hybrid_with_a_dead_llm_sends_the_triage_again_as_final(bus: Bus, 
 async def test_a_resent_scene_is_assessed_once(bus: Bus) -> None:
     inbox = Inbox(bus)
     component = create_component(Settings(reasoner="rules"), bus)
-    await component.start()
+    await topology.start(component, bus)
     s = a_scene("a trash bag in a hallway", obs="dup1")
     await bus.deliver(key("robot1", Topic.SCENE), s, deadline_s=5)
     await bus.deliver(key("robot1", Topic.SCENE), s, deadline_s=5)

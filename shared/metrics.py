@@ -98,6 +98,10 @@ TAKEOVER_SECONDS = Histogram(
     "From a replica's liveliness loss to its unfinished hand-off being acknowledged by the new owner",
     ["stage"], buckets=(0.05, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 5.0, 10.0, 30.0),
 )
+DELIVERY_TAKEOVERS = Counter(
+    "sayso_delivery_takeovers_total",
+    "Unfinished deliveries this dispatcher claimed after another dispatcher's lease on them ran out (it died)",
+)
 INCIDENTS = Counter("sayso_incidents_total", "Incident transitions", ["kind"])
 ROS2_FRAMES = Counter(
     "sayso_ros2_frames_total",

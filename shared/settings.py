@@ -146,6 +146,14 @@ class Settings(BaseSettings):
 
     # --- dispatcher ------------------------------------------------------------------------------
     db_path: Path = Path("sayso.db")
+    db_url: SecretStr | None = Field(
+        None, description="postgresql://user:password@host:5432/db: incidents, decisions and the outbox in "
+        "PostgreSQL, shared by several dispatchers; unset: SQLite at SAYSO_DB_PATH",
+    )
+    db_lease_s: float = Field(
+        10.0, gt=0, le=3600, description="A dispatcher's lease on the deliveries it sends; a killed dispatcher's "
+        "are taken over by another once it runs out",
+    )
     cooldown_s: float = Field(120.0, ge=0, le=30 * 86400, description="Repeats inside this fold into the incident")
     renotify_s: float = Field(300.0, gt=0, le=30 * 86400, description="Re-notify an unacknowledged High after this")
     resolve_after_s: float = Field(

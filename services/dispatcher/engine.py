@@ -15,6 +15,7 @@ import logging
 import math
 import random
 import time
+from dataclasses import dataclass
 from datetime import datetime
 from typing import Any
 
@@ -22,6 +23,7 @@ import httpx
 
 from services.dispatcher.channels.base import Notifier
 from services.dispatcher.channels.speech import EspeakSynth
+from services.dispatcher.claims import Claims
 from services.dispatcher.clock import Clock, RealClock
 from services.dispatcher.events import EventHub
 from services.dispatcher.fallback import fallback_event, fallback_phrases
@@ -39,8 +41,8 @@ from services.dispatcher.records import (
 from services.dispatcher.retry import GiveUp, RetryPolicy
 from services.dispatcher.scheduler import Discipline, Scheduler
 from services.dispatcher.sending import give_up
-from services.dispatcher.stages.plan import Admission, AlarmMemory, Plan, PlanKind, event_of
-from services.dispatcher.store import Store
+from services.dispatcher.stages.plan import Admission, Plan, PlanKind, event_of
+from services.dispatcher.store import Store, open_store
 from services.dispatcher.sweeper import Sweeper
 from services.dispatcher.timing import delivery_deadline, plus_seconds, seconds_between
 from services.dispatcher.tmax import TmaxClock
@@ -72,6 +74,17 @@ log = logging.getLogger("sayso.dispatcher")
 MAX_PLAUSIBLE_S = 86400.0
 
 
+@dataclass
+class Dispatched:
+    """One decision as stored (committed with its transaction), for what follows the commit."""
+
+    decision: Decision
+    plan: Plan
+    decision_id: str
+    rows: list[DeliveryRow]
+    retired: list[DeliveryRow]
+
+
 class RedriveRefused(Exception):
     """`POST /v1/deliveries/{id}/retry` cannot re-drive this delivery: the HTTP status and why."""
 
@@ -98,10 +111,10 @@ class Dispatcher:
         self.scheduler: Scheduler | None = None
         self.tmax: TmaxClock | None = None
         self.sweeper: Sweeper | None = None
-        self._silences: list[Silence] = []
         self.synth: EspeakSynth | None = None
         self._warming: asyncio.Task[None] | None = None
-        self.alarm = AlarmMemory()
+        self.replica = bus.replica_id  # whose leases this dispatcher's deliveries carry (claims.py)
+        self.claims: Claims | None = None
         # decision_id → (monotonic time it was stored, seconds its stages took before): for T_comm
         # and T_total of Eq. 14, observed when the decision's first delivery is confirmed.
         self._first_delivery: dict[str, tuple[float, float | None]] = {}
@@ -120,31 +133,37 @@ class Dispatcher:
 
     async def start(self) -> None:
         s = self.settings
-        self._store = store = Store(s.db_path, sync_full=s.db_sync_full)
+        self._store = store = open_store(s)
         self._http = httpx.AsyncClient()
         self.synth, tts_problems = build_synth(s)
         self.notifiers, skipped = build_notifiers(Deps(s, self.bus, self.clock, self._http, self.synth))
         self.skipped = tts_problems + skipped
         send = build_sender(store, self.notifiers, self.clock, policy=self.policy, cap_sender=s.cap_sender,
-                            on_change=self._changed)
-        self.scheduler = Scheduler(
+                            on_change=self._changed, replica=self.replica)
+        self.scheduler = scheduler = Scheduler(
             send, self._shed, clock=self.clock, max_queued=s.queue_max, workers=s.dispatch_workers,
             workers_for=lambda ch: 1 if ch in STATE_CHANNELS else s.dispatch_workers, discipline=self.discipline)
-        self._silences = [Silence.model_validate_json(doc) for doc in store.silences()]
-        await self._resume()
+        self.claims = Claims(store, self.clock, self.replica, s.db_lease_s, self._resume,
+                             held=lambda: set(scheduler.queued_ids), drop=scheduler.discard)
+        # What was stored and not finished: on SQLite all of it (one dispatcher per file), on PostgreSQL
+        # what no live dispatcher holds; the rest comes as their leases run out.
+        resumed = await self.claims.take(steal=store.exclusive)
+        if resumed:
+            log.info("resuming %d pending deliveries from %s", resumed, store.path)
         self.tmax = TmaxClock(store, self.clock, s.t_max_s, self.fallback)
         self.tmax.start()
         self.scheduler.start()
+        self.claims.start()
         self.sweeper = Sweeper(self, self.clock, s)
         self.sweeper.start()
         if self.synth is not None:
             self._warming = asyncio.get_running_loop().create_task(self.synth.warm(fallback_phrases()))
 
-    async def _resume(self) -> None:
-        """Everything the last process stored but did not finish: its schedule continues by time (a
-        delivery due while the process was down is tried once now, then backs off as before)."""
+    async def _resume(self, pending: list[DeliveryRow]) -> None:
+        """Deliveries claimed from the store (a restart, or a dispatcher that died): their schedule continues by
+        time (a delivery due while nobody sent it is tried once now, then backs off as before)."""
         assert self.scheduler is not None
-        now, pending = self.clock.now(), self.store.unfinished_deliveries()
+        now = self.clock.now()
         for row in pending:
             if row.delivery.channel not in self.notifiers:
                 self._give_up(row, GiveUp.UNROUTABLE, f"channel {row.delivery.channel.value} is no longer configured")
@@ -152,11 +171,9 @@ class Dispatcher:
                 self._give_up(row, GiveUp.WINDOW, "its retry window ended while the dispatcher was not running")
             else:
                 await self.scheduler.push(row, due=row.next_attempt_at)
-        if pending:
-            log.info("resuming %d pending deliveries from %s", len(pending), self.settings.db_path)
 
     async def stop(self) -> None:
-        for part in (self.sweeper, self.tmax):
+        for part in (self.sweeper, self.tmax, self.claims):
             if part is not None:
                 await part.stop()
         if self._warming is not None:
@@ -184,54 +201,90 @@ class Dispatcher:
         await self.accept(event)
 
     async def accept(self, event: AssessmentEvent) -> Decision | None:
-        """The dispatcher's entry point for one assessment (final or hybrid triage)."""
+        """The dispatcher's entry point for one assessment (final or hybrid triage). One transaction under
+        the lock of the robot's zone: the watch is read, the decision made and stored, all at once, so an
+        answer and the T_max fallback of its observation (another dispatcher's, maybe) never cross."""
         assert self.tmax is not None
-        watch = self.store.watch(event.observation_id)
         if not event.dispatch:
             return None
-        if not event.final:
-            if make_decision(event).criticality >= Level.HIGH:
+        done: Dispatched | None = None
+        with self.store.transaction():
+            self.store.lock(event.robot_id, event.context.zone)
+            watch = self.store.watch(event.observation_id)
+            if event.final and watch is not None and watch.final_decided:
+                # The same answer again: a replica change made a second reasoner answer for the observation
+                # (custody re-sent its scene). Acknowledged; a duplicate is never a second alert.
+                log.info("a final assessment for %s was dispatched already; this repeat is ignored",
+                         event.observation_id)
+                return None
+            if not event.final:
+                if make_decision(event).criticality >= Level.HIGH:
+                    self.tmax.settle(watch, WatchState.DECIDED)
+                    done = self._decide(event)
+                    self.tmax.remember_triage(event, watch, done.decision)
+                else:
+                    self.tmax.hold(event, watch)
+            else:
+                late_after: Level | None = None
+                supersede: str | None = None
+                if watch is not None and watch.state is WatchState.FALLBACK:
+                    late_after, supersede = watch.fallback_criticality, watch.fallback_incident
                 self.tmax.settle(watch, WatchState.DECIDED)
-                decided = await self.dispatch(event)
-                self.tmax.remember_triage(event, watch, decided)
-                return decided
-            self.tmax.hold(event, watch)
-            return None
-        late_after: Level | None = None
-        supersede: str | None = None
-        if watch is not None and watch.state is WatchState.FALLBACK:
-            late_after, supersede = watch.fallback_criticality, watch.fallback_incident
-        self.tmax.settle(watch, WatchState.DECIDED)
-        triage = watch.triage_announced if watch is not None else None
-        return await self.dispatch(event, late_after=late_after, supersede=supersede, triage=triage)
+                triage = watch.triage_announced if watch is not None else None
+                done = self._decide(event, late_after=late_after, supersede=supersede, triage=triage)
+                self.tmax.decided_final(event, watch)
+        if event.final or done is not None:
+            self.tmax.disarm(event.observation_id)
+        return await self._after(done) if done is not None else None
 
     # -- the T_max fallback -----------------------------------------------------------------------
 
     async def fallback(self, observation_id: str) -> None:
-        watch = self.store.watch(observation_id)
-        if watch is None or watch.state is not WatchState.WAITING:
+        """T_max passed for an observation: decide for it — once, whichever dispatcher's clock fires first
+        (the watch is read again under the zone's lock, and only a waiting one falls back)."""
+        seen = self.store.watch(observation_id)
+        if seen is None or seen.state is not WatchState.WAITING:
             return
-        event, reason = fallback_event(watch, self.store)
+        with self.store.transaction():
+            self.store.lock(seen.robot_id, seen.zone)
+            watch = self.store.watch(observation_id)
+            if watch is None or watch.state is not WatchState.WAITING:
+                return  # answered, or another dispatcher fell back, meanwhile
+            event, reason = fallback_event(watch, self.store)
+            # The clock started at capture (the deadline is capture + T_max): the fallback's latency is the
+            # whole wait, not the few stages that ran before it (or the held triage's own latency).
+            elapsed = self.settings.t_max_s + seconds_between(watch.deadline, self.clock.now())
+            done = self._decide(event, source=Source.FALLBACK, note=Note.FALLBACK, watch=watch,
+                                elapsed_s=max(0.0, elapsed))
         metrics.FALLBACKS.labels(reason=reason).inc()
-        # The clock started at capture (the deadline is capture + T_max): the fallback's latency is the
-        # whole wait, not the few stages that ran before it (or the held triage's own latency).
-        elapsed = self.settings.t_max_s + seconds_between(watch.deadline, self.clock.now())
-        decision = await self.dispatch(event, source=Source.FALLBACK, note=Note.FALLBACK, watch=watch,
-                                       elapsed_s=max(0.0, elapsed))
+        decision = await self._after(done)
         log.info("T_max passed for %s: fallback (%s) %s %s", observation_id, reason,
                  decision.criticality.value, decision.hazard)
 
     # -- decisions → incidents → deliveries ---------------------------------------------------------
 
     def _admission(self) -> Admission:
-        return Admission(self.store, self.settings.cooldown_s, frozenset(self.notifiers), self.active_silences,
-                         self.alarm)
+        return Admission(self.store, self.settings.cooldown_s, frozenset(self.notifiers), self.active_silences)
 
     async def dispatch(
         self, event: AssessmentEvent, *, source: Source | None = None, note: Note = Note.ANNOUNCE,
         late_after: Level | None = None, supersede: str | None = None, watch: Watch | None = None,
         elapsed_s: float | None = None, triage: TriageAnnouncement | None = None,
     ) -> Decision:
+        """Decide, store and announce one assessment (its own transaction, under its zone's lock)."""
+        with self.store.transaction():
+            self.store.lock(event.robot_id, event.context.zone)
+            done = self._decide(event, source=source, note=note, late_after=late_after, supersede=supersede,
+                                watch=watch, elapsed_s=elapsed_s, triage=triage)
+        return await self._after(done)
+
+    def _decide(
+        self, event: AssessmentEvent, *, source: Source | None = None, note: Note = Note.ANNOUNCE,
+        late_after: Level | None = None, supersede: str | None = None, watch: Watch | None = None,
+        elapsed_s: float | None = None, triage: TriageAnnouncement | None = None,
+    ) -> Dispatched:
+        """Inside the caller's transaction (holding the zone's lock): the policy, the admission stages
+        and the stored decision with its pending deliveries, leased to this dispatcher."""
         now = self.clock.now()
         decision = make_decision(event, source=source)
         if elapsed_s is not None:  # T_total measured by the clock, not summed from stages (the fallback)
@@ -259,12 +312,17 @@ class Dispatcher:
                 watch.state = WatchState.FALLBACK
                 watch.fallback_criticality, watch.fallback_incident = decision.criticality, decision.incident_id
                 self.store.save_watch(watch)
+        return Dispatched(decision, plan, decision_id, rows, retired)
+
+    async def _after(self, done: Dispatched) -> Decision:
+        """Once committed: announce the decision and queue its deliveries."""
+        decision, rows = done.decision, done.rows
         if rows:
-            self._first_delivery[decision_id] = (time.monotonic(), decision.latency.total_s)
+            self._first_delivery[done.decision_id] = (time.monotonic(), decision.latency.total_s)
             if len(self._first_delivery) > 10_000:  # decisions whose deliveries all failed
                 del self._first_delivery[next(iter(self._first_delivery))]
-        self._announce(decision, plan)
-        await self._queue(rows, retired)
+        self._announce(decision, done.plan)
+        await self._queue(rows, done.retired)
         return decision
 
     def _store_plan(self, plan: Plan, decision_id: str, deadline: datetime) -> tuple[list[DeliveryRow],
@@ -273,11 +331,15 @@ class Dispatcher:
         (dead-lettered) and the new ones (stored pending). Returns (new, retired)."""
         for touched in ([plan.incident] if plan.incident else []) + plan.resolved:
             self.store.save_incident(touched)
+        if plan.alarm_on is not None:
+            self.store.set_alarm(plan.decision.robot_id, plan.decision.zone, plan.alarm_on, plan.now)
         retired = [r.row for r in plan.retire if give_up(self.store, r.row, r.reason, r.detail, plan.now)]
         rows: list[DeliveryRow] = []
+        lease = self.claims.until() if self.claims is not None else None
         for channel, recipient in plan.routes:
             row = plan.delivery(channel, recipient, self.notifiers[channel].target(), decision_id, deadline,
                                 retry_until=plus_seconds(plan.now, self.settings.retry_window_s(channel.value)))
+            row.claimed_by, row.claim_until = self.replica, lease  # this dispatcher sends what it decided
             if self.store.add_delivery(row):
                 rows.append(row)
         return rows, retired
@@ -361,6 +423,7 @@ class Dispatcher:
         d.status, d.last_error, d.updated_at = DeliveryStatus.PENDING, None, now
         row.next_attempt_at, row.base_attempts = now, d.attempts
         row.retry_until = plus_seconds(now, self.policy.window_s(row))
+        row.claimed_by, row.claim_until = self.replica, self.claims.until(now) if self.claims else None
         if not self.store.redrive(row):
             raise RedriveRefused(409, f"Delivery {delivery_id} changed while it was being re-driven; "
                                       "look at it again (GET /v1/incidents/{id}).")
@@ -376,9 +439,11 @@ class Dispatcher:
     def acknowledge(self, row: IncidentRow) -> IncidentRow:
         """Someone has it: no more reminders, and the ones still waiting to be sent (an outage) are
         not sent, since "not yet acknowledged" is no longer true."""
-        row.incident.state = IncidentState.ACKNOWLEDGED
-        row.incident.updated_at = now = self.clock.now()
         with self.store.transaction():
+            self.store.lock(row.incident.robot_id, row.incident.zone)
+            row = self.store.incident(row.incident.incident_id) or row  # as it is now, under the lock
+            row.incident.state = IncidentState.ACKNOWLEDGED
+            row.incident.updated_at = now = self.clock.now()
             self.store.save_incident(row)
             waiting = [r for r in self.store.unfinished_for_incidents([row.incident.incident_id])
                        if r.note is Note.RENOTIFY]
@@ -397,34 +462,50 @@ class Dispatcher:
         await self.sweeper.sweep()
 
     async def resolve_stale(self, row: IncidentRow, now: datetime) -> None:
-        found = self.store.latest_decision(row.incident.incident_id)
-        if found is None:
-            return
-        plan = Plan(found[1], now)
-        row.incident.state, row.incident.updated_at = IncidentState.RESOLVED, now
-        row.incident.history.append(event_of(plan, PlanKind.RESOLVED, False,
-                                             f"not seen for {self.settings.resolve_after_s:g}s"))
-        self.store.save_incident(row)
+        with self.store.transaction():
+            self.store.lock(row.incident.robot_id, row.incident.zone)
+            fresh = self.store.incident(row.incident.incident_id)
+            # Another dispatcher's sweep (or a new sighting) may have come first: act only on what is still due.
+            if (fresh is None or fresh.incident.state is IncidentState.RESOLVED
+                    or seconds_between(fresh.last_seen_at, now) < self.settings.resolve_after_s):
+                return
+            row = fresh
+            found = self.store.latest_decision(row.incident.incident_id)
+            if found is None:
+                return
+            plan = Plan(found[1], now)
+            row.incident.state, row.incident.updated_at = IncidentState.RESOLVED, now
+            row.incident.history.append(event_of(plan, PlanKind.RESOLVED, False,
+                                                 f"not seen for {self.settings.resolve_after_s:g}s"))
+            self.store.save_incident(row)
         metrics.INCIDENTS.labels(kind="resolved").inc()
         self.events.publish("incident", {"kind": "resolved", **row.incident.model_dump(mode="json")})
 
     async def renotify(self, row: IncidentRow, now: datetime) -> None:
         """An unacknowledged High: remind remote and coordination again, numbered, until acknowledged."""
-        found = self.store.latest_decision(row.incident.incident_id)
-        if found is None:
-            return
-        decision_id, decision = found
-        row.renotified += 1
-        row.announced_at = now
-        plan = Plan(decision, now, incident=row, kind=PlanKind.UPDATE, note=Note.RENOTIFY, reminder=row.renotified)
-        waited = seconds_between(row.incident.opened_at, now)
-        plan.entry = event_of(plan, PlanKind.UPDATE, True, f"re-notified ({row.renotified}): unacknowledged for "
-                                                             f"{waited:.0f}s")
-        row.incident.history.append(plan.entry)
-        row.incident.updated_at = now
-        plan = admit(plan, self._admission(), RENOTIFY)
-        row.incident.suppressed.extend(plan.suppressed)
         with self.store.transaction():
+            self.store.lock(row.incident.robot_id, row.incident.zone)
+            fresh = self.store.incident(row.incident.incident_id)
+            # Once, whichever dispatcher's sweep comes first: the other finds it announced just now.
+            if (fresh is None or fresh.incident.state is not IncidentState.OPEN
+                    or seconds_between(fresh.announced_at, now) < self.settings.renotify_s):
+                return
+            row = fresh
+            found = self.store.latest_decision(row.incident.incident_id)
+            if found is None:
+                return
+            decision_id, decision = found
+            row.renotified += 1
+            row.announced_at = now
+            plan = Plan(decision, now, incident=row, kind=PlanKind.UPDATE, note=Note.RENOTIFY,
+                        reminder=row.renotified)
+            waited = seconds_between(row.incident.opened_at, now)
+            plan.entry = event_of(plan, PlanKind.UPDATE, True, f"re-notified ({row.renotified}): unacknowledged "
+                                                                 f"for {waited:.0f}s")
+            row.incident.history.append(plan.entry)
+            row.incident.updated_at = now
+            plan = admit(plan, self._admission(), RENOTIFY)
+            row.incident.suppressed.extend(plan.suppressed)
             rows, retired = self._store_plan(plan, decision_id, plus_seconds(now, self.settings.t_max_s))
         metrics.INCIDENTS.labels(kind="renotify").inc()
         self.events.publish("incident", {"kind": "renotify", **row.incident.model_dump(mode="json")})
@@ -433,15 +514,15 @@ class Dispatcher:
     # -- silences ---------------------------------------------------------------------------------
 
     def active_silences(self) -> list[Silence]:
+        """From the store, so a silence set through any dispatcher's API mutes every dispatcher at once."""
         now = self.clock.now()
-        return [s for s in self._silences if s.ends_at > now]
+        silences = (Silence.model_validate_json(doc) for doc in self.store.silences())
+        return [s for s in silences if s.ends_at > now]
 
     def add_silence(self, silence: Silence) -> None:
         self.store.save_silence(silence.silence_id, silence.model_dump_json(), silence.ends_at)
-        self._silences.append(silence)
 
     def remove_silence(self, silence_id: str) -> bool:
-        self._silences = [s for s in self._silences if s.silence_id != silence_id]
         return self.store.delete_silence(silence_id)
 
     # -- documents --------------------------------------------------------------------------------

@@ -39,5 +39,6 @@ def admit(plan: Plan, ctx: Admission, stages: tuple[Stage, ...] = ADMISSION) -> 
 
 
 def build_sender(store: Store, notifiers: dict[Channel, Notifier], clock: Clock, *, policy: RetryPolicy,
-                 cap_sender: str, on_change: OnChange) -> Send:
-    return retry_stage(attempt_stage(notify_stage(store, notifiers, cap_sender)), store, clock, policy, on_change)
+                 cap_sender: str, on_change: OnChange, replica: str | None = None) -> Send:
+    return retry_stage(attempt_stage(notify_stage(store, notifiers, cap_sender)), store, clock, policy, on_change,
+                       replica)

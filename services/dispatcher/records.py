@@ -46,6 +46,8 @@ class DeliveryRow:
     next_attempt_at: datetime | None = None  # None: as soon as a worker is free
     retry_until: datetime | None = None  # the end of its retry window; None: created_at + the channel's
     base_attempts: int = 0  # attempts made before the current window (a re-drive opens a new one)
+    claimed_by: str | None = None  # the dispatcher (replica id) that sends it, while its lease lasts
+    claim_until: datetime | None = None
 
     @property
     def attempts_in_window(self) -> int:
@@ -91,3 +93,4 @@ class Watch(BaseModel):
     triage_announced: TriageAnnouncement | None = None
     fallback_criticality: Level | None = None  # set once the fallback went out
     fallback_incident: str | None = None
+    final_decided: bool = False  # a final answer was dispatched: a repeat of it (a replica change) is not

@@ -103,7 +103,7 @@ def give_up(store: Store, row: DeliveryRow, reason: GiveUp, detail: str, at: dat
 
 
 def retry_stage(attempt: Callable[[DeliveryRow], Awaitable[Outcome]], store: Store, clock: Clock,
-                policy: RetryPolicy, on_change: OnChange) -> Send:
+                policy: RetryPolicy, on_change: OnChange, replica: str | None = None) -> Send:
     failing: set[tuple[Channel, str]] = set()  # receivers whose last attempt failed: logged once per outage
 
     def health(row: DeliveryRow, error: str | None) -> None:
@@ -122,6 +122,8 @@ def retry_stage(attempt: Callable[[DeliveryRow], Awaitable[Outcome]], store: Sto
         row = store.delivery(queued.delivery.delivery_id)
         if row is None or row.delivery.status not in UNFINISHED:
             return None
+        if replica is not None and row.claimed_by not in (None, replica):
+            return None  # its lease passed to another dispatcher (ours ran out): theirs to send now
         d = row.delivery
         d.attempts += 1
         outcome = await attempt(row)

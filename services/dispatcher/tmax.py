@@ -1,7 +1,11 @@
 """The T_max clock (Eq. 14): each observation's deadline, from when the dispatcher sees it on the bus
 minus what the edge measured before publishing; stored as a watch, so a restarted dispatcher re-arms
 it; stopped by a final answer (or a High triage, which goes out at once); on expiry it hands the
-observation to the dispatcher's fallback. A lower hybrid triage is held here as fallback material."""
+observation to the dispatcher's fallback. A lower hybrid triage is held here as fallback material.
+
+Several dispatchers on one database each see every observation and each arm its clock (the first
+stores the watch); the fallback falls back only while the stored watch is still waiting, read under the
+zone's lock (engine.py), so it fires once, and still fires when the dispatcher that stored it is gone."""
 
 from __future__ import annotations
 
@@ -40,13 +44,15 @@ class TmaxClock:
 
     def observe(self, obs: Observation) -> None:
         """Start the clock at capture: now, minus what the edge spent before publishing."""
-        if self.store.watch(obs.observation_id) is not None:
-            return
         spent = (obs.latency.camera_s or 0.0) + (obs.latency.heatmap_s or 0.0)
         watch = Watch(observation_id=obs.observation_id, robot_id=obs.robot_id, zone=obs.context.zone,
                       deadline=clock_deadline(self.clock.now(), self.t_max_s, spent), context=obs.context,
                       captured_at=obs.captured_at, caption=obs.caption or "", latency=obs.latency)
-        self.store.save_watch(watch)
+        if not self.store.add_watch(watch):  # another dispatcher (or an early answer) stored it first
+            stored = self.store.watch(obs.observation_id)
+            if stored is None or stored.state is not WatchState.WAITING:
+                return
+            watch = stored
         self._arm(watch)
 
     def hold(self, event: AssessmentEvent, watch: Watch | None) -> None:
@@ -74,15 +80,30 @@ class TmaxClock:
         self.store.save_watch(watch)
 
     def settle(self, watch: Watch | None, state: WatchState) -> None:
-        """An answer came: stop the clock (unless it is the clock's own task running the fallback)."""
+        """An answer came (inside its transaction): the stored clock stops; `disarm` the timer after the commit."""
         if watch is None:
             return
-        timer = self._timers.pop(watch.observation_id, None)
-        if timer is not None and timer is not asyncio.current_task():
-            timer.cancel()
         if watch.state is WatchState.WAITING:
             watch.state = state
             self.store.save_watch(watch)
+
+    def decided_final(self, event: AssessmentEvent, watch: Watch | None) -> None:
+        """A final answer was dispatched for the observation: note it, so the same answer again (a replica
+        change re-sent its scene) is not dispatched twice. Without a watch (no observation was seen, or not
+        yet), one is stored, settled: an observation put that arrives after its answer starts no clock."""
+        if watch is None:
+            watch = Watch(observation_id=event.observation_id, robot_id=event.robot_id, zone=event.context.zone,
+                          deadline=plus_seconds(self.clock.now(), self.t_max_s), state=WatchState.DECIDED,
+                          context=event.context, captured_at=event.captured_at, caption=event.caption,
+                          latency=event.latency)
+        watch.final_decided = True
+        self.store.save_watch(watch)
+
+    def disarm(self, observation_id: str) -> None:
+        """Stop this process's timer for an observation that is settled (unless the timer runs the fallback)."""
+        timer = self._timers.pop(observation_id, None)
+        if timer is not None and timer is not asyncio.current_task():
+            timer.cancel()
 
     def _arm(self, watch: Watch) -> None:
         if watch.observation_id in self._timers:

@@ -129,7 +129,10 @@ async def test_nearby_alerts_reach_plain_subscribers_on_the_documented_keys(runn
     await until(lambda: len(seen) == 4, what="a put on every nearby key")
     assert seen["alert/speech"] == [f"sayso/{decision.robot_id}/alert/speech"]
     assert seen["alarm"] == [f"sayso/{decision.robot_id}/alarm"]
-    assert robot.total() == 4  # the acknowledged sends still reach the robot side, once each
+    # The acknowledged sends still reach the robot side, once each (they may land after the puts).
+    await until(lambda: robot.total() >= 4, what="the acknowledged nearby sends")
+    await running.sent()
+    assert robot.total() == 4
     rows = running.dispatcher.store.deliveries(observation_id=decision.observation_id)
     targets = {r.delivery.channel: r.delivery.target for r in rows}
     assert targets[Channel.SPEECH] == f"sayso/{decision.robot_id}/alert/speech"  # the key, not a template

@@ -1,6 +1,7 @@
 """The alarm stage: Algorithm 1 resets the zone's alarm on every "no hazard". The reset is routed
-unless this process already knows the alarm there is off, so a robot reporting a clear zone every
-frame costs nothing; an alarm that goes out marks the zone's alarm as on."""
+unless the store says the alarm there is off already, so a robot reporting a clear zone every frame
+costs nothing; an alarm that goes out marks the zone's alarm as on. The state is in the store (written
+with the decision), so every dispatcher on one database knows it, whichever routed the alarm."""
 
 from __future__ import annotations
 
@@ -13,10 +14,10 @@ def alarm_stage(plan: Plan, ctx: Admission) -> Plan:
     zone = (d.robot_id, d.zone)
     routed = {c for c, _ in plan.routes}
     if d.hazard == Hazard.NONE:
-        known_off = ctx.alarm.off.get(zone) is True
+        known_off = ctx.store.alarm_on(*zone) is False
         if Channel.ALARM not in routed and not known_off and Channel.ALARM in ctx.enabled:
             plan.routes.append((Channel.ALARM, Recipient.NEARBY))
-        ctx.alarm.off[zone] = True
+        plan.alarm_on = False
     elif Channel.ALARM in routed:
-        ctx.alarm.off[zone] = False
+        plan.alarm_on = True
     return plan

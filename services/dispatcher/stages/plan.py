@@ -1,5 +1,5 @@
 """The value the admission stages pass along (`Plan`: what one decision will do) and what they read
-(`Admission`: the store, the configured channels, silences, what this process knows of each alarm)."""
+(`Admission`: the store — incidents, zone alarms — the configured channels, silences)."""
 
 from __future__ import annotations
 
@@ -66,6 +66,7 @@ class Plan:
     cleared: list[str] = field(default_factory=list)  # incidents closed because the zone reports no hazard
     retire: list[Retirement] = field(default_factory=list)
     entry: IncidentEvent | None = None  # the history entry this decision added to its incident
+    alarm_on: bool | None = None  # the zone's alarm state this decision routes (stored with it), if any
 
     def delivery(self, channel: Channel, recipient: Recipient, target: str, decision_id: str, deadline: datetime,
                  retry_until: datetime) -> DeliveryRow:
@@ -93,19 +94,11 @@ class Plan:
 
 
 @dataclass
-class AlarmMemory:
-    """Which zones' alarms this process knows to be off (so a clear zone each frame costs nothing)."""
-
-    off: dict[tuple[str, str], bool] = field(default_factory=dict)
-
-
-@dataclass
 class Admission:
     store: Store
     cooldown_s: float
     enabled: frozenset[Channel]
     silences: Callable[[], list[Silence]]
-    alarm: AlarmMemory = field(default_factory=AlarmMemory)
 
 
 Stage = Callable[[Plan, Admission], Plan]

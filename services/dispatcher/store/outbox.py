@@ -1,19 +1,20 @@
-"""The durable outbox: decisions, incidents, deliveries, attempts, silences and T_max watches in
-SQLite (WAL). All the dispatcher's SQL lives here, behind narrow methods (a PostgreSQL backend can
-implement the same ones).
+"""The durable outbox: decisions, incidents, deliveries, attempts, silences, T_max watches and zone alarms,
+in SQLite (the embedded default) or PostgreSQL (`SAYSO_DB_URL`, several dispatchers on one database). All
+the dispatcher's SQL lives here, written once for both (backends.py runs it), behind narrow methods.
 
 A decision and its pending deliveries are written in one transaction before the bus handler returns,
 so the upstream acknowledgement means "stored". Each delivery carries its schedule (`next_attempt_at`,
-`retry_until`), so after a crash (kill -9) every delivery that is not `delivered` or `dead_letter` is
-loaded again and its retries continue by time, with the same idempotency key.
-WAL with synchronous=NORMAL survives a process crash; SAYSO_DB_SYNC_FULL adds fsync per commit for
-power loss. `PRAGMA user_version` is the schema version; older files are migrated on open.
+`retry_until`) and its lease (`claimed_by`, `claim_until`: the dispatcher that sends it, until when),
+so after a crash (kill -9) every delivery that is not `delivered` or `dead_letter` is claimed again —
+by the restarted process, or by another dispatcher once the lease has run out — and its retries continue
+by time, with the same idempotency key. Admission runs inside one transaction that first takes
+`lock(robot, zone)`, so two dispatchers never open two incidents for one key (a unique partial index
+makes it the database's rule too) and an observation's T_max fallback and its answer never cross.
 """
 
 from __future__ import annotations
 
 import json
-import sqlite3
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from datetime import datetime
@@ -21,6 +22,8 @@ from pathlib import Path
 from typing import Any
 
 from services.dispatcher.records import UNFINISHED, DeliveryRow, IncidentRow, Note, Watch
+from services.dispatcher.store.backends import Backend, open_backend
+from services.dispatcher.store.schema import SCHEMA_VERSION
 from shared.contracts import (
     Channel,
     Decision,
@@ -32,97 +35,7 @@ from shared.contracts import (
 )
 from shared.policy import Level
 
-SCHEMA_VERSION = 2
-
-SCHEMA = """
-CREATE TABLE IF NOT EXISTS decisions (
-    decision_id TEXT PRIMARY KEY,
-    observation_id TEXT NOT NULL,
-    robot_id TEXT NOT NULL,
-    zone TEXT NOT NULL,
-    hazard TEXT NOT NULL,
-    criticality TEXT NOT NULL,
-    incident_id TEXT,
-    created_at TEXT NOT NULL,
-    doc TEXT NOT NULL,
-    overlay BLOB
-);
-CREATE INDEX IF NOT EXISTS decisions_zone ON decisions (robot_id, zone, created_at);
-CREATE INDEX IF NOT EXISTS decisions_observation ON decisions (observation_id, created_at);
-CREATE TABLE IF NOT EXISTS incidents (
-    incident_id TEXT PRIMARY KEY,
-    robot_id TEXT NOT NULL,
-    zone TEXT NOT NULL,
-    hazard TEXT NOT NULL,
-    criticality TEXT NOT NULL,
-    state TEXT NOT NULL,
-    opened_at TEXT NOT NULL,
-    updated_at TEXT NOT NULL,
-    last_seen_at TEXT NOT NULL,
-    announced_at TEXT NOT NULL,
-    renotified INTEGER NOT NULL DEFAULT 0,
-    doc TEXT NOT NULL
-);
-CREATE INDEX IF NOT EXISTS incidents_key ON incidents (robot_id, zone, hazard, state);
-CREATE TABLE IF NOT EXISTS deliveries (
-    delivery_id TEXT PRIMARY KEY,
-    decision_id TEXT NOT NULL,
-    observation_id TEXT NOT NULL,
-    incident_id TEXT,
-    robot_id TEXT NOT NULL,
-    channel TEXT NOT NULL,
-    recipient TEXT NOT NULL,
-    target TEXT NOT NULL,
-    status TEXT NOT NULL,
-    attempts INTEGER NOT NULL DEFAULT 0,
-    idempotency_key TEXT NOT NULL UNIQUE,
-    last_error TEXT,
-    priority INTEGER NOT NULL,
-    deadline TEXT NOT NULL,
-    note TEXT NOT NULL DEFAULT '',
-    created_at TEXT NOT NULL,
-    updated_at TEXT NOT NULL,
-    next_attempt_at TEXT,
-    retry_until TEXT,
-    event_no INTEGER,
-    reminder INTEGER NOT NULL DEFAULT 0,
-    base_attempts INTEGER NOT NULL DEFAULT 0
-);
-CREATE INDEX IF NOT EXISTS deliveries_status ON deliveries (status);
-CREATE INDEX IF NOT EXISTS deliveries_incident ON deliveries (incident_id);
-CREATE INDEX IF NOT EXISTS deliveries_observation ON deliveries (observation_id);
-CREATE TABLE IF NOT EXISTS attempts (
-    delivery_id TEXT NOT NULL,
-    attempt INTEGER NOT NULL,
-    at TEXT NOT NULL,
-    ok INTEGER NOT NULL,
-    error TEXT
-);
-CREATE TABLE IF NOT EXISTS silences (
-    silence_id TEXT PRIMARY KEY,
-    doc TEXT NOT NULL,
-    ends_at TEXT NOT NULL
-);
-CREATE TABLE IF NOT EXISTS watches (
-    observation_id TEXT PRIMARY KEY,
-    robot_id TEXT NOT NULL,
-    zone TEXT NOT NULL,
-    deadline TEXT NOT NULL,
-    state TEXT NOT NULL,
-    doc TEXT NOT NULL,
-    triage TEXT
-);
-CREATE INDEX IF NOT EXISTS watches_state ON watches (state);
-"""
-
-# Columns that version 2 added to `deliveries` (a version-1 file gets them with ALTER TABLE).
-ADDED_DELIVERY_COLUMNS = {
-    "next_attempt_at": "TEXT",
-    "retry_until": "TEXT",
-    "event_no": "INTEGER",
-    "reminder": "INTEGER NOT NULL DEFAULT 0",
-    "base_attempts": "INTEGER NOT NULL DEFAULT 0",
-}
+__all__ = ["SCHEMA_VERSION", "Store", "event_no_of"]
 
 OPEN_STATES = (IncidentState.OPEN.value, IncidentState.ACKNOWLEDGED.value)
 UNFINISHED_STATES = tuple(s.value for s in UNFINISHED)
@@ -148,53 +61,52 @@ def event_no_of(idempotency_key: str) -> int:
     return 0
 
 
+def _upsert(table: str, key: str, columns: tuple[str, ...]) -> str:
+    """INSERT, or UPDATE every other column when the key exists (both dialects read it)."""
+    keys = {k.strip() for k in key.split(",")}
+    sets = ", ".join(f"{c}=excluded.{c}" for c in columns if c not in keys)
+    return (f"INSERT INTO {table} ({', '.join(columns)}) VALUES ({', '.join('?' * len(columns))}) "
+            f"ON CONFLICT ({key}) DO UPDATE SET {sets}")
+
+
+DECISION_COLUMNS = ("decision_id", "observation_id", "robot_id", "zone", "hazard", "criticality", "incident_id",
+                    "created_at", "doc", "overlay")
+INCIDENT_COLUMNS = ("incident_id", "robot_id", "zone", "hazard", "criticality", "state", "opened_at", "updated_at",
+                    "last_seen_at", "announced_at", "renotified", "doc")
+WATCH_COLUMNS = ("observation_id", "robot_id", "zone", "deadline", "state", "doc", "triage")
+DELIVERY_COLUMNS = ("delivery_id", "decision_id", "observation_id", "incident_id", "robot_id", "channel", "recipient",
+                    "target", "status", "attempts", "idempotency_key", "last_error", "priority", "deadline", "note",
+                    "created_at", "updated_at", "next_attempt_at", "retry_until", "event_no", "reminder",
+                    "base_attempts", "claimed_by", "claim_until")
+SAVE_DECISION = _upsert("decisions", "decision_id", DECISION_COLUMNS)
+SAVE_INCIDENT = _upsert("incidents", "incident_id", INCIDENT_COLUMNS)
+SAVE_WATCH = _upsert("watches", "observation_id", WATCH_COLUMNS)
+
+
 class Store:
-    def __init__(self, path: Path | str, *, sync_full: bool = False) -> None:
-        if str(path) != ":memory:":
-            Path(path).parent.mkdir(parents=True, exist_ok=True)
-        self.path = str(path)
-        self._db = sqlite3.connect(self.path, isolation_level=None, check_same_thread=False)
-        self._db.row_factory = sqlite3.Row
-        self._db.execute("PRAGMA journal_mode=WAL")
-        self._db.execute(f"PRAGMA synchronous={'FULL' if sync_full else 'NORMAL'}")
-        self._db.execute("PRAGMA busy_timeout=5000")
-        self._migrate()
+    """`location`: a SQLite path, or a `postgresql://` URL (settings: SAYSO_DB_URL, else SAYSO_DB_PATH)."""
+
+    def __init__(self, location: Path | str, *, sync_full: bool = False, backend: Backend | None = None) -> None:
+        self._backend = backend or open_backend(location, sync_full=sync_full)
+        self._db = self._backend
+        self.path = self._backend.location
         self._depth = 0
 
-    def _migrate(self) -> None:
-        """Create the tables, or bring a file from an earlier version up to SCHEMA_VERSION (additive)."""
-        version = int(self._db.execute("PRAGMA user_version").fetchone()[0])
-        if version >= SCHEMA_VERSION:
-            return
-        self._db.execute("BEGIN IMMEDIATE")
-        try:
-            have = {r["name"] for r in self._db.execute("PRAGMA table_info(deliveries)")}
-            if have:  # a version-1 file: add the schedule and the structured note to `deliveries`
-                for column, decl in ADDED_DELIVERY_COLUMNS.items():
-                    if column not in have:
-                        self._db.execute(f"ALTER TABLE deliveries ADD COLUMN {column} {decl}")
-                self._db.execute(
-                    "UPDATE deliveries SET reminder = CAST(substr(note, 10) AS INTEGER), note = 'renotify' "
-                    "WHERE note LIKE 'renotify:%'")
-                legacy = self._db.execute("SELECT delivery_id, idempotency_key FROM deliveries WHERE event_no IS NULL")
-                for r in legacy.fetchall():
-                    self._db.execute("UPDATE deliveries SET event_no=? WHERE delivery_id=?",
-                                     (event_no_of(r["idempotency_key"]), r["delivery_id"]))
-            for statement in SCHEMA.split(";"):
-                if statement.strip():
-                    self._db.execute(statement)
-            self._db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
-        except BaseException:
-            self._db.execute("ROLLBACK")
-            raise
-        self._db.execute("COMMIT")
+    @property
+    def dialect(self) -> str:
+        return self._backend.dialect
+
+    @property
+    def exclusive(self) -> bool:
+        """One dispatcher per database (SQLite): at start it takes over what a predecessor had claimed."""
+        return self._backend.exclusive
 
     def close(self) -> None:
         self._db.close()
 
     @property
     def journal_mode(self) -> str:
-        return str(self._db.execute("PRAGMA journal_mode").fetchone()[0])
+        return str(getattr(self._backend, "journal_mode", self.dialect))
 
     @contextmanager
     def transaction(self) -> Iterator[None]:
@@ -206,23 +118,30 @@ class Store:
             finally:
                 self._depth -= 1
             return
-        self._db.execute("BEGIN IMMEDIATE")
+        self._backend.begin()
         self._depth = 1
         try:
             yield
         except BaseException:
-            self._db.execute("ROLLBACK")
+            self._backend.rollback()
             raise
         else:
-            self._db.execute("COMMIT")
+            self._backend.commit()
         finally:
             self._depth = 0
+
+    def lock(self, *scope: str) -> None:
+        """Inside a transaction: hold the lock named by `scope` (e.g. robot, zone) until it ends, so the
+        dispatchers sharing this database take their turns on it (SQLite: the file's write lock does)."""
+        if not self._depth:
+            raise RuntimeError("store.lock() is for use inside store.transaction()")
+        self._backend.lock("\x1f".join(scope))
 
     # -- decisions --------------------------------------------------------------------------------
 
     def add_decision(self, decision_id: str, decision: Decision, overlay: bytes | None, at: datetime) -> None:
         self._db.execute(
-            "INSERT OR REPLACE INTO decisions VALUES (?,?,?,?,?,?,?,?,?,?)",
+            SAVE_DECISION,
             (
                 decision_id, decision.observation_id, decision.robot_id, decision.zone, decision.hazard,
                 decision.criticality.value, decision.incident_id, _ts(at), decision.model_dump_json(), overlay,
@@ -258,7 +177,7 @@ class Store:
         inc = row.incident
         doc = inc.model_dump_json(exclude={"deliveries"})
         self._db.execute(
-            "INSERT OR REPLACE INTO incidents VALUES (?,?,?,?,?,?,?,?,?,?,?,?)",
+            SAVE_INCIDENT,
             (
                 inc.incident_id, inc.robot_id, inc.zone, inc.hazard, inc.criticality.value, inc.state.value,
                 _ts(inc.opened_at), _ts(inc.updated_at), _ts(row.last_seen_at), _ts(row.announced_at),
@@ -266,7 +185,7 @@ class Store:
             ),
         )
 
-    def _incident_row(self, row: sqlite3.Row) -> IncidentRow:
+    def _incident_row(self, row: Any) -> IncidentRow:
         incident = Incident.model_validate_json(row["doc"])
         return IncidentRow(incident, _dt(row["last_seen_at"]), _dt(row["announced_at"]), row["renotified"])
 
@@ -316,16 +235,15 @@ class Store:
         """Insert a pending delivery; False when its idempotency key exists already."""
         d = row.delivery
         cur = self._db.execute(
-            "INSERT OR IGNORE INTO deliveries (delivery_id, decision_id, observation_id, incident_id, robot_id, "
-            "channel, recipient, target, status, attempts, idempotency_key, last_error, priority, deadline, note, "
-            "created_at, updated_at, next_attempt_at, retry_until, event_no, reminder, base_attempts) "
-            "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+            f"INSERT INTO deliveries ({', '.join(DELIVERY_COLUMNS)}) VALUES ({', '.join('?' * len(DELIVERY_COLUMNS))}) "
+            "ON CONFLICT DO NOTHING",
             (
                 d.delivery_id, row.decision_id, d.observation_id, d.incident_id, row.robot_id, d.channel.value,
                 d.recipient.value, d.target, d.status.value, d.attempts, d.idempotency_key, d.last_error,
                 row.priority, _ts(row.deadline), row.note.value, _ts(d.created_at), _ts(d.updated_at),
                 _ts(row.next_attempt_at) if row.next_attempt_at else None,
                 _ts(row.retry_until) if row.retry_until else None, row.event_no, row.reminder, row.base_attempts,
+                row.claimed_by, _ts(row.claim_until) if row.claim_until else None,
             ),
         )
         return cur.rowcount == 1
@@ -357,26 +275,25 @@ class Store:
         d = row.delivery
         cur = self._db.execute(
             "UPDATE deliveries SET status=?, last_error=?, updated_at=?, next_attempt_at=?, retry_until=?, "
-            "base_attempts=? WHERE delivery_id=? AND status=?",
+            "base_attempts=?, claimed_by=?, claim_until=? WHERE delivery_id=? AND status=?",
             (d.status.value, d.last_error, _ts(d.updated_at),
              _ts(row.next_attempt_at) if row.next_attempt_at else None,
-             _ts(row.retry_until) if row.retry_until else None, row.base_attempts, d.delivery_id,
-             DeliveryStatus.DEAD_LETTER.value),
+             _ts(row.retry_until) if row.retry_until else None, row.base_attempts, row.claimed_by,
+             _ts(row.claim_until) if row.claim_until else None, d.delivery_id, DeliveryStatus.DEAD_LETTER.value),
         )
         return cur.rowcount == 1
 
     def record_attempt(self, delivery_id: str, attempt: int, at: datetime, error: str | None) -> None:
-        self._db.execute(
-            "INSERT INTO attempts VALUES (?,?,?,?,?)", (delivery_id, attempt, _ts(at), int(error is None), error)
-        )
+        self._db.execute("INSERT INTO attempts (delivery_id, attempt, at, ok, error) VALUES (?,?,?,?,?)",
+                         (delivery_id, attempt, _ts(at), int(error is None), error))
 
     def attempts(self, delivery_id: str) -> list[dict[str, Any]]:
         rows = self._db.execute(
             "SELECT attempt, at, ok, error FROM attempts WHERE delivery_id=? ORDER BY attempt, rowid", (delivery_id,)
         )
-        return [dict(r) for r in rows]
+        return [{k: r[k] for k in ("attempt", "at", "ok", "error")} for r in rows]
 
-    def _delivery_row(self, r: sqlite3.Row) -> DeliveryRow:
+    def _delivery_row(self, r: Any) -> DeliveryRow:
         d = Delivery(
             delivery_id=r["delivery_id"], observation_id=r["observation_id"], incident_id=r["incident_id"],
             channel=Channel(r["channel"]), recipient=Recipient(r["recipient"]), target=r["target"],
@@ -387,7 +304,8 @@ class Store:
         return DeliveryRow(d, r["decision_id"], r["robot_id"], r["priority"], _dt(r["deadline"]), note,
                            reminder=r["reminder"], event_no=r["event_no"] or 0,
                            next_attempt_at=_opt_dt(r["next_attempt_at"]), retry_until=_opt_dt(r["retry_until"]),
-                           base_attempts=r["base_attempts"])
+                           base_attempts=r["base_attempts"], claimed_by=r["claimed_by"],
+                           claim_until=_opt_dt(r["claim_until"]))
 
     def delivery(self, delivery_id: str) -> DeliveryRow | None:
         r = self._db.execute("SELECT * FROM deliveries WHERE delivery_id=?", (delivery_id,)).fetchone()
@@ -444,7 +362,8 @@ class Store:
     # -- silences ---------------------------------------------------------------------------------
 
     def save_silence(self, silence_id: str, doc: str, ends_at: datetime) -> None:
-        self._db.execute("INSERT OR REPLACE INTO silences VALUES (?,?,?)", (silence_id, doc, _ts(ends_at)))
+        self._db.execute(_upsert("silences", "silence_id", ("silence_id", "doc", "ends_at")),
+                         (silence_id, doc, _ts(ends_at)))
 
     def silences(self) -> list[str]:
         return [r["doc"] for r in self._db.execute("SELECT doc FROM silences ORDER BY ends_at")]
@@ -459,19 +378,23 @@ class Store:
     # -- T_max watches ----------------------------------------------------------------------------
 
     WATCH_DOC = frozenset({"context", "captured_at", "caption", "latency", "triage_announced",
-                           "fallback_criticality", "fallback_incident"})
+                           "fallback_criticality", "fallback_incident", "final_decided"})
 
     def save_watch(self, w: Watch) -> None:
-        self._db.execute(
-            "INSERT OR REPLACE INTO watches VALUES (?,?,?,?,?,?,?)",
-            (
-                w.observation_id, w.robot_id, w.zone, _ts(w.deadline), w.state.value,
-                w.model_dump_json(include=set(self.WATCH_DOC)),
-                w.triage.model_dump_json() if w.triage is not None else None,
-            ),
-        )
+        self._db.execute(SAVE_WATCH, self._watch_values(w))
 
-    def _watch(self, r: sqlite3.Row) -> Watch:
+    def add_watch(self, w: Watch) -> bool:
+        """Store a new watch unless the observation has one (another dispatcher saw it first): True when new."""
+        cur = self._db.execute(f"INSERT INTO watches ({', '.join(WATCH_COLUMNS)}) VALUES (?,?,?,?,?,?,?) "
+                               "ON CONFLICT DO NOTHING", self._watch_values(w))
+        return cur.rowcount == 1
+
+    def _watch_values(self, w: Watch) -> tuple[Any, ...]:
+        return (w.observation_id, w.robot_id, w.zone, _ts(w.deadline), w.state.value,
+                w.model_dump_json(include=set(self.WATCH_DOC)),
+                w.triage.model_dump_json() if w.triage is not None else None)
+
+    def _watch(self, r: Any) -> Watch:
         doc = json.loads(r["doc"])
         triage = json.loads(r["triage"]) if r["triage"] else None
         return Watch.model_validate({**doc, "observation_id": r["observation_id"], "robot_id": r["robot_id"],
@@ -496,3 +419,38 @@ class Store:
             (incident_id,),
         ).fetchone()
         return (row["decision_id"], Decision.model_validate_json(row["doc"])) if row else None
+
+    # -- leases: which dispatcher sends which delivery ------------------------------------------------
+
+    def claim_unfinished(self, replica: str, now: datetime, until: datetime, *, limit: int = 10_000,
+                         steal: bool = False) -> list[DeliveryRow]:
+        """Lease to `replica` (until `until`) the unfinished deliveries nobody holds: never claimed, or their
+        lease over. With `steal`, every one not already its own (a lone dispatcher restarting on its file)."""
+        rows = self._backend.claim(replica, _ts(now), _ts(until), limit, steal)
+        found = [self._delivery_row(r) for r in rows]
+        found.sort(key=lambda r: (-r.priority, r.delivery.created_at))
+        return found
+
+    def renew_claims(self, replica: str, until: datetime) -> set[str]:
+        """Extend `replica`'s leases on its unfinished deliveries; the ids it still holds."""
+        rows = self._db.execute(
+            "UPDATE deliveries SET claim_until=? WHERE claimed_by=? AND status IN (?,?) RETURNING delivery_id",
+            (_ts(until), replica, *UNFINISHED_STATES))
+        return {r["delivery_id"] for r in rows}
+
+    def release_claims(self, replica: str) -> int:
+        """`replica` stops: its unfinished deliveries are free for the others at once."""
+        return self._db.execute("UPDATE deliveries SET claimed_by=NULL, claim_until=NULL WHERE claimed_by=? AND "
+                                "status IN (?,?)", (replica, *UNFINISHED_STATES)).rowcount
+
+    # -- zone alarms ------------------------------------------------------------------------------
+
+    def alarm_on(self, robot_id: str, zone: str) -> bool | None:
+        """The alarm state last routed to a robot's zone (None: never), by whichever dispatcher routed it."""
+        row = self._db.execute("SELECT alarm_on FROM zone_alarms WHERE robot_id=? AND zone=?",
+                               (robot_id, zone)).fetchone()
+        return bool(row["alarm_on"]) if row else None
+
+    def set_alarm(self, robot_id: str, zone: str, on: bool, at: datetime) -> None:
+        self._db.execute(_upsert("zone_alarms", "robot_id, zone", ("robot_id", "zone", "alarm_on", "updated_at")),
+                         (robot_id, zone, int(on), _ts(at)))

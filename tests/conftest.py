@@ -1,4 +1,5 @@
-"""Fixtures every room may use: free ports and a `sayso router` process on loopback."""
+"""Fixtures every room may use: free ports, a `sayso router` process on loopback, and a PostgreSQL server
+(one per session, a fresh database per test: `pg_url`)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,8 @@ import pytest
 
 from shared.bus import Bus, BusConfig
 from shared.procs import free_port, wait_for_port
+from tests.postgres import PostgresServer
+from tests.postgres import unavailable as postgres_unavailable
 
 __all__ = ["REPO", "RouterProcess", "free_port", "wait_for_port"]
 
@@ -51,6 +54,24 @@ async def bus() -> AsyncIterator[Bus]:
     await b.connect()
     yield b
     await b.close()
+
+
+@pytest.fixture(scope="session")
+def postgres_server() -> Iterator[PostgresServer]:
+    why = postgres_unavailable()
+    if why is not None:
+        pytest.skip(f"no PostgreSQL server: {why}")
+    server = PostgresServer().start()
+    yield server
+    server.stop()
+
+
+@pytest.fixture
+def pg_url(postgres_server: PostgresServer) -> Iterator[str]:
+    """A fresh, empty database on the session's PostgreSQL server (its URL, for SAYSO_DB_URL)."""
+    url = postgres_server.create_database()
+    yield url
+    postgres_server.drop_database(url)
 
 
 @pytest.fixture

@@ -3,6 +3,7 @@ HTTP receivers for the webhook and coordination endpoints, and the dispatcher on
 
 from __future__ import annotations
 
+import os
 from collections.abc import AsyncIterator, Callable, Iterator
 from dataclasses import dataclass
 from datetime import UTC, datetime, timedelta
@@ -69,9 +70,20 @@ def robot(bus: Bus) -> Robot:
 
 
 @pytest.fixture
-def settings(tmp_path: Path, smtp: SmtpServer, webhook: Receiver, coordination: Receiver) -> Settings:
+def db_url(request: pytest.FixtureRequest) -> str | None:
+    """SAYSO_TEST_DB=postgresql runs the dispatcher's tests on PostgreSQL (tests that read the SQLite file
+    itself then fail, by design); unset: SQLite, as CI runs them. test_store.py runs on both always."""
+    if os.environ.get("SAYSO_TEST_DB") == "postgresql":
+        url: str = request.getfixturevalue("pg_url")
+        return url
+    return None
+
+
+@pytest.fixture
+def settings(tmp_path: Path, smtp: SmtpServer, webhook: Receiver, coordination: Receiver,
+             db_url: str | None) -> Settings:
     return Settings(
-        db_path=tmp_path / "dispatcher.db", smtp_host="127.0.0.1", smtp_port=smtp.port,
+        db_path=tmp_path / "dispatcher.db", db_url=db_url, smtp_host="127.0.0.1", smtp_port=smtp.port,
         email_remote_to="oncall@example.org", email_coordination_to="security@example.org",
         webhook_remote_url=f"{webhook.url}/hook", coordination_url=f"{coordination.url}/coordination",
         cooldown_s=120, renotify_s=300, resolve_after_s=3600, t_max_s=20, delivery_backoff_s=0.01,
@@ -122,7 +134,8 @@ class Running:
 
 
 @pytest.fixture
-async def make_dispatcher(bus: Bus, clock: VirtualClock) -> AsyncIterator[Callable[..., Any]]:
+async def make_dispatcher(bus: Bus, clock: VirtualClock, db_url: str | None) -> AsyncIterator[Callable[..., Any]]:
+    # (db_url: its database outlives the dispatchers made here)
     started: list[DispatcherComponent] = []
 
     async def make(settings: Settings) -> Running:

@@ -285,6 +285,7 @@ class Bus:
         self._routes: dict[str, _Route] = {}
         self._stages: set[str] = set()  # stages this process is a replica of
         self._takeovers: set[asyncio.Task[None]] = set()
+        self._closing = False
 
     # -- lifecycle --------------------------------------------------------------------------------
 
@@ -369,6 +370,7 @@ class Bus:
         return self._connecting
 
     async def close(self) -> None:
+        self._closing = True
         for task in (self._connecting, self._watching):
             if task is not None:
                 task.cancel()
@@ -473,6 +475,8 @@ class Bus:
             holder = None
             if self.connected:
                 try:
+                    if route is not None and route.settled_by is not None and route.settler is None:
+                        self._watch_settled(route)  # before the first send on it: its settling put must be heard
                     holder = await self._owner(route, key) if route is not None else None
                     target = replicas.addressed(key, holder) if holder is not None else key
                     answers = await self._query(target, msg_id, payload, attachment, urgency)
@@ -559,6 +563,8 @@ class Bus:
         self._pool.submit(seed)
 
     def _member_changed(self, route: _Route, replica_id: str, alive: bool) -> None:
+        if self._closing:
+            return
         if alive:
             if replica_id not in route.members:
                 route.members.add(replica_id)
@@ -590,13 +596,11 @@ class Bus:
             self._hold(route, item_id, Held(held.key, held.payload, held.attachment, held.urgency, holder))
 
     def _hold(self, route: _Route, item_id: str, held: Held) -> None:
-        if route.settled_by is not None and route.settler is None and self.connected:
-            self._watch_settled(route)
         route.custody.hold(item_id, held)
         metrics.CUSTODY.labels(stage=route.stage).set(len(route.custody))
 
     def _watch_settled(self, route: _Route) -> None:
-        """Declared on the first held hand-off: a process that never sends on a route never receives its puts."""
+        """Declared at the first send on a route: a process that never sends on it never receives its puts."""
         assert route.settled_by is not None and self._loop is not None
         loop = self._loop
 

@@ -104,18 +104,26 @@ class Custody:
         self.keep_s = keep_s
         self.limit = limit
         self._held: OrderedDict[str, Held] = OrderedDict()
+        # Settled before it was held: the receiver's work can finish (and its put arrive) before its
+        # acknowledgement does.
+        self._settled: OrderedDict[str, None] = OrderedDict()
 
     def __len__(self) -> int:
         return len(self._held)
 
     def hold(self, item_id: str, held: Held) -> None:
         self.expire(held.since)
+        if item_id in self._settled:
+            return
         self._held.pop(item_id, None)
         self._held[item_id] = held
         while len(self._held) > self.limit:
             self._held.popitem(last=False)
 
     def settle(self, item_id: str) -> bool:
+        self._settled[item_id] = None
+        if len(self._settled) > 4 * self.limit:
+            self._settled.popitem(last=False)
         return self._held.pop(item_id, None) is not None
 
     def expire(self, now: float | None = None) -> int:

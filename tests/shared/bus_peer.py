@@ -3,6 +3,7 @@
     python bus_peer.py send ENDPOINT ROBOT IMAGE_FILE   # acked send of one observation, then exit 0
     python bus_peer.py echo ENDPOINT                    # serve observations, re-send each on .../scene
     python bus_peer.py poison ENDPOINT DEAD_FILE        # serve observations with a handler that always raises
+    python bus_peer.py replica ENDPOINT REPLICA_ID      # a perception replica that accepts and never finishes
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import asyncio
 import sys
 from pathlib import Path
 
+from shared import topology
 from shared.bus import Bus, BusConfig
 from shared.contracts import Context, Observation, Scene
 from shared.keys import Topic, all_robots, key
@@ -58,6 +60,20 @@ async def poison(endpoint: str, dead_file: str) -> None:
     await asyncio.Event().wait()
 
 
+async def replica(endpoint: str, replica_id: str) -> None:
+    """Holds every observation it accepts (prints `got <id>`) and publishes no scene: what a perception
+    replica killed mid-caption leaves with its senders."""
+    bus = Bus(BusConfig(mode="client", connect=[endpoint], replica_id=replica_id))
+
+    async def on_observation(obs: Observation, _key: str) -> None:
+        print(f"got {obs.observation_id}", flush=True)
+
+    topology.register(bus, [topology.HandOff(Topic.OBSERVATION, on_observation)])
+    await bus.connect()
+    print("ready", flush=True)
+    await asyncio.Event().wait()
+
+
 if __name__ == "__main__":
     mode, *rest = sys.argv[1:]
-    asyncio.run({"send": send, "echo": echo, "poison": poison}[mode](*rest))
+    asyncio.run({"send": send, "echo": echo, "poison": poison, "replica": replica}[mode](*rest))

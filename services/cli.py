@@ -40,6 +40,7 @@ BENCHMARKS = {
     "fallback": "services.dispatcher.bench:main_fallback",
     "pipeline": "services.bench_pipeline:main",
     "ros2": "services.edge_capture.ros2.bench:main",
+    "scale": "services.bench_scale:main",
 }
 
 

@@ -261,6 +261,8 @@ class _Route:
     watcher: Any = None
     settler: Any = None
     lost_at: dict[str, float] = field(default_factory=dict)  # replica → when its token went
+    handing_over: dict[str, int] = field(default_factory=dict)  # replica → its hand-offs not yet re-acknowledged
+    handed_over_at: dict[str, float] = field(default_factory=dict)  # replica → when the last one was
 
 
 class Bus:
@@ -526,6 +528,16 @@ class Bus:
         route = self._routes.get(topic)
         return len(route.custody) if route is not None else 0
 
+    def lost_at(self, stage: str, replica_id: str) -> float | None:
+        """When (time.monotonic()) this process saw the replica's token go."""
+        return next((r.lost_at[replica_id] for r in self._routes.values()
+                     if r.stage == stage and replica_id in r.lost_at), None)
+
+    def handed_over_at(self, stage: str, replica_id: str) -> float | None:
+        """When everything this process had handed to a lost replica was acknowledged by the new owners."""
+        return next((r.handed_over_at[replica_id] for r in self._routes.values()
+                     if r.stage == stage and replica_id in r.handed_over_at), None)
+
     def _route_of(self, key: str) -> _Route | None:
         return self._routes.get(_topic(key)) if self._routes else None
 
@@ -573,6 +585,9 @@ class Bus:
             route.members.discard(replica_id)
             route.lost_at[replica_id] = time.monotonic()
             taken = route.custody.held_by(replica_id)
+            route.handing_over[replica_id] = len(taken)
+            if not taken:
+                route.handed_over_at[replica_id] = route.lost_at[replica_id]
             log.warning("replica %s of %s is gone (%d live); handing its %d unfinished hand-offs to their new owners",
                         replica_id, route.stage, len(route.members), len(taken))
             for item_id, held in taken:
@@ -590,6 +605,9 @@ class Bus:
         except NotAcknowledged as exc:
             log.error("a hand-off on %s held by lost replica %s could not be handed over: %s", held.key, lost, exc)
             return
+        route.handing_over[lost] -= 1
+        if route.handing_over[lost] == 0:
+            route.handed_over_at[lost] = time.monotonic()
         metrics.TAKEOVERS.labels(stage=route.stage).inc()
         metrics.TAKEOVER_SECONDS.labels(stage=route.stage).observe(time.monotonic() - route.lost_at.get(lost, 0.0))
         if holder is not None:

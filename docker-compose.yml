@@ -1,5 +1,7 @@
-# Sayso in docker compose: a zenoh router, the four services (one image, four commands),
-# Prometheus with the latency-budget alerts, Grafana with the dashboard, Mailpit as the SMTP catcher.
+# Sayso in docker compose: a zenoh router, the four services (one image, four commands) — perception,
+# reasoner and dispatcher twice each (deploy.replicas: interchangeable replicas sharing the robots over
+# zenoh; the dispatchers on one PostgreSQL) — Prometheus with the latency-budget alerts, Grafana with
+# the dashboard, Mailpit as the SMTP catcher.
 #
 #   docker compose up -d --build        # or docker-compose (v1) up -d --build
 #   open http://127.0.0.1:3000          # Grafana (admin / $GRAFANA_ADMIN_PASSWORD, default admin)
@@ -78,17 +80,24 @@ services:
   perception:
     <<: *sayso-service
     command: ["serve", "perception", "--port", "8002"]
+    # Replicas share the robots (rendezvous on the robot id over their liveliness tokens); scale with
+    # `docker compose up -d --scale perception=N` (docs/operations.md: how many you need).
+    deploy:
+      replicas: 2
     environment:
       <<: *sayso-environment
       SAYSO_PORT: "8002"
       SAYSO_CAPTIONER: ${SAYSO_CAPTIONER:-Salesforce/blip-image-captioning-base}
       SAYSO_DEVICE: ${SAYSO_DEVICE:-auto}
     ports:
-      - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8002:8002"
+      # One host port per replica, from a range of its own.
+      - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8020-8029:8002"
 
   reasoner:
     <<: *sayso-service
     command: ["serve", "reasoner", "--port", "8003"]
+    deploy:
+      replicas: 2
     environment:
       <<: *sayso-environment
       SAYSO_PORT: "8003"
@@ -100,7 +109,7 @@ services:
       SAYSO_LLM_MODEL: ${SAYSO_LLM_MODEL:-gpt-4o-mini}
       SAYSO_LLM_API_KEY:
     ports:
-      - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8003:8003"
+      - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8030-8039:8003"
 
   llm:
     # Optional (docker compose --profile llm up): llama.cpp's own OpenAI-compatible server on a GGUF
@@ -127,12 +136,22 @@ services:
   dispatcher:
     <<: *sayso-service
     command: ["serve", "dispatcher", "--port", "8004"]
+    # Two dispatchers, one truth: incidents, decisions and the outbox in PostgreSQL; deliveries leased,
+    # taken over when a dispatcher dies (docs/operations.md). Either one answers the API.
+    deploy:
+      replicas: 2
     depends_on:
-      - zenoh
-      - mailpit
+      zenoh:
+        condition: service_started
+      mailpit:
+        condition: service_started
+      postgres:
+        condition: service_healthy
     environment:
       <<: *sayso-environment
       SAYSO_PORT: "8004"
+      SAYSO_DB_URL: postgresql://sayso:${POSTGRES_PASSWORD:-sayso}@postgres:5432/sayso
+      # Beside the database: this container's dead bus messages (sayso-bus-dead.db).
       SAYSO_DB_PATH: /data/sayso.db
       SAYSO_SMTP_HOST: ${SAYSO_SMTP_HOST:-mailpit}
       SAYSO_SMTP_PORT: ${SAYSO_SMTP_PORT:-1025}
@@ -146,7 +165,25 @@ services:
     volumes:
       - sayso-data:/data
     ports:
-      - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8004:8004"
+      - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8040-8049:8004"
+
+  postgres:
+    # The dispatchers' shared state. Not published on the host: only the compose network reaches it.
+    # Set POSTGRES_PASSWORD in .env before the first start (it is kept in the volume after that).
+    image: postgres:17.6
+    restart: unless-stopped
+    environment:
+      POSTGRES_USER: sayso
+      POSTGRES_PASSWORD: ${POSTGRES_PASSWORD:-sayso}
+      POSTGRES_DB: sayso
+    volumes:
+      - postgres-data:/var/lib/postgresql/data
+    healthcheck:
+      test: ["CMD-SHELL", "pg_isready -U sayso -d sayso"]
+      interval: 5s
+      timeout: 5s
+      retries: 10
+      start_period: 10s
 
   # --- profile ros2: a ROS 2 robot on this host, through zenoh-bridge-ros2dds (docs/ros2.md) ------------
   ros2-bridge:
@@ -247,7 +284,8 @@ services:
       start_period: 10s
 
 volumes:
-  sayso-data: {}       # the dispatcher's SQLite database: incidents, deliveries, the outbox
+  sayso-data: {}       # the dispatchers' dead bus messages (their state is in postgres-data)
+  postgres-data: {}    # PostgreSQL: incidents, decisions, deliveries, the outbox
   model-cache: {}      # HF_HOME: BLIP, ResNet-18 and MiniLM weights, downloaded once
   llm-models: {}       # GGUF files for the optional llm service
   prometheus-data: {}

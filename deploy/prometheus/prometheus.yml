@@ -13,21 +13,28 @@ scrape_configs:
   - job_name: sayso
     metrics_path: /metrics
     scrape_interval: 5s
-    # One target per service; the `service` label names it in alerts and on the dashboard.
-    # Outside compose (several hosts, replicas), list each instance here or use file_sd_configs.
+    # One target per service instance; the `service` label names it in alerts and on the dashboard.
+    # The replicated services (deploy.replicas) are found by DNS: compose resolves a service name to
+    # every replica's address. Outside compose, list each instance or use file_sd_configs.
     static_configs:
       - targets: ["edge:8001"]
         labels:
           service: edge
-      - targets: ["perception:8002"]
-        labels:
-          service: perception
-      - targets: ["reasoner:8003"]
-        labels:
-          service: reasoner
-      - targets: ["dispatcher:8004"]
-        labels:
-          service: dispatcher
+    dns_sd_configs:
+      - names: ["perception"]
+        type: A
+        port: 8002
+      - names: ["reasoner"]
+        type: A
+        port: 8003
+      - names: ["dispatcher"]
+        type: A
+        port: 8004
+    relabel_configs:
+      # A replica found by DNS: its service is the name it was found by.
+      - source_labels: [__meta_dns_name]
+        regex: "(.+)"
+        target_label: service
 
   - job_name: prometheus
     static_configs:

@@ -35,7 +35,7 @@ COMPOSE_FILE = REPO / "docker-compose.yml"
 CUDA_OVERLAY = REPO / "docker" / "compose.cuda.yml"
 TLS_OVERLAY = REPO / "docker" / "compose.tls.yml"
 HEALTHCHECK = REPO / "docker" / "healthcheck.py"
-THIRD_PARTY = {"zenoh", "prometheus", "grafana", "mailpit", "ros2-bridge", "llm"}
+THIRD_PARTY = {"zenoh", "prometheus", "grafana", "mailpit", "ros2-bridge", "llm", "postgres"}
 ROS2_PROFILE = {"ros2-bridge", "edge-ros2"}  # started only with `--profile ros2`
 LLM_PROFILE = {"llm"}  # started only with `--profile llm`
 # Variables that are not Sayso settings but are meant for the libraries underneath.
@@ -194,12 +194,38 @@ def test_the_ros2_profile_bridges_the_robot_and_feeds_an_edge_from_its_camera(co
     assert load(REPO / "deploy/ros2/robot1.yaml").namespace == "/robot1"  # the example config is valid
 
 
-def test_prometheus_scrapes_exactly_the_four_services_on_their_ports() -> None:
+def test_prometheus_scrapes_exactly_the_four_services_on_their_ports(compose: dict[str, Any]) -> None:
     config = yaml.safe_load((REPO / "deploy/prometheus/prometheus.yml").read_text())
     job = next(j for j in config["scrape_configs"] if j["job_name"] == "sayso")
     scraped = {g["labels"]["service"]: g["targets"] for g in job["static_configs"]}
-    assert scraped == {name: [f"{name}:{SERVICE_PORTS[name]}"] for name in SERVICES}
+    # Replicated services are found by DNS (every replica's address), their service label from the name.
+    found = {g["names"][0]: [f"{g['names'][0]}:{g['port']}"] for g in job.get("dns_sd_configs", [])}
+    assert set(scraped) & set(found) == set()
+    assert {**scraped, **found} == {name: [f"{name}:{SERVICE_PORTS[name]}"] for name in SERVICES}
+    replicated = {n for n in SERVICES if compose["services"][n].get("deploy", {}).get("replicas", 1) > 1}
+    assert replicated == set(found)
+    assert any(r["source_labels"] == ["__meta_dns_name"] and r["target_label"] == "service"
+               for r in job["relabel_configs"])
     assert job["metrics_path"] == "/metrics"
+
+
+def test_perception_reasoner_and_dispatcher_run_twice_the_dispatchers_on_postgresql(compose: dict[str, Any]) -> None:
+    services = compose["services"]
+    assert {n: services[n].get("deploy", {}).get("replicas", 1) for n in SERVICES} == {
+        "edge": 1, "perception": 2, "reasoner": 2, "dispatcher": 2}
+    for name in ("perception", "reasoner", "dispatcher"):  # a host port per replica: a range, never one port
+        host = str(services[name]["ports"][0]).split(":")[-2]
+        low, _, high = host.partition("-")
+        assert high and int(high) - int(low) + 1 >= 2, f"{name}: {host}"
+    dispatcher, postgres = services["dispatcher"], services["postgres"]
+    url = env_of(dispatcher)["SAYSO_DB_URL"]
+    assert url.startswith("postgresql://sayso:${POSTGRES_PASSWORD:-sayso}@postgres:5432/sayso")
+    assert dispatcher["depends_on"]["postgres"] == {"condition": "service_healthy"}
+    assert postgres["image"].startswith("postgres:") and "ports" not in postgres  # the compose network only
+    assert postgres["environment"]["POSTGRES_PASSWORD"] == "${POSTGRES_PASSWORD:-sayso}"
+    mounts = {m.split(":")[1]: m.split(":")[0] for m in postgres["volumes"]}
+    assert mounts["/var/lib/postgresql/data"] in compose["volumes"]
+    assert "pg_isready" in " ".join(postgres["healthcheck"]["test"])
 
 
 def test_zenoh_router_config_is_valid_for_zenoh() -> None:

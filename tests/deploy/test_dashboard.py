@@ -49,6 +49,9 @@ REQUIRED_PANELS: dict[str, tuple[str, set[str]]] = {
     "Suppressions by reason": ("sayso_suppressions_total", {"reason"}),
     "Queue depth": ("sayso_queue_depth", {"queue"}),
     "Model readiness": ("sayso_model_ready", {"model"}),
+    "Live replicas": ("sayso_replicas", {"stage"}),
+    "Queue depth per replica": ("sayso_queue_depth", {"instance", "queue"}),
+    "Takeovers": ("sayso_bus_takeover_seconds_bucket", {"stage"}),
 }
 
 METRIC_RE = re.compile(r"\b(sayso[_:][A-Za-z0-9_:]*|up)\b(?!\s*\()")

@@ -12,6 +12,7 @@ import json
 import shutil
 import subprocess
 import threading
+import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -149,6 +150,34 @@ def test_a_robot_receives_and_acknowledges_only_its_own_alerts(certs: Path, rout
         mine.put(b"again")  # two of robot-1's, in order after robot-2's: had that one come through, it is first
         assert inbox.wait_for(2)
         assert inbox.keys == ["sayso/robot-1/decision", "sayso/robot-1/decision"]
+    finally:
+        robot.close()
+        services.close()
+
+
+def test_a_robot_learns_the_perception_replicas_and_hands_off_to_the_owner_only_as_itself(
+        certs: Path, router: str) -> None:
+    services = client(certs, "sayso-services", router)
+    robot = client(certs, "robot-1", router)
+    try:
+        token = services.liveliness().declare_token("sayso/@replicas/perception/p1")
+        services.declare_queryable("sayso/*/observation/replica/p1", lambda q: q.reply(q.key_expr, b"ack"))
+        deadline = time.monotonic() + 5
+        while True:  # the token propagates through the router
+            members = [str(r.ok.key_expr) for r in robot.liveliness().get("sayso/@replicas/perception/*", timeout=1)
+                       if r.ok]
+            if members or time.monotonic() > deadline:
+                break
+        assert members == ["sayso/@replicas/perception/p1"]
+        acks = {}
+        for rid in ("robot-1", "robot-2"):
+            querier = robot.declare_querier(f"sayso/{rid}/observation/replica/p1", timeout=2.0)
+            if rid == "robot-1":
+                until_matched(querier)
+            acks[rid] = [r.ok.payload.to_bytes() for r in querier.get() if r.ok]
+            querier.undeclare()
+        assert acks == {"robot-1": [b"ack"], "robot-2": []}
+        token.undeclare()
     finally:
         robot.close()
         services.close()

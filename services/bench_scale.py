@@ -191,7 +191,7 @@ async def _run(endpoint: str, args: argparse.Namespace, env: dict[str, str]) -> 
                 since = Counter(r for _, r in fleet.scene_log[changed:])
                 return min(since[r] for r in robots) >= 2
 
-            if not await _until(settled, 4 * len(robots) * args.caption_s + 30, 0.05):
+            if len(throughput) and not await _until(settled, 4 * len(robots) * args.caption_s + 30, 0.05):
                 raise RuntimeError(f"{n} replicas: some robots never got two scenes")
             start = len(fleet.scene_log)
 
@@ -256,7 +256,7 @@ def main(argv: list[str]) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--replicas", default="1,2,4", help="replica counts to measure, comma-separated")
     parser.add_argument("--caption-s", type=float, default=BLIP_BASE_CPU_S, help="fixed cost of one caption")
-    parser.add_argument("--robots", type=int, default=0, help="robots, each with a frame in flight (default 4 per "
+    parser.add_argument("--robots", type=int, default=0, help="robots, each with a frame in flight (default 8 per "
                                                             "replica at the largest count)")
     parser.add_argument("--captions", type=int, default=10, help="captions measured per replica at each count")
     parser.add_argument("--replica", help=argparse.SUPPRESS)  # internal: run as one perception replica
@@ -273,7 +273,7 @@ def main(argv: list[str]) -> int:
         parser.error("--replicas: counts of at least 1")
     if max(args.replicas) < 2:
         parser.error("--replicas: the takeover needs a count of at least 2")
-    args.robots = args.robots or 4 * max(args.replicas)
+    args.robots = args.robots or 8 * max(args.replicas)
 
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"

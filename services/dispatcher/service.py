@@ -8,6 +8,7 @@ from services.dispatcher.api import build_router
 from services.dispatcher.clock import Clock
 from services.dispatcher.engine import Dispatcher
 from services.dispatcher.lookup import lookup_wiring
+from services.dispatcher.store.backends import safe_url
 from shared.bus import Bus
 from shared.http import Problem
 from shared.keys import Topic
@@ -44,7 +45,9 @@ class DispatcherComponent:
 
     def problems(self) -> list[Problem]:
         if not self.dispatcher.started:
-            return [Problem(self.name, f"outbox {self.settings.db_path} not open yet", fatal=True)]
+            url = self.settings.db_url
+            where = safe_url(url.get_secret_value()) if url is not None else str(self.settings.db_path)
+            return [Problem(self.name, f"outbox {where} not open yet", fatal=True)]
         return [Problem(self.name, line) for line in self.dispatcher.skipped]
 
 

@@ -7,7 +7,9 @@ one `sayso serve dispatcher` (SQLite, T_max far away, so every decision is the r
 the robots' edge and their loudspeakers. `--robots` robots each keep one frame in flight (the next is sent
 when the previous one's scene appears), so every replica is busy. For each N: throughput (scenes per second
 once all are busy); each observation must be captioned once (`duplicates` counts those captioned twice) and
-must reach its robot's loudspeaker once (`lost`, `duplicate_alerts`). Then, with the most replicas, one is
+must reach its robot's loudspeaker (`lost`), by one delivery (`duplicate_alerts`: a second loudspeaker delivery
+for an observation in the dispatcher's outbox; `alerts_resent`: the same delivery heard again after a late
+acknowledgement, which at-least-once sending allows). Then, with the most replicas, one is
 SIGKILLed under load: `takeover_s` is the time from the kill until every frame it had accepted is
 acknowledged by its robot's new owner; those frames still reach their loudspeaker (`lost`).
 
@@ -19,10 +21,12 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import contextlib
 import io
 import json
 import os
 import signal
+import sqlite3
 import subprocess
 import sys
 import time
@@ -128,8 +132,12 @@ async def _run(endpoint: str, args: argparse.Namespace, env: dict[str, str]) -> 
     fleet = Fleet()
     bus = Bus(BusConfig(mode="client", connect=[endpoint], replica_id="bench-edge"))
     topology.declare_routes(bus)
+    async def held(_alert: Any, _key: str) -> None:  # the other nearby channels: acknowledged, not counted
+        return None
+
     topology.register(bus, [topology.Subscription(Topic.SCENE, fleet.on_scene),
-                            topology.HandOff(Topic.SPEECH, fleet.on_speech)])
+                            topology.HandOff(Topic.SPEECH, fleet.on_speech),
+                            *(topology.HandOff(t, held) for t in (Topic.VISUAL, Topic.ALARM, Topic.NAV_HAZARD))])
     await bus.connect()
     image = _jpeg()
     robots = [f"robot-{n}" for n in range(args.robots)]
@@ -235,6 +243,12 @@ async def _run(endpoint: str, args: argparse.Namespace, env: dict[str, str]) -> 
         stop_process(proc)
     await bus.close()
     lost = sum(1 for i in sent if fleet.alerts[i] == 0)
+    # A second alert for an observation is a second loudspeaker delivery in the dispatcher's outbox (a second
+    # decision); the same delivery heard twice is at-least-once sending after an acknowledgement that did not
+    # come back in time (same delivery, the robot may deduplicate by observation): counted apart.
+    with contextlib.closing(sqlite3.connect(args.db)) as db:
+        (second,) = db.execute("SELECT count(*) - count(DISTINCT observation_id) FROM deliveries "
+                               "WHERE channel='speech'").fetchone()
     return {
         "benchmark": "scale",
         "caption_s": args.caption_s,
@@ -244,7 +258,8 @@ async def _run(endpoint: str, args: argparse.Namespace, env: dict[str, str]) -> 
         "observations": len(sent),
         "duplicates": sum(max(0, c - 1) for c in fleet.scenes.values()),
         "lost": lost,
-        "duplicate_alerts": sum(max(0, c - 1) for c in fleet.alerts.values()),
+        "duplicate_alerts": int(second),
+        "alerts_resent": sum(max(0, c - 1) for c in fleet.alerts.values()),
         "takeover_s": takeover_s,
         "target_speedup_4": 3.5,
         "target_takeover_s": 2.0,
@@ -279,6 +294,7 @@ def main(argv: list[str]) -> int:
     endpoint = f"tcp/127.0.0.1:{port}"
     workdir = Path(os.environ.get("TMPDIR", "/tmp")) / f"sayso-bench-scale-{os.getpid()}"
     workdir.mkdir(parents=True, exist_ok=True)
+    args.db = str(workdir / "sayso.db")
     env = {k: v for k, v in os.environ.items() if not k.startswith("SAYSO_")}
     env.update({"SAYSO_LOG_LEVEL": "WARNING", "SAYSO_ZENOH_MODE": "client", "SAYSO_ZENOH_CONNECT": endpoint,
                 "HF_HUB_OFFLINE": "1"})
@@ -288,7 +304,7 @@ def main(argv: list[str]) -> int:
     try:
         wait_for_port(port)
         for name, extra in (("reasoner", {"SAYSO_REASONER": "rules"}),
-                            ("dispatcher", {"SAYSO_DB_PATH": str(workdir / "sayso.db"), "SAYSO_TTS": "none",
+                            ("dispatcher", {"SAYSO_DB_PATH": args.db, "SAYSO_TTS": "none",
                                             "SAYSO_T_MAX_S": "3600"})):
             http = free_port()
             services.append(subprocess.Popen(
@@ -302,7 +318,7 @@ def main(argv: list[str]) -> int:
         for proc in [*services, router]:
             stop_process(proc)
     print(f"  speedup with 4: {result['speedup_4']}x (target >= 3.5); lost {result['lost']}, duplicate captions "
-          f"{result['duplicates']}, duplicate alerts {result['duplicate_alerts']}; takeover {result['takeover_s']} s "
-          "(target <= 2 s)")
+          f"{result['duplicates']}, duplicate alerts {result['duplicate_alerts']} (the same alert re-sent after a "
+          f"late acknowledgement: {result['alerts_resent']}); takeover {result['takeover_s']} s (target <= 2 s)")
     print(json.dumps(result))
     return 0

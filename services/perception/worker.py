@@ -4,10 +4,10 @@ Hand-off contract (docs/perception.md, "Delivery guarantees"): the observation h
 the observation and queues it, then returns, so the edge gets its acknowledgement at once
 (a BLIP-base caption takes seconds on a CPU, far longer than the bus's ack timeout). The work queue
 is bounded (SAYSO_CAPTION_QUEUE_MAX): when it is full the handler refuses, the observation is not
-acknowledged and the edge keeps it and retries — back-pressure without loss. What this trades away:
-observations acknowledged but not yet published live in memory only, so a crash of perception
-loses at most that many; the dispatcher saw each observation when it was published and its T_max
-fallback decides for them.
+acknowledged and the edge keeps it and retries — back-pressure without loss. Observations
+acknowledged but not yet published live in memory only; the edge holds each in custody until its
+scene appears and hands it to the robot's new owner if this replica dies (shared/replicas.py), and
+the dispatcher's T_max fallback decides for any that no replica finishes in time.
 
 Per observation: a client `caption` passes straight through (no model needed); otherwise BLIP
 captions the whole frame and, when the heatmap gives a salient box, the crop ψ(H, X), both in the

@@ -1,7 +1,8 @@
 """What docs/operations.md says about replicas and router meshes, run on real routers and sessions.
 
-- Every replica that serves a key receives each acknowledged hand-off (`bus.deliver` queries with
-  QueryTarget.ALL): perception replicas on the same key duplicate work instead of sharing it.
+- Plain receivers on one key (not replicas of a stage: no liveliness token, e.g. a version before
+  issue 13) all receive each acknowledged hand-off, as before; replicas of a stage share them instead
+  (tests/shared/test_replicas.py).
 - zenoh's sub-chunk wildcard (`$*`) partitions robots by id prefix: the mechanism a per-replica robot
   group would use.
 - Two `sayso router` processes meshed with `--connect` carry the acknowledged hand-off between
@@ -64,7 +65,7 @@ async def deliver_until_acked_by(bus: Bus, robot: str, acks: int, tries: int = 4
     raise AssertionError(f"never acknowledged by {acks} receivers")
 
 
-async def test_every_replica_on_the_same_key_receives_each_observation(router: RouterProcess, edge: Bus) -> None:
+async def test_plain_receivers_on_the_same_key_each_receive_each_observation(router: RouterProcess, edge: Bus) -> None:
     replicas = [Replica(router.endpoint, all_robots(Topic.OBSERVATION)) for _ in range(2)]
     try:
         for replica in replicas:

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import zenoh
 
-from shared.bus import Bus, BusConfig, open_session
+from shared.bus import Bus, BusConfig, Urgency, open_session
 from shared.codec import encode
 from shared.contracts import Context, Observation
 from shared.keys import PREFIX
@@ -35,6 +35,10 @@ from shared.procs import free_port, wait_for_port
 
 PING = f"{PREFIX}/bench/observation"
 PONG = f"{PREFIX}/bench/echo"
+# Both measure a High's path: REAL_TIME priority with congestion control BLOCK (a DATA put may be dropped
+# under load, which would stall a round trip for its timeout), express, as the bus declares it.
+RAW_QOS: dict[str, Any] = {"express": True, "priority": zenoh.Priority.REAL_TIME,
+                           "congestion_control": zenoh.CongestionControl.BLOCK}
 RAW_PING = f"{PREFIX}/bench-raw/observation"
 RAW_PONG = f"{PREFIX}/bench-raw/echo"
 
@@ -55,7 +59,7 @@ async def _echo(endpoint: str) -> None:
     bus = Bus(BusConfig(mode="client", connect=[endpoint]))
 
     async def back(obs: Observation, _key: str) -> None:
-        bus.publish(PONG, obs)
+        bus.publish(PONG, obs, Urgency.REAL_TIME)
 
     bus.subscribe(PING, Observation, back)
     await bus.connect()
@@ -76,7 +80,7 @@ async def _measure(endpoint: str, n: int, warmup: int, size: int) -> list[float]
     ctx = Context(location_type="corridor", zone="bench")
     # Wait until the echo's subscription has propagated.
     while True:
-        bus.publish(PING, Observation(robot_id="bench", context=ctx, image=image))
+        bus.publish(PING, Observation(robot_id="bench", context=ctx, image=image), Urgency.REAL_TIME)
         try:
             await asyncio.wait_for(replies.get(), 0.2)
             break
@@ -86,7 +90,7 @@ async def _measure(endpoint: str, n: int, warmup: int, size: int) -> list[float]
     for i in range(warmup + n):
         obs = Observation(robot_id="bench", context=ctx, image=image)
         t0 = time.perf_counter()
-        bus.publish(PING, obs)
+        bus.publish(PING, obs, Urgency.REAL_TIME)
         back, t1 = await asyncio.wait_for(replies.get(), 5)
         if back.observation_id != obs.observation_id or back.image != image:
             raise RuntimeError("echo returned a different observation")
@@ -103,7 +107,7 @@ def _raw_session(endpoint: str) -> zenoh.Session:
 def _echo_raw(endpoint: str) -> None:
     """Raw zenoh: every sample on RAW_PING is put back on RAW_PONG as it came (no decoding)."""
     session = _raw_session(endpoint)
-    pub = session.declare_publisher(RAW_PONG, express=True)
+    pub = session.declare_publisher(RAW_PONG, **RAW_QOS)
     sub = session.declare_subscriber(RAW_PING, lambda s: pub.put(s.payload, attachment=s.attachment))
     print("ready", flush=True)
     threading.Event().wait()
@@ -115,7 +119,7 @@ def _measure_raw(endpoint: str, n: int, warmup: int, size: int) -> list[float]:
     session = _raw_session(endpoint)
     replies: queue.Queue[float] = queue.Queue()
     sub = session.declare_subscriber(RAW_PONG, lambda _s: replies.put(time.perf_counter()))
-    pub = session.declare_publisher(RAW_PING, express=True)
+    pub = session.declare_publisher(RAW_PING, **RAW_QOS)
     payload, attachment = encode(Observation(robot_id="bench", context=Context(location_type="corridor", zone="b"),
                                              image=_jpeg(size)))
     while True:  # until the echo's subscription has propagated

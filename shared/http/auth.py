@@ -20,7 +20,7 @@ from shared.http.limits import TokenBuckets, client_address
 from shared.settings import Settings
 
 
-def settings_of(request: Request) -> Settings:
+async def settings_of(request: Request) -> Settings:
     settings: Settings = request.app.state.settings
     return settings
 
@@ -32,7 +32,7 @@ def token_required(settings: Settings) -> bool:
     return settings.api_token is not None and bool(settings.api_token.get_secret_value())
 
 
-def require_token(request: Request, settings: SettingsDep) -> str | None:
+async def require_token(request: Request, settings: SettingsDep) -> str | None:
     """When SAYSO_API_TOKEN is set, every guarded route needs `Authorization: Bearer <token>`."""
     expected = settings.api_token
     if expected is None or not token_required(settings):

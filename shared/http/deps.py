@@ -32,7 +32,7 @@ def checked_id(value: str, name: str) -> str:
 
 
 def _path_id(name: str, what: str) -> Any:
-    def dependency(value: Annotated[str, Path(alias=name, description=what,
+    async def dependency(value: Annotated[str, Path(alias=name, description=what,
                                                json_schema_extra={"pattern": ID_PATTERN})]) -> str:
         return checked_id(value, name)
 
@@ -40,7 +40,7 @@ def _path_id(name: str, what: str) -> Any:
 
 
 def _query_id(name: str, what: str) -> Any:
-    def dependency(value: Annotated[str | None, Query(alias=name, description=what,
+    async def dependency(value: Annotated[str | None, Query(alias=name, description=what,
                                                       json_schema_extra={"pattern": ID_PATTERN})] = None) -> str | None:
         return checked_id(value, name) if value is not None else None
 

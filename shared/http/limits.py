@@ -92,7 +92,7 @@ def _rate_limited(request: Request, level: Level | None) -> None:
                    headers={"Retry-After": str(retry_after)})
 
 
-def rate_limit(request: Request) -> None:
+async def rate_limit(request: Request) -> None:
     """The dependency for routes whose requests have no criticality (treated as Lows)."""
     _rate_limited(request, None)
 

@@ -30,7 +30,7 @@ from services.reasoner.llm.client import LLMClient, LLMError
 from services.reasoner.llm.guard import guard, k_of, keep_register
 from services.reasoner.llm.local import LocalModel, LocalModelClient
 from services.reasoner.messages import spoken_zone
-from services.reasoner.rules import RulesReasoner, normalise
+from services.reasoner.rules import RulesReasoner, find, normalise
 from services.reasoner.rules.baseline import BaselineReasoner
 from services.reasoner.scene import SceneInput
 from services.reasoner.semantic import SemanticReasoner
@@ -144,8 +144,10 @@ class Engine:
         return self.rules
 
     async def triage_async(self, scene: SceneInput) -> Triage:
-        """`read` off the event loop when it runs a model (semantic); inline when it is rules."""
-        if self.semantic.ready and (self.mode == "semantic" or self.uses_backstop):
+        """`read` off the event loop when it runs a model: the semantic reasoner, or the backstop for a
+        caption in which no rule found a cue. Inline when the rules decide alone (about a millisecond):
+        a thread hop would cost more than the reading."""
+        if self.semantic.ready and (self.mode == "semantic" or (self.uses_backstop and not find(scene).cue)):
             return await asyncio.get_running_loop().run_in_executor(None, self.read, scene)
         return self.read(scene)
 

@@ -8,6 +8,8 @@ hazard (`HAZARD_ORDER`). That precedence is code; the words are data. Sign text 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
+from functools import lru_cache
 
 from services.reasoner.findings import Finding, to_assessment
 from services.reasoner.rules import detectors as d
@@ -42,7 +44,15 @@ def best(findings: list[Finding]) -> Finding:
 
 
 def detect(text: str, place: Place) -> Finding:
-    """The winning finding for a normalised caption in a place."""
+    """The winning finding for a normalised caption in a place. A copy each call: callers may keep it."""
+    found = _detect(text, place)
+    return replace(found, reasons=list(found.reasons))
+
+
+@lru_cache(maxsize=1024)
+def _detect(text: str, place: Place) -> Finding:
+    # POST /v1/assessments reads each caption twice, for admission (`triage_level`) and to answer; the
+    # vocabulary is fixed at import, so the second reading is the first one's result.
     return best([f for detector in DETECTORS if (f := detector(text, place)) is not None])
 
 

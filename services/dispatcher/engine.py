@@ -16,6 +16,7 @@ import math
 import random
 import time
 from datetime import datetime
+from functools import partial
 from typing import Any
 
 import httpx
@@ -70,6 +71,10 @@ log = logging.getLogger("sayso.dispatcher")
 # A capture-to-decision time above this is a broken measurement (an edge reporting 1e308 s), not a
 # latency: kept in the decision as reported, but not added to sayso_total_seconds.
 MAX_PLAUSIBLE_S = 86400.0
+
+
+def incident_event(kind: str, row: IncidentRow) -> dict[str, Any]:
+    return {"kind": kind, **row.incident.model_dump(mode="json")}
 
 
 class RedriveRefused(Exception):
@@ -298,12 +303,12 @@ class Dispatcher:
                              Urgency.for_level(decision.criticality))
         except Exception as exc:  # observers are best effort; the outbox has it
             log.debug("could not publish decision %s: %s", decision.observation_id, exc)
-        self.events.publish("decision", decision.model_dump(mode="json"))
+        self.events.publish("decision", lambda: decision.model_dump(mode="json"))
         changed = [plan.incident] if plan.incident and not plan.confirms_triage else []
         for touched in changed + plan.resolved:
             kind = touched.incident.history[-1].kind if touched.incident.history else plan.kind.value
             metrics.INCIDENTS.labels(kind=kind).inc()
-            self.events.publish("incident", {"kind": kind, **touched.incident.model_dump(mode="json")})
+            self.events.publish("incident", partial(incident_event, kind, touched))
 
     def _changed(self, row: DeliveryRow) -> None:
         d = row.delivery
@@ -317,7 +322,7 @@ class Dispatcher:
             self.bus.publish(key(row.robot_id, Topic.DELIVERY), d)
         except Exception as exc:
             log.debug("could not publish delivery %s: %s", d.delivery_id, exc)
-        self.events.publish("delivery", d.model_dump(mode="json"))
+        self.events.publish("delivery", lambda: d.model_dump(mode="json"))
 
     def _give_up(self, row: DeliveryRow, reason: GiveUp, detail: str) -> bool:
         if give_up(self.store, row, reason, detail, self.clock.now()):

@@ -9,7 +9,7 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import json
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
 from typing import Any
 
 from starlette.responses import StreamingResponse
@@ -29,7 +29,14 @@ class EventHub:
     def clients(self) -> int:
         return len(self._clients)
 
-    def publish(self, kind: str, data: dict[str, Any]) -> None:
+    def publish(self, kind: str, data: dict[str, Any] | Callable[[], dict[str, Any]]) -> None:
+        """Send an event to every open stream. `data` may be a function that makes it: with no stream
+        open (the usual case) nothing is serialised (a model dump per delivery change was a measurable
+        share of the dispatch path)."""
+        if not self._clients:
+            return
+        if callable(data):
+            data = data()
         for q in self._clients:
             if q.full():  # a slow client loses its oldest events, never blocks the dispatcher
                 with contextlib.suppress(asyncio.QueueEmpty):

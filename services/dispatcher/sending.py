@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+from collections import OrderedDict
 from collections.abc import Awaitable, Callable
 from dataclasses import dataclass
 from datetime import datetime
@@ -29,7 +30,7 @@ from services.dispatcher.records import UNFINISHED, DeliveryRow
 from services.dispatcher.retry import GiveUp, RetryPolicy
 from services.dispatcher.store import Store
 from shared import metrics
-from shared.contracts import Channel, DeliveryStatus
+from shared.contracts import Channel, Decision, DeliveryStatus
 
 log = logging.getLogger("sayso.dispatcher.sending")
 
@@ -49,8 +50,10 @@ class Outcome:
 
 
 def notify_stage(store: Store, notifiers: dict[Channel, Notifier], cap_sender: str) -> Notify:
+    decisions = _Decisions(store)
+
     async def notify(row: DeliveryRow) -> None:
-        found = store.decision(row.decision_id)
+        found = decisions.get(row.decision_id)
         if found is None:
             raise NotifyError(f"decision {row.decision_id} is missing from the outbox", recoverable=False)
         decision, overlay = found
@@ -66,6 +69,29 @@ def notify_stage(store: Store, notifiers: dict[Channel, Notifier], cap_sender: s
         await notifier.notify(row.delivery, decision, ctx)
 
     return notify
+
+
+class _Decisions:
+    """Stored decisions, parsed once for the deliveries they made (five or more for a High): a decision
+    is written once under its id and never changed, so a copy read before is the stored one."""
+
+    SIZE = 256
+
+    def __init__(self, store: Store) -> None:
+        self.store = store
+        self._parsed: OrderedDict[str, tuple[Decision, bytes | None]] = OrderedDict()
+
+    def get(self, decision_id: str) -> tuple[Decision, bytes | None] | None:
+        found = self._parsed.get(decision_id)
+        if found is not None:
+            self._parsed.move_to_end(decision_id)
+            return found
+        found = self.store.decision(decision_id)
+        if found is not None:
+            self._parsed[decision_id] = found
+            if len(self._parsed) > self.SIZE:
+                self._parsed.popitem(last=False)
+        return found
 
 
 def attempt_stage(notify: Notify) -> Callable[[DeliveryRow], Awaitable[Outcome]]:

@@ -12,6 +12,7 @@ import math
 import os
 from datetime import UTC, datetime
 from enum import StrEnum
+from functools import lru_cache
 from typing import Annotated, ClassVar, Literal
 
 from pydantic import (
@@ -90,7 +91,14 @@ UNKNOWN_HAZARD = "unknown"
 
 def known_hazards() -> frozenset[str]:
     """The built-in hazards, `unknown`, and any a site adds with SAYSO_SITE_HAZARDS (comma-separated)."""
-    extra = {h.strip() for h in os.environ.get("SAYSO_SITE_HAZARDS", "").split(",") if h.strip()}
+    return _hazards(os.environ.get("SAYSO_SITE_HAZARDS", ""))
+
+
+@lru_cache(maxsize=8)
+def _hazards(site: str) -> frozenset[str]:
+    # By the variable's value, so a changed SAYSO_SITE_HAZARDS still counts; every hazard field of every
+    # message validates against this (a dozen times per High alert).
+    extra = {h.strip() for h in site.split(",") if h.strip()}
     return frozenset(h.value for h in Hazard) | {UNKNOWN_HAZARD} | extra
 
 

@@ -39,6 +39,8 @@ BENCHMARKS = {
     "fallback": "services.dispatcher.bench:main_fallback",
     "pipeline": "services.bench_pipeline:main",
     "ros2": "services.edge_capture.ros2.bench:main",
+    "notify": "services.bench_notify:main",
+    "faults": "services.bench_faults:main",
 }
 
 

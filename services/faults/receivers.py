@@ -216,7 +216,11 @@ class SmtpReceiver:
     """A real SMTP server (aiosmtpd) on loopback that goes down and comes back on the same port."""
 
     def __init__(self, port: int | None = None) -> None:
+        import logging
+
         from aiosmtpd.controller import Controller  # the dev extra; the bench says so if it is missing
+
+        logging.getLogger("mail.log").setLevel(logging.WARNING)  # a line per connection otherwise
 
         self._controller_type = Controller
         self.port = port or free_port()

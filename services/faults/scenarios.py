@@ -146,9 +146,10 @@ async def smtp_down(stack: FaultStack, *, alerts: int = 10, outage_s: float = 3.
         mails_meanwhile = sum(1 for i in sent.accepted if stack.smtp.tally.first_at(i) is not None)
     finally:
         stack.smtp.up()
+    back = time.monotonic()
     await settle(stack, sent.accepted, recovery_s(stack))
     result = tally(stack, sent)
-    result.extra.update({"outage_s": round(time.monotonic() - went_down, 1),
+    result.extra.update({"outage_s": round(back - went_down, 1), "settled_after_s": round(time.monotonic() - back, 1),
                          "webhook_done_while_mail_down": webhook_meanwhile, "mail_while_down": mails_meanwhile})
     return result
 
@@ -170,10 +171,11 @@ async def webhook_500(stack: FaultStack, *, alerts: int = 10, outage_s: float = 
         answered_500 = answered()
     finally:
         stack.webhook.recover()
+    back = time.monotonic()
     await settle(stack, sent.accepted, recovery_s(stack))
     result = tally(stack, sent)
-    result.extra.update({"outage_s": round(time.monotonic() - began, 1), "answered_500": answered_500,
-                         "each_tried_during_outage": tried})
+    result.extra.update({"outage_s": round(back - began, 1), "settled_after_s": round(time.monotonic() - back, 1),
+                         "answered_500": answered_500, "each_tried_during_outage": tried})
     return result
 
 
@@ -207,8 +209,10 @@ async def dispatcher_kill9(stack: FaultStack, *, alerts: int = 12, down_after_re
     finally:
         for receiver in receivers:
             receiver.up()
+    back = time.monotonic()
     await settle(stack, sent.accepted, recovery_s(stack))
     result = tally(stack, sent)
+    result.extra["settled_after_s"] = round(time.monotonic() - back, 1)
     result.extra.update({"pending_at_kill": len(rows), "pending_and_failing_at_kill": pending_before,
                          "dead_letters_before_receivers_up": len(dead_before_up)})
     return result

@@ -2,7 +2,7 @@
 processes (tiny models for the edge and perception), against a webhook receiver, a coordination API
 receiver, an SMTP server and a robot on the bus (`services.faults`, shared with `sayso bench faults`).
 
-One stack serves the whole suite (starting four processes is most of its cost); each fault uses
+One stack serves the folder (starting four processes is most of its cost); each fault uses
 robots and zones of its own and puts back what it broke. Retry backoffs are short (0.2 s doubling to
 1 s), so an outage of a few seconds is a real outage with real retries; the bench runs the long ones.
 """
@@ -20,7 +20,7 @@ from tests.e2e.conftest import tiny_models
 __all__ = ["tiny_models"]
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")  # up for this folder's tests only, then stopped
 def stack(tmp_path_factory: pytest.TempPathFactory, tiny_models: Path) -> Iterator[FaultStack]:
     workdir = tmp_path_factory.mktemp("faults")
     running = FaultStack(workdir, timing=Timing(backoff_s=0.2, backoff_max_s=1.0, delivery_timeout_s=2.0,

@@ -39,7 +39,7 @@ WORKDIR /app
 COPY pyproject.toml README.md ./
 RUN mkdir -p shared services \
     && touch shared/__init__.py services/__init__.py \
-    && pip install ".[ml,semantic]" \
+    && pip install ".[ml,semantic,cam]" \
     && pip uninstall -y sayso \
     && python -c "import torch; assert torch.__version__.startswith('${TORCH_VERSION}'), torch.__version__"
 

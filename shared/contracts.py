@@ -45,6 +45,7 @@ __all__ = [
     "IncidentState",
     "Latency",
     "Level",
+    "ObjectHint",
     "Observation",
     "ObservationDocument",
     "ObservationStatus",
@@ -239,6 +240,13 @@ class LabelScore(Strict):
     probability: Share
 
 
+class ObjectHint(Strict):
+    """One of the CAM classifier's top classes: an object hint for the reasoner (turn 2)."""
+
+    label: Annotated[str, Field(min_length=1, max_length=200)]
+    p: Share
+
+
 class HeatmapSummary(Strict):
     """The paper's visual attention summary: what the reasoner reads of H = g(X)."""
 
@@ -246,6 +254,8 @@ class HeatmapSummary(Strict):
     salient_share: Share  # share of the frame above the attention threshold
     box: Box  # the salient region ψ crops
     top_labels: Annotated[list[LabelScore], Field(max_length=10)] = []
+    # The same top-3 as `{"label", "p"}` (INTERFACES turn 2); `top_labels` stays for older readers.
+    objects: Annotated[list[ObjectHint], Field(max_length=10)] = []
 
     def describe(self) -> str:
         """One line for a prompt or a rule: where attention sits and what the classifier saw."""
@@ -276,7 +286,11 @@ class Observation(Strict):
 
 
 class Scene(Strict):
-    """What perception publishes on `sayso/<robot>/scene`: the caption(s) and what came with them."""
+    """What perception publishes on `sayso/<robot>/scene`: the caption(s) and what came with them.
+
+    Revision 0 is the first scene (the frame's caption); revision 1 adds the salient crop's caption
+    when it can change the decision. With no captioner, `caption` is empty and `caption_error` says
+    why: the reasoner then decides on the object hints and the context."""
 
     BLOBS: ClassVar[tuple[str, ...]] = ("overlay_jpeg",)
 
@@ -286,7 +300,12 @@ class Scene(Strict):
     captured_at: datetime
     caption: Text
     region_caption: Text | None = None
-    caption_source: Literal["model", "client"] = "model"
+    caption_source: Literal["model", "client", "none"] = "model"
+    caption_error: Annotated[str, Field(max_length=500)] | None = None
+    revision: Annotated[int, Field(ge=0, le=1)] = 0
+    # Set when a newer frame from the same robot and zone took this one's place in perception's queue:
+    # the captions are that frame's, so this observation's decision is the newer frame's reading.
+    superseded_by: SafeId | None = None
     heatmap_summary: HeatmapSummary | None = None
     overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
     latency: Latency = Field(default_factory=Latency)
@@ -469,6 +488,7 @@ class Incident(Strict):
 class SceneView(Strict):
     caption: str | None = None
     region_caption: str | None = None
+    caption_error: str | None = None  # why no caption could be made (turn 2)
 
 
 class DeliveryView(Strict):
@@ -491,6 +511,8 @@ class ObservationDocument(Strict):
     deliveries: list[DeliveryView] = []
     latency: Latency = Field(default_factory=Latency)
     error: str | None = None
+    warnings: list[str] = []  # sentences: an unrecognised location_type, a superseded frame (turn 2)
+    superseded_by: SafeId | None = None  # the newer frame whose captions decided this one
 
 
 # ---------------------------------------------------------------------------------------------

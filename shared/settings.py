@@ -49,7 +49,14 @@ class Settings(BaseSettings):
 
     # --- models ----------------------------------------------------------------------------------
     captioner: str = "Salesforce/blip-image-captioning-base"
-    cam_model: str = "microsoft/resnet-18"
+    cam_model: str | None = Field(
+        None,
+        description="Image classifier for Grad-CAM: efficientnet-lite0 (the packaged ImageNet weights), an HF id or a "
+        "local path; unset: efficientnet-lite0 when the cam extra is installed, else microsoft/resnet-18",
+    )
+    models_dir: Path | None = Field(
+        None, description="Where `sayso models pull` put the models: a configured hub id loads from DIR/<org>--<name>"
+    )
     embedder: str = "all-MiniLM-L6-v2"
     device: Literal["auto", "cpu", "cuda"] = "auto"
     caption_max_tokens: int = Field(30, ge=1, le=200)
@@ -59,6 +66,14 @@ class Settings(BaseSettings):
         64, ge=1, description="Observations perception holds (acked, not yet published) before refusing"
     )
     caption_threads: int = Field(0, ge=0, description="torch threads for BLIP (its own worker thread); 0: default")
+    caption_grace_s: float = Field(
+        0.5, ge=0, le=10,
+        description="How long a frame without a client caption waits for a captioner still loading before "
+        "its scene goes out with caption_error (the reasoner then decides on object hints)",
+    )
+    caption_quantize: Literal["int8", "none"] = Field(
+        "int8", description="BLIP on a CPU: int8 dynamic quantisation of its linear layers (docs/perception.md), or none"
+    )
     perception_robots: str = Field(
         "", description="Robot ids or id patterns (ward3-$*) this perception serves, comma-separated; empty: all"
     )

@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 from PIL import Image
 
-from shared.contracts import Box, HeatmapSummary, LabelScore
+from shared.contracts import Box, HeatmapSummary, LabelScore, ObjectHint
 
 _ROWS = ("upper", "middle", "lower")
 _COLS = ("left", "center", "right")
@@ -35,7 +35,7 @@ def summarise(
     top_k: int = 3,
 ) -> HeatmapSummary:
     """Peak in words, salient share above `threshold`, the box of the salient region around the
-    peak, and the top-k labels with probabilities."""
+    peak, and the top-k labels with probabilities (as `top_labels` and as the `objects` hints)."""
     heat = upsample(cam, side, side)
     peak_y, peak_x = np.unravel_index(int(np.argmax(heat)), heat.shape)
     h, w = heat.shape
@@ -52,6 +52,7 @@ def summarise(
         salient_share=round(share, 4),
         box=box,
         top_labels=labels,
+        objects=[ObjectHint(label=x.label, p=round(x.probability, 4)) for x in labels],
     )
 
 

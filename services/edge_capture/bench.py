@@ -1,10 +1,13 @@
-"""`sayso bench edge`: Grad-CAM per 224×224 frame with ResNet-18-size weights, and peak RSS.
+"""`sayso bench edge`: Grad-CAM per 224×224 frame with the edge's default model, and peak RSS.
 
-Random weights have the same FLOPs as microsoft/resnet-18. The model is saved and loaded through
-the edge's own loader (`from_pretrained`), and each frame goes through the edge's own code:
-intake (T_camera: decode and normalise a 640×480 JPEG) and T_heatmap (resize, forward, backward,
-summary, overlay). Targets: median T_heatmap ≤ 100 ms, peak RSS ≤ 1 GB.
-The paper's anchor: capture + Grad-CAM ≈ 2.5 s on a Jetson Nano.
+By default the model is the edge's own default: the packaged EfficientNet-Lite0 with its real
+ImageNet weights (the `cam` extra), on a real photo (scikit-image's `chelsea.png` when installed,
+whose top-1 label is printed); `--model resnet18-random` times random weights of microsoft/resnet-18's
+shape, saved and loaded through `from_pretrained`; `--model ID_OR_PATH` any classifier. Each frame goes
+through the edge's own code: intake (T_camera: decode and normalise the JPEG) and T_heatmap (resize,
+forward, backward, summary, overlay). Targets: median T_heatmap ≤ 80 ms with the real weights
+(≤ 100 ms for the others), peak RSS ≤ 1 GB. The paper's anchor: capture + Grad-CAM ≈ 2.5 s on a
+Jetson Nano.
 """
 
 from __future__ import annotations
@@ -19,7 +22,9 @@ import time
 from pathlib import Path
 
 TARGET_MS = 100.0
+TARGET_PACKAGED_MS = 80.0
 TARGET_RSS_MB = 1024.0
+RANDOM_RESNET = "resnet18-random"
 
 
 def _percentile(values: list[float], q: float) -> float:
@@ -31,11 +36,24 @@ def _peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # Linux: KiB
 
 
+def real_photo() -> Path | None:
+    """scikit-image's chelsea.png (a real photo inside its wheel), found without importing skimage."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("skimage")
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    path = Path(next(iter(spec.submodule_search_locations))) / "data" / "chelsea.png"
+    return path if path.is_file() else None
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="sayso bench edge", description=__doc__)
     parser.add_argument("--frames", type=int, default=50)
     parser.add_argument("--warmup", type=int, default=5)
-    parser.add_argument("--model", default=None, help="HF id or path (default: random ResNet-18 weights)")
+    parser.add_argument("--model", default=None,
+                        help=f"HF id or path, or {RANDOM_RESNET} (default: the edge's default, the packaged "
+                             "EfficientNet-Lite0 when installed)")
     parser.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
     args = parser.parse_args(argv)
 
@@ -49,10 +67,19 @@ def main(argv: list[str]) -> int:
     from services.edge_capture.intake import Limits, decode_image, encode_jpeg
     from services.edge_capture.tiny import imagenet_processor, resnet18_config
 
-    rng = np.random.default_rng(0)
-    jpeg = encode_jpeg(Image.fromarray(rng.integers(0, 255, (480, 640, 3), dtype=np.uint8), "RGB"))
+    from services.edge_capture.backbones import PACKAGED, chosen
+
+    photo = real_photo()
+    if photo is not None:
+        image, input_name = Image.open(photo).convert("RGB"), f"{photo.name} ({{}}x{{}} JPEG)"
+    else:
+        rng = np.random.default_rng(0)
+        image, input_name = Image.fromarray(rng.integers(0, 255, (480, 640, 3), dtype=np.uint8), "RGB"), \
+            "random pixels ({}x{} JPEG; install scikit-image for a real photo)"
+    jpeg = encode_jpeg(image)
+    input_name = input_name.format(*image.size)
     with tempfile.TemporaryDirectory() as tmp:
-        source = args.model
+        source = chosen(args.model) if args.model != RANDOM_RESNET else None
         label = source or "ResNet-18 shape, random weights"
         if source is None:
             from transformers import ResNetForImageClassification
@@ -86,6 +113,7 @@ def main(argv: list[str]) -> int:
             return camera, heatmap, flat
 
         camera_ms, heatmap_ms, flat = run(args.frames)
+        top = explainer.explain_sync(decode_image(jpeg, limits).image).summary.objects
         threads = torch.get_num_threads()
         one_thread: list[float] = []
         if threads > 1:  # on a busy host one thread is often faster and steadier: show both
@@ -98,7 +126,8 @@ def main(argv: list[str]) -> int:
         "bench": "edge",
         "model": label,
         "frames": args.frames,
-        "input": "224x224 (from a 640x480 JPEG)",
+        "input": f"224x224 (from {input_name})",
+        "top1": f"{top[0].label} ({top[0].p:.2f})" if top else None,
         "torch_threads": threads,
         "camera_median_ms": round(statistics.median(camera_ms), 2),
         "heatmap_median_ms": round(statistics.median(heatmap_ms), 2),
@@ -110,17 +139,17 @@ def main(argv: list[str]) -> int:
         "omp_wait_policy": os.environ.get("OMP_WAIT_POLICY"),
         "flat_maps": flat,
         "peak_rss_mb": round(_peak_rss_mb(), 1),
-        "target_heatmap_ms": TARGET_MS,
         "target_rss_mb": TARGET_RSS_MB,
         "paper_jetson_nano_s": 2.5,
     }
-    result["meets_targets"] = (
-        result["heatmap_median_ms"] <= TARGET_MS and result["peak_rss_mb"] <= TARGET_RSS_MB
-    )
-    print(f"Grad-CAM ({label}), {args.frames} frames, {result['torch_threads']} torch threads")
-    print(f"  T_camera  median {result['camera_median_ms']} ms (decode + normalise 640x480 JPEG)")
+    target = TARGET_PACKAGED_MS if source == PACKAGED else TARGET_MS
+    result["target_heatmap_ms"] = target
+    result["meets_targets"] = result["heatmap_median_ms"] <= target and result["peak_rss_mb"] <= TARGET_RSS_MB
+    print(f"Grad-CAM ({label}), {args.frames} frames of {input_name}, {result['torch_threads']} torch threads; "
+          f"top-1 {result['top1']}")
+    print(f"  T_camera  median {result['camera_median_ms']} ms (decode + normalise the JPEG)")
     print(f"  T_heatmap median {result['heatmap_median_ms']} ms, p95 {result['heatmap_p95_ms']} ms "
-          f"(target <= {TARGET_MS:.0f} ms; Jetson Nano in the paper: ~2500 ms with capture)")
+          f"(target <= {target:.0f} ms; Jetson Nano in the paper: ~2500 ms with capture)")
     if one_thread:
         print(f"  T_heatmap with 1 torch thread: median {result['heatmap_1thread_median_ms']} ms, "
               f"p95 {result['heatmap_1thread_p95_ms']} ms (load average {result['load_average_1m']})")

@@ -1,15 +1,16 @@
 """Grad-CAM, H = g(X), by hand with torch hooks (no torchvision, no `grad-cam` package).
 
-The classifier is any transformers image-classification model; for ResNets the target is the last
-encoder stage (its output is the last spatial feature map before pooling). The hook turns that
-stage's output into a leaf that requires grad while the weights stay frozen, so backward only
-runs through the pooling and the linear head: far cheaper than a full backward pass.
+The classifier is a `Backbone` (backbones.py): the packaged EfficientNet-Lite0 (target `_conv_head`)
+or a transformers image classifier (target: the last encoder stage, e.g. a ResNet's). The hook turns
+the target's output into a leaf that requires grad while the weights stay frozen, so backward only
+runs through what follows it (EfficientNet: BatchNorm, ReLU6, pooling, the linear head; ResNet:
+pooling and the head): far cheaper than a full backward pass.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import torch
@@ -17,8 +18,8 @@ from PIL import Image
 from torch import nn
 from torch.nn.utils.fusion import fuse_conv_bn_eval
 
-IMAGENET_MEAN = (0.485, 0.456, 0.406)
-IMAGENET_STD = (0.229, 0.224, 0.225)
+if TYPE_CHECKING:
+    from services.edge_capture.backbones import Backbone
 
 
 @dataclass(frozen=True)
@@ -56,20 +57,18 @@ class GradCam:
     """One classifier and its normalisation; call it with a side×side RGB image. Not thread-safe:
     run it from one worker thread."""
 
-    def __init__(self, model: nn.Module, processor: Any | None = None, device: str = "cpu") -> None:
+    def __init__(self, backbone: Backbone, device: str = "cpu") -> None:
         self.device = torch.device(device)
-        model = fold_batch_norms(model.eval())
+        self.name = backbone.name
         # channels_last: oneDNN's fast convolution layout (measured ≈ 2-3× faster on this CPU).
-        self.model = model.to(self.device).to(memory_format=torch.channels_last).eval()  # type: ignore[call-overload]
+        self.model = backbone.model.to(self.device).to(memory_format=torch.channels_last).eval()
         for p in self.model.parameters():
             p.requires_grad_(False)
-        self.layer = target_layer(self.model)
-        config = getattr(model, "config", None)
-        self.id2label: dict[int, str] = {int(k): str(v) for k, v in getattr(config, "id2label", {}).items()}
-        mean = getattr(processor, "image_mean", None) or IMAGENET_MEAN
-        std = getattr(processor, "image_std", None) or IMAGENET_STD
-        self._mean = torch.tensor(mean, dtype=torch.float32).view(1, 3, 1, 1)
-        self._std = torch.tensor(std, dtype=torch.float32).view(1, 3, 1, 1)
+        self.layer = backbone.layer
+        self.logits = backbone.forward  # pixels → logits
+        self.id2label: dict[int, str] = dict(backbone.labels)
+        self._mean = torch.tensor(backbone.mean, dtype=torch.float32).view(1, 3, 1, 1)
+        self._std = torch.tensor(backbone.std, dtype=torch.float32).view(1, 3, 1, 1)
 
     def preprocess(self, img: Image.Image) -> torch.Tensor:
         arr = np.asarray(img.convert("RGB"), dtype=np.float32) / 255.0
@@ -91,7 +90,7 @@ class GradCam:
         handle = self.layer.register_forward_hook(keep)
         try:
             with torch.enable_grad():
-                logits = self.model(pixel_values=self.preprocess(img)).logits
+                logits = self.logits(self.preprocess(img))
                 index = int(logits[0].argmax())
                 logits[0, index].backward()
         finally:

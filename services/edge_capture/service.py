@@ -42,6 +42,7 @@ class EdgeComponent:
             threshold=settings.cam_threshold,
             side=settings.model_image_side,
             threads=settings.cam_threads,
+            models_dir=settings.models_dir,
         )
         # Decoding a 40 MP upload takes ~120 MB: two at a time keep the edge well under 1 GB.
         self.intake_slots = asyncio.Semaphore(2)

@@ -51,7 +51,7 @@ def test_hooked_leaf_grad_equals_full_autograd(cam: GradCam) -> None:
     handle = cam.layer.register_forward_hook(lambda _m, _i, o: acts.append(o))
     try:
         x = cam.preprocess(img).requires_grad_(True)  # gradients flow through the whole backbone
-        logits = cam.model(pixel_values=x).logits
+        logits = cam.logits(x)
         grad = torch.autograd.grad(logits[0, int(logits[0].argmax())], acts[0])[0]
     finally:
         handle.remove()

@@ -101,7 +101,8 @@ class HubAccess:
             self._local_only, self.reason = True, "HF_HUB_OFFLINE is set"
         elif (failure := probe_hub(self.timeout_s)) is not None:
             self._local_only = True
-            self.reason = f"the Hugging Face hub ({hub_endpoint()}) did not answer within {self.timeout_s:g} s ({failure})"
+            self.reason = (f"the Hugging Face hub ({hub_endpoint()}) did not answer within {self.timeout_s:g} s "
+                           f"({failure})")
         if self._local_only:
             log.warning("Models load from local files only: %s. To get weights %s.", self.reason, PULL_HINT)
 

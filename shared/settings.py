@@ -72,7 +72,8 @@ class Settings(BaseSettings):
         "its scene goes out with caption_error (the reasoner then decides on object hints)",
     )
     caption_quantize: Literal["int8", "none"] = Field(
-        "int8", description="BLIP on a CPU: int8 dynamic quantisation of its linear layers (docs/perception.md), or none"
+        "int8", description="BLIP on a CPU: int8 dynamic quantisation of its linear layers (docs/perception.md), "
+        "or none"
     )
     perception_robots: str = Field(
         "", description="Robot ids or id patterns (ward3-$*) this perception serves, comma-separated; empty: all"

@@ -63,11 +63,10 @@ def main(argv: list[str]) -> int:
     from PIL import Image
 
     import services.edge_capture.service  # noqa: F401  (the edge's whole import footprint, for RSS)
+    from services.edge_capture.backbones import PACKAGED, chosen
     from services.edge_capture.explainer import Explainer
     from services.edge_capture.intake import Limits, decode_image, encode_jpeg
     from services.edge_capture.tiny import imagenet_processor, resnet18_config
-
-    from services.edge_capture.backbones import PACKAGED, chosen
 
     photo = real_photo()
     if photo is not None:

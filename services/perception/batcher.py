@@ -1,11 +1,16 @@
 """Dynamic batching: requests from many robots share one model forward pass.
 
-Callers `await submit(item)`. One collector task takes the first waiting item, then gathers more
-until `max_batch` items or `max_wait_s` have passed, runs the batch function once in a dedicated
-worker thread (the model never runs on the event loop and never concurrently with itself) and
-resolves each caller's future with its own result. While a batch runs, new requests queue up, so
-under load batches fill by themselves and the wait only costs anything when the service is idle.
-The queue is bounded: `submit` raises `Overloaded` instead of growing without limit.
+Callers `await submit(item)`, or `enqueue(item)` for a `Ticket` they can `withdraw()` while it still
+waits. One collector task takes the first waiting item, then gathers more until `max_batch` items or
+`max_wait_s` have passed, runs the batch function once in a dedicated worker thread (the model never
+runs on the event loop and never concurrently with itself) and resolves each caller's future with
+its own result. While a batch runs, new requests queue up, so under load batches fill by themselves
+and the wait only costs anything when the service is idle.
+
+Two classes of work: `FIRST` (a frame whose caption decides) before `LATER` (a salient crop, an
+update). A batch holds one class only, so a frame never waits for crops in its own pass (a second
+image costs a CPU ≈ 15-50 % more per pass, docs/perception.md) and crops run when no frame waits.
+The queue is bounded: `enqueue` raises `Overloaded` instead of growing without limit.
 """
 
 from __future__ import annotations
@@ -13,9 +18,11 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import logging
+from collections import deque
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from enum import IntEnum
 from typing import Generic, TypeVar
 
 from shared import metrics
@@ -28,6 +35,34 @@ R = TypeVar("R")
 
 class Overloaded(RuntimeError):
     """The batcher's queue is full; the caller should retry later."""
+
+
+class Priority(IntEnum):
+    FIRST = 0  # the frame: the first decision waits for it
+    LATER = 1  # the salient crop: an update that may follow
+
+
+@dataclass(eq=False)
+class Ticket(Generic[T, R]):
+    """One waiting request. `withdraw()` takes it out of the queue while it has not been taken into a
+    batch (True), and cancels its future; once taken it runs to completion (False)."""
+
+    item: T
+    priority: Priority
+    future: asyncio.Future[R]
+    _queue: deque[Ticket[T, R]] | None = field(default=None, repr=False)
+
+    @property
+    def waiting(self) -> bool:
+        return self._queue is not None
+
+    def withdraw(self) -> bool:
+        if self._queue is None:
+            return False
+        self._queue.remove(self)
+        self._queue = None
+        self.future.cancel()
+        return True
 
 
 @dataclass
@@ -59,18 +94,20 @@ class DynamicBatcher(Generic[T, R]):
         self._run_batch = run_batch
         self.max_batch = max_batch
         self.max_wait_s = max_wait_s
+        self.max_queue = max_queue
         self.name = name
         self._observe = observe or metrics.CAPTION_BATCH.observe
         self._thread_init = thread_init  # runs once in the worker thread (e.g. its torch threads)
-        self._queue: asyncio.Queue[tuple[T, asyncio.Future[R]]] = asyncio.Queue(max_queue)
+        self._queues: dict[Priority, deque[Ticket[T, R]]] = {p: deque() for p in Priority}
+        self._arrived = asyncio.Event()
         self._pool: ThreadPoolExecutor | None = None
         self._collector: asyncio.Task[None] | None = None
-        self._inflight: list[tuple[T, asyncio.Future[R]]] = []
+        self._inflight: list[Ticket[T, R]] = []
         self.stats = BatchStats()
 
     @property
     def depth(self) -> int:
-        return self._queue.qsize()
+        return sum(len(q) for q in self._queues.values())
 
     def start(self) -> None:
         if self._collector is None:
@@ -85,46 +122,71 @@ class DynamicBatcher(Generic[T, R]):
             task.cancel()
             with contextlib.suppress(asyncio.CancelledError):
                 await task
-        pending = self._inflight + [self._queue.get_nowait() for _ in range(self._queue.qsize())]
-        for _, fut in pending:
-            if not fut.done():
-                fut.cancel()
+        for ticket in self._inflight + [t for q in self._queues.values() for t in q]:
+            ticket._queue = None
+            if not ticket.future.done():
+                ticket.future.cancel()
+        for q in self._queues.values():
+            q.clear()
         self._inflight = []
         if self._pool is not None:
             self._pool.shutdown(wait=False, cancel_futures=True)
             self._pool = None
 
-    async def submit(self, item: T) -> R:
-        """The result of `run_batch` for this item, computed together with whatever else waits."""
+    def enqueue(self, item: T, priority: Priority = Priority.FIRST) -> Ticket[T, R]:
+        """Queue one request; its result arrives on `ticket.future`. Raises Overloaded when full."""
         if self._collector is None:
             raise RuntimeError(f"{self.name} batcher is not running")
-        fut: asyncio.Future[R] = asyncio.get_running_loop().create_future()
-        try:
-            self._queue.put_nowait((item, fut))
-        except asyncio.QueueFull:
-            raise Overloaded(f"{self.name} queue is full ({self._queue.maxsize} waiting)") from None
-        metrics.QUEUE_DEPTH.labels(queue=self.name).set(self._queue.qsize())
-        return await fut
+        if self.depth >= self.max_queue:
+            raise Overloaded(f"{self.name} queue is full ({self.max_queue} waiting)")
+        queue = self._queues[priority]
+        ticket: Ticket[T, R] = Ticket(item, priority, asyncio.get_running_loop().create_future(), queue)
+        queue.append(ticket)
+        self._arrived.set()
+        metrics.QUEUE_DEPTH.labels(queue=self.name).set(self.depth)
+        return ticket
 
-    async def _gather(self) -> list[tuple[T, asyncio.Future[R]]]:
-        batch = [await self._queue.get()]
+    async def submit(self, item: T, priority: Priority = Priority.FIRST) -> R:
+        """The result of `run_batch` for this item, computed together with whatever else waits."""
+        ticket = self.enqueue(item, priority)
+        try:
+            return await ticket.future
+        except asyncio.CancelledError:
+            ticket.withdraw()  # a caller that gives up frees its place
+            raise
+
+    def _take(self, limit: int, only: Priority | None) -> list[Ticket[T, R]]:
+        """Up to `limit` waiting tickets of the first class that has any (or of `only`)."""
+        for priority in Priority:
+            queue = self._queues[priority]
+            if (only is None or priority is only) and queue:
+                taken = [queue.popleft() for _ in range(min(limit, len(queue)))]
+                for ticket in taken:
+                    ticket._queue = None
+                return taken
+        return []
+
+    async def _gather(self) -> list[Ticket[T, R]]:
+        while not self.depth:
+            self._arrived.clear()
+            await self._arrived.wait()
+        batch = self._take(self.max_batch, None)
+        priority = batch[0].priority
         loop = asyncio.get_running_loop()
         deadline = loop.time() + self.max_wait_s
         while len(batch) < self.max_batch:
-            try:
-                batch.append(self._queue.get_nowait())
+            more = self._take(self.max_batch - len(batch), priority)
+            if more:
+                batch += more
                 continue
-            except asyncio.QueueEmpty:
-                pass
             remaining = deadline - loop.time()
-            if remaining <= 0:
-                break
-            try:
-                batch.append(await asyncio.wait_for(self._queue.get(), remaining))
-            except TimeoutError:
-                break
-        metrics.QUEUE_DEPTH.labels(queue=self.name).set(self._queue.qsize())
-        return [(item, fut) for item, fut in batch if not fut.done()]  # callers that gave up
+            if remaining <= 0 or (priority is Priority.LATER and self._queues[Priority.FIRST]):
+                break  # a frame arrived: crops do not hold it up by waiting for company
+            self._arrived.clear()
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(self._arrived.wait(), remaining)
+        metrics.QUEUE_DEPTH.labels(queue=self.name).set(self.depth)
+        return [t for t in batch if not t.future.done()]  # callers that gave up
 
     async def _collect_forever(self) -> None:
         loop = asyncio.get_running_loop()
@@ -132,7 +194,7 @@ class DynamicBatcher(Generic[T, R]):
             batch = await self._gather()
             if not batch:
                 continue
-            items = [item for item, _ in batch]
+            items = [t.item for t in batch]
             self.stats.requests += len(items)
             self.stats.batches += 1
             self.stats.largest = max(self.stats.largest, len(items))
@@ -145,10 +207,12 @@ class DynamicBatcher(Generic[T, R]):
             except Exception as exc:
                 self.stats.failed_batches += 1
                 log.exception("%s batch of %d failed", self.name, len(items))
-                for _, fut in batch:
-                    if not fut.done():
-                        fut.set_exception(exc)
+                for ticket in batch:
+                    if not ticket.future.done():
+                        ticket.future.set_exception(exc)
+                self._inflight = []
                 continue
-            for (_, fut), result in zip(batch, results, strict=True):
-                if not fut.done():
-                    fut.set_result(result)
+            self._inflight = []
+            for ticket, result in zip(batch, results, strict=True):
+                if not ticket.future.done():
+                    ticket.future.set_result(result)

@@ -9,9 +9,9 @@ raises: on failure the captioner records one sentence saying what is missing and
 from __future__ import annotations
 
 import logging
-import os
 import threading
 import time
+import warnings
 from collections.abc import Sequence
 from enum import StrEnum
 from pathlib import Path
@@ -21,6 +21,7 @@ import torch
 from PIL import Image
 
 from shared import metrics
+from shared.hf import HUB, PULL_HINT, hub_offline, local_files_only, looks_like_path, resolve_source
 
 log = logging.getLogger("sayso.perception.captioner")
 
@@ -38,14 +39,16 @@ class CaptionerState(StrEnum):
     FAILED = "failed"
 
 
-def hub_offline() -> bool:
-    """HF_HUB_OFFLINE as huggingface_hub reads it (1/true/yes/on)."""
-    return os.environ.get("HF_HUB_OFFLINE", "").strip().lower() in ("1", "true", "yes", "on")
+def quantize_int8(model: Any) -> Any:
+    """Dynamic int8 quantisation of every `nn.Linear` (weights int8, activations quantised per batch):
+    on a CPU BLIP-base's vision encoder and decoder are matrix products over these layers, and the
+    decoder is bound by reading its weights once per token, which int8 makes 4× smaller. Measured in
+    docs/perception.md (speed, and token agreement with fp32)."""
+    from torch.ao.quantization import quantize_dynamic
 
-
-def looks_like_path(source: str) -> bool:
-    """A local path rather than a hub id such as `Salesforce/blip-image-captioning-base`."""
-    return source.startswith(("/", ".", "~")) or "\\" in source or source.count("/") > 1
+    with warnings.catch_warnings():  # torch points eager-mode users to torchao; the API still works
+        warnings.simplefilter("ignore")
+        return quantize_dynamic(model, {torch.nn.Linear}, dtype=torch.qint8)
 
 
 def resolve_device(requested: str) -> tuple[str, str | None]:
@@ -86,8 +89,13 @@ class Captioner:
     """Captions PIL images with a BLIP captioning model; thread-compatible, not thread-safe
     (the batcher calls it from one worker thread)."""
 
-    def __init__(self, source: str, *, device: str = "auto", max_new_tokens: int = 30) -> None:
-        self.source = source
+    def __init__(
+        self, source: str, *, device: str = "auto", max_new_tokens: int = 30, quantize: str = "none",
+        models_dir: Path | None = None,
+    ) -> None:
+        self.configured = source
+        self.source = resolve_source(source, models_dir)  # a pulled copy in SAYSO_MODELS_DIR wins
+        self.quantize = quantize  # "int8": dynamic int8 linear layers on a CPU; "none"
         self.requested_device = device
         self.device = "cpu"
         self.device_warning: str | None = None
@@ -150,7 +158,7 @@ class Captioner:
         self.device, self.device_warning = resolve_device(self.requested_device)
         # fp16 halves memory and time on a GPU; CPUs stay in fp32 (fp16 matmuls are slow there).
         dtype = torch.float16 if self.device == "cuda" else torch.float32
-        offline = hub_offline() or local.exists()
+        offline = local_files_only(self.source)  # a local dir, HF_HUB_OFFLINE, or the hub probe failed
         with MODEL_LOAD_LOCK:  # transformers' meta-device init is process-global (see shared/hf.py)
             processor = BlipProcessor.from_pretrained(where, local_files_only=offline)
             model: Any = BlipForConditionalGeneration.from_pretrained(where, local_files_only=offline, dtype=dtype)
@@ -158,8 +166,11 @@ class Captioner:
             model = model.to(self.device)
         except Exception as exc:  # e.g. CUDA out of memory: not a missing-weights problem
             raise DeviceError(f"{type(exc).__name__}: {_short(exc)}") from exc
+        if self.quantize == "int8" and self.device == "cpu":
+            model = quantize_int8(model.eval())
         self._adopt(model, processor)
-        log.info("captioner %s loaded on %s", self.source, self.device)
+        log.info("captioner %s loaded on %s%s", self.configured, self.device,
+                 " (int8 linear layers)" if self.quantize == "int8" and self.device == "cpu" else "")
 
     def _adopt(self, model: Any, processor: Any) -> None:
         self.model = model.eval()
@@ -191,7 +202,12 @@ class Captioner:
         if hub_offline():
             return (
                 f"captioner {self.source!r} is not in the local Hugging Face cache and HF_HUB_OFFLINE is set: "
-                f"download it once where the hub is reachable, or {fix}"
+                f"to get it {PULL_HINT}; or {fix}"
+            )
+        if HUB.reason is not None:  # the start-up probe found no hub: loaded from local files only
+            return (
+                f"captioner {self.source!r} is not on this machine and {HUB.reason}: to get it {PULL_HINT}; "
+                f"or {fix}"
             )
         return (
             f"captioner {self.source!r} could not be fetched from the Hugging Face hub ({_short(exc)}): "

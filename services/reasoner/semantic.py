@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import logging
 import math
-import os
 import threading
 from collections import defaultdict
 from concurrent.futures import ThreadPoolExecutor
@@ -85,13 +84,13 @@ class Embedder:
         import torch
         from transformers import AutoModel, AutoTokenizer
 
-        from shared.hf import MODEL_LOAD_LOCK
+        from shared.hf import MODEL_LOAD_LOCK, local_files_only
 
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="sayso-embed",
                                         initializer=torch.set_num_threads, initargs=(EMBED_THREADS,))
 
         path = resolve_model_path(name)
-        offline = os.environ.get("HF_HUB_OFFLINE", "") not in ("", "0", "false")
+        offline = local_files_only(path)  # shared.hf: the one HF_HUB_OFFLINE parser, and the hub probe
         self._torch = torch
         with MODEL_LOAD_LOCK:  # transformers' meta-device init is process-global (see shared/hf.py)
             self.tokenizer = AutoTokenizer.from_pretrained(path, local_files_only=offline)

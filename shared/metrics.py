@@ -47,6 +47,20 @@ PERCEPTION_DROPPED = Counter(
     "sayso_perception_dropped_total",
     "Observations perception acknowledged but published no scene for, by reason", ["reason"],
 )
+PERCEPTION_NO_CAPTION = Counter(
+    "sayso_perception_no_caption_total",
+    "Scenes published without a caption (scene.caption_error), by reason", ["reason"],
+)
+PERCEPTION_SUPERSEDED = Counter(
+    "sayso_perception_superseded_total",
+    "Queued captions given up for a newer frame from the same robot and zone (frame: its scene carries the "
+    "newer frame's captions; region: its crop caption update is skipped)", ["what"],
+)
+PERCEPTION_REGION = Counter(
+    "sayso_perception_region_total",
+    "Salient-crop captions by outcome: sent as an update, or not sent (adds nothing to the frame's caption)",
+    ["outcome"],
+)
 BUS_CONNECTED = Gauge("sayso_bus_connected", "1 while the zenoh session is open")
 BUS_MESSAGES = Counter("sayso_bus_messages_total", "Bus messages, by topic and direction", ["topic", "direction"])
 BUS_RETRIES = Counter("sayso_bus_retries_total", "Acknowledged publishes that had to be retried", ["topic"])

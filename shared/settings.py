@@ -71,6 +71,11 @@ class Settings(BaseSettings):
         description="How long a frame without a client caption waits for a captioner still loading before "
         "its scene goes out with caption_error (the reasoner then decides on object hints)",
     )
+    caption_region: Literal["update", "with_frame"] = Field(
+        "update",
+        description="update: the frame's caption decides first and the salient crop's caption follows as an update "
+        "when it can change the decision; with_frame: both captions before the first scene (one decision, later)",
+    )
     caption_quantize: Literal["int8", "none"] = Field(
         "int8", description="BLIP on a CPU: int8 dynamic quantisation of its linear layers (docs/perception.md), "
         "or none"

@@ -39,6 +39,8 @@ SCENE_GRACE_S = 0.25
 # The multipart fields POST /v1/observations reads; any other is refused, as JSON routes refuse one.
 OBSERVATION_FIELDS = ("image", "robot_id", "zone", "location_type", "people_count", "vulnerable_present",
                       "caption", "captured_at")
+# Fields with a default: FastAPI reads an empty one as absent, so `people_count=` would silently be 0.
+_NOT_EMPTY = ("people_count", "vulnerable_present")
 _FORM_SLACK = 256 * 1024  # room for the text fields and multipart framing beside the image
 
 
@@ -148,6 +150,10 @@ def _check_form_fields(form: FormData) -> None:
         raise ApiError(422, f"Fix these fields and send again — {unknown[0]}: this field is not part of the "
                             f"request; remove it (the fields are {', '.join(OBSERVATION_FIELDS)}).",
                        field=unknown[0])
+    empty = [k for k in _NOT_EMPTY if isinstance(form.get(k), str) and not str(form.get(k)).strip()]
+    if empty:  # 400 like every other empty field: it was sent, with a value that is no value
+        raise ApiError(400, f"Fix these fields and send again — {empty[0]}: is empty; send a value or leave the "
+                            "field out for its default.", field=empty[0])
     repeated = sorted({k for k in form if len(form.getlist(k)) > 1})
     if repeated:
         raise ApiError(422, f"Fix these fields and send again — {repeated[0]}: sent more than once; send it "

@@ -1,7 +1,9 @@
 """Observation documents: what `GET /v1/observations/{id}` shows, kept in memory, bounded.
 
 Updated from the bus (scene, decision, delivery) for the observations this edge accepted.
-Status: received → perceived → decided; failed when the hand-off gave up. A decision always wins
+Status: received → perceived → decided; failed when the hand-off gave up. A scene's revision 1 (the
+salient crop's caption, sent when it can change the decision) updates the first one; a scene without a
+caption carries `caption_error`, and a superseded frame's scene names the frame that took its place. A decision always wins
 (a fallback decision may arrive while perception is still slow). `settled` wakes `?wait=true`;
 `deliveries_settled` then tells it that the decision's deliveries have each reached `delivered`,
 `dead_letter` or `retrying` (an attempt recorded).
@@ -40,6 +42,9 @@ class Entry:
     deliveries: dict[str, Delivery] = field(default_factory=dict)
     latency: Latency = field(default_factory=Latency)
     error: str | None = None
+    warnings: list[str] = field(default_factory=list)
+    superseded_by: str | None = None
+    scene_revision: int = -1  # the latest scene revision seen (-1: none yet)
     settled: asyncio.Event = field(default_factory=asyncio.Event)  # decided or failed
     # The decision's deliveries (its delivery_ids) are each delivered, dead-lettered or retrying.
     deliveries_settled: asyncio.Event = field(default_factory=asyncio.Event)
@@ -66,6 +71,8 @@ class Entry:
             ],
             latency=latency,
             error=self.error,
+            warnings=list(self.warnings),
+            superseded_by=self.superseded_by,
         )
 
     def check_deliveries(self) -> None:
@@ -102,13 +109,14 @@ class DocumentStore:
     def __contains__(self, observation_id: object) -> bool:
         return observation_id in self._entries
 
-    def add(self, obs: Observation) -> Entry:
+    def add(self, obs: Observation, warnings: list[str] | None = None) -> Entry:
         entry = Entry(
             observation_id=obs.observation_id,
             robot_id=obs.robot_id,
             zone=obs.context.zone,
             heatmap_summary=obs.heatmap_summary,
             latency=obs.latency,
+            warnings=list(warnings or []),
         )
         if obs.caption:
             entry.scene = SceneView(caption=obs.caption)
@@ -126,10 +134,19 @@ class DocumentStore:
 
     async def on_scene(self, scene: Scene, _key: str = "") -> None:
         entry = self._entries.get(scene.observation_id)
-        if entry is None:
-            return
-        entry.scene = SceneView(caption=scene.caption, region_caption=scene.region_caption)
-        entry.latency = entry.latency.model_copy(update={"caption_s": scene.latency.caption_s})
+        if entry is None or scene.revision < entry.scene_revision:
+            return  # an older revision arriving late changes nothing
+        first = entry.scene_revision < 0
+        entry.scene_revision = scene.revision
+        entry.scene = SceneView(caption=scene.caption or None, region_caption=scene.region_caption,
+                                caption_error=scene.caption_error)
+        if first:  # T_caption is the time to the first scene: what the first decision waited for
+            entry.latency = entry.latency.model_copy(update={"caption_s": scene.latency.caption_s})
+        if scene.superseded_by and entry.superseded_by is None:
+            entry.superseded_by = scene.superseded_by
+            entry.warnings.append(
+                f"perception was behind: the newer frame {scene.superseded_by} from the same robot and zone took "
+                "this frame's place in the caption queue, so its captions (and decision) stand for this one")
         if entry.status is ObservationStatus.RECEIVED:
             entry.status = ObservationStatus.PERCEIVED
         entry.scene_seen.set()

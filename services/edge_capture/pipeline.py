@@ -23,6 +23,7 @@ from shared import metrics
 from shared.bus import Bus, NotAcknowledged, Urgency
 from shared.contracts import Context, Latency, Observation, utcnow
 from shared.keys import Topic, key
+from shared.places import unrecognised_warning
 from shared.settings import Settings
 
 log = logging.getLogger("sayso.edge")
@@ -93,7 +94,8 @@ class EdgePipeline:
             overlay_jpeg=explanation.overlay_jpeg if explanation else None,
             latency=latency,
         )
-        entry = self.documents.add(obs)
+        warning = unrecognised_warning(capture.context.location_type)
+        entry = self.documents.add(obs, warnings=[warning] if warning else [])
         metrics.observe_stages(latency)
         metrics.OBSERVATIONS.labels(status="accepted").inc()
         self._pending[obs.observation_id] = time.monotonic()

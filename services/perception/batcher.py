@@ -37,6 +37,10 @@ class Overloaded(RuntimeError):
     """The batcher's queue is full; the caller should retry later."""
 
 
+class Withdrawn(Exception):
+    """Set on a ticket's future when it was taken out of the queue before it ran."""
+
+
 class Priority(IntEnum):
     FIRST = 0  # the frame: the first decision waits for it
     LATER = 1  # the salient crop: an update that may follow
@@ -45,7 +49,7 @@ class Priority(IntEnum):
 @dataclass(eq=False)
 class Ticket(Generic[T, R]):
     """One waiting request. `withdraw()` takes it out of the queue while it has not been taken into a
-    batch (True), and cancels its future; once taken it runs to completion (False)."""
+    batch (True; its future then raises `Withdrawn`); once taken it runs to completion (False)."""
 
     item: T
     priority: Priority
@@ -61,7 +65,9 @@ class Ticket(Generic[T, R]):
             return False
         self._queue.remove(self)
         self._queue = None
-        self.future.cancel()
+        if not self.future.done():
+            self.future.set_exception(Withdrawn())
+            self.future.exception()  # retrieved here, so an unawaited ticket logs nothing
         return True
 
 

@@ -51,3 +51,25 @@ def salient_crop(image: Image.Image, box: Box, margin: float = CROP_MARGIN) -> I
     """ψ(H, X): the salient region of `image` with context, or None (see `crop_box_px`)."""
     px = crop_box_px(image.width, image.height, box, margin)
     return image.crop(px) if px is not None else None
+
+
+# Words that carry no content of their own in a caption: the region caption "can change the decision"
+# only when it names something the frame's caption did not.
+_FILLER = frozenset(
+    "a an the of on in at with and or is are was were there this that it its some two three several to from "
+    "by near next beside close up down into onto over under behind front top side view picture photo image "
+    "shot close-up closeup blurry blurred dark black white background".split()
+)
+
+
+def content_words(caption: str) -> set[str]:
+    return {w for w in "".join(c if c.isalnum() or c in "-'" else " " for c in caption.lower()).split()
+            if w not in _FILLER and len(w) > 1}
+
+
+def adds_content(frame_caption: str, region_caption: str | None) -> bool:
+    """True when the crop's caption names something the frame's caption does not (so reading both can
+    change the decision); False when it only repeats it, or is empty."""
+    if not region_caption:
+        return False
+    return bool(content_words(region_caption) - content_words(frame_caption))

@@ -2,8 +2,9 @@
 
 `create_component(settings, bus)` is what `sayso up` and `sayso serve perception` call. The model
 loads in a background thread; until it has (or when it cannot), the service is up and degraded:
-`/readyz` names what is missing, `sayso_model_ready{model="captioner"}` is 0, and observations that
-bring a client caption still flow through.
+`/readyz` names what is missing, `sayso_model_ready{model="captioner"}` is 0, observations that
+bring a client caption still flow through, and the others get a scene at once with `caption_error`
+(after at most SAYSO_CAPTION_GRACE_S while the model is still loading).
 """
 
 from __future__ import annotations
@@ -31,7 +32,8 @@ class PerceptionComponent:
         self.settings = settings
         self.bus = bus
         self.captioner = Captioner(
-            settings.captioner, device=settings.device, max_new_tokens=settings.caption_max_tokens
+            settings.captioner, device=settings.device, max_new_tokens=settings.caption_max_tokens,
+            quantize=settings.caption_quantize, models_dir=settings.models_dir,
         )
         self.batcher: DynamicBatcher[Image.Image, str] = DynamicBatcher(
             self.captioner,
@@ -48,6 +50,8 @@ class PerceptionComponent:
             max_pending=settings.caption_queue_max,
             model_settled=self.model_settled,
             robots=split_endpoints(settings.perception_robots),
+            grace_s=settings.caption_grace_s,
+            region=settings.caption_region,
         )
         self._loader: threading.Thread | None = None
 
@@ -90,6 +94,7 @@ class PerceptionComponent:
             "captioner": {
                 "source": c.source,
                 "state": c.state.value,
+                "quantize": c.quantize if c.device == "cpu" else "none",
                 "device": c.device,
                 "max_new_tokens": c.max_new_tokens,
                 "problem": c.problem(),
@@ -112,6 +117,9 @@ class PerceptionComponent:
                 "published": w.stats.published,
                 "duplicates": w.stats.duplicates,
                 "refused": w.stats.refused,
+                "superseded": w.stats.superseded,
+                "region_updates": w.stats.region_updates,
+                "no_caption": dict(w.stats.no_caption),
                 "dropped": dict(w.stats.dropped),
             },
         }

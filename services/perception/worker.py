@@ -9,14 +9,28 @@ observations acknowledged but not yet published live in memory only, so a crash 
 loses at most that many; the dispatcher saw each observation when it was published and its T_max
 fallback decides for them.
 
-Per observation: a client `caption` passes straight through (no model needed); otherwise BLIP
-captions the whole frame and, when the heatmap gives a salient box, the crop ψ(H, X), both in the
-shared dynamic batch. Then the scene is delivered (acknowledged) to the reasoner.
+Per observation (a `Job`):
+- a client `caption` passes straight through (no model needed);
+- with no captioner loaded (missing, failed, or still loading past SAYSO_CAPTION_GRACE_S), or when the
+  image will not decode or captioning fails, the scene goes out at once with an empty caption and
+  `caption_error` saying why: the reasoner decides on the object hints and the context, never a blind
+  wait for T_max;
+- otherwise BLIP captions the frame first (`Priority.FIRST`) and that scene goes out; the salient crop
+  ψ(H, X) is captioned after it (`Priority.LATER`) and sent as revision 1 only when its caption names
+  something the frame's did not (it can change the decision). SAYSO_CAPTION_REGION=with_frame restores
+  one scene with both captions.
+- **Supersede.** While a frame from a robot and zone still waits for the captioner, a newer frame from
+  the same robot and zone takes its place: the older one is not captioned, and once the newer frame's
+  scene exists the older observation gets that scene too, under its own id, with `superseded_by` naming
+  the newer frame (so its T_max clock is answered by the newer frame's reading, and the dispatcher folds
+  the repeat into the same incident). A frame whose object hints name a dangerous object is never
+  superseded by one whose hints do not. A queued crop caption of the older frame is dropped too.
 """
 
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import io
 import logging
 import re
@@ -24,23 +38,26 @@ import time
 from collections import OrderedDict
 from collections.abc import Coroutine, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 from PIL import Image, UnidentifiedImageError
 
-from services.perception.batcher import DynamicBatcher, Overloaded
+from services.perception.batcher import DynamicBatcher, Overloaded, Priority, Ticket, Withdrawn
 from services.perception.captioner import Captioner
-from services.perception.crop import salient_crop
+from services.perception.crop import adds_content, salient_crop
 from shared import metrics
 from shared.bus import Bus
 from shared.contracts import Observation, Scene
 from shared.keys import PREFIX, Topic, all_robots, key, robot_of
+from shared.objects import dangerous
 
 log = logging.getLogger("sayso.perception.worker")
 
 # A robot id, where `$*` may stand for any run of id characters: zenoh's sub-chunk wildcard, so
 # `ward3-$*` serves every robot whose id starts with `ward3-` and never crosses a `/`.
 _ROBOT_PATTERN = re.compile(r"^(?:[A-Za-z0-9_-]|\$\*){1,64}$")
+_ERROR_MAX = 500  # Scene.caption_error's length limit
+CaptionSource = Literal["model", "client", "none"]
 
 
 def observation_patterns(robots: Sequence[str] = ()) -> list[str]:
@@ -72,7 +89,36 @@ class WorkerStats:
     published: int = 0
     duplicates: int = 0
     refused: int = 0
+    superseded: int = 0
+    region_updates: int = 0
+    no_caption: dict[str, int] = field(default_factory=dict)
     dropped: dict[str, int] = field(default_factory=dict)
+
+
+@dataclass(eq=False)
+class Job:
+    """One observation on its way to a scene."""
+
+    obs: Observation
+    started: float = field(default_factory=time.perf_counter)
+    ticket: Ticket[Image.Image, str] | None = None  # the frame's caption while it waits in the batcher
+    crop_ticket: Ticket[Image.Image, str] | None = None
+    superseded_by: Job | None = None
+    first_scene: asyncio.Future[Scene] = field(default_factory=lambda: asyncio.get_running_loop().create_future())
+
+    @property
+    def place(self) -> tuple[str, str]:
+        return self.obs.robot_id, self.obs.context.zone
+
+    @property
+    def client_caption(self) -> bool:
+        return bool(self.obs.caption and self.obs.caption.strip())
+
+    def still_waiting(self) -> bool:
+        """Not yet taken up by the captioner: superseding it saves a caption."""
+        if self.client_caption or self.first_scene.done() or self.superseded_by is not None:
+            return False
+        return self.ticket is None or self.ticket.waiting
 
 
 class PerceptionWorker:
@@ -85,15 +131,21 @@ class PerceptionWorker:
         max_pending: int,
         model_settled: asyncio.Event,
         robots: Sequence[str] = (),
+        grace_s: float = 0.5,
+        region: str = "update",
     ) -> None:
         self.bus = bus
         self.captioner = captioner
         self.batcher = batcher
         self.max_pending = max_pending
         self.model_settled = model_settled  # set once loading has finished, either way
+        self.grace_s = grace_s  # how long a frame waits for a captioner that is still loading
+        self.region = region  # "update" (frame first, crop as revision 1) or "with_frame"
         self.patterns = observation_patterns(robots)
         self.stats = WorkerStats()
         self._tasks: set[asyncio.Task[None]] = set()
+        self._covered = 0  # superseded jobs: they wait for a newer frame, they need no caption
+        self._latest: dict[tuple[str, str], Job] = {}  # the newest job per robot and zone
         self._seen: OrderedDict[str, None] = OrderedDict()
 
     @property
@@ -126,12 +178,40 @@ class PerceptionWorker:
             # A message on one robot's key claiming to be another's: never republish it elsewhere.
             self._drop("robot_mismatch", f"observation {obs.observation_id} for {obs.robot_id} on {key_expr}")
             return
-        if len(self._tasks) >= self.max_pending:
+        job = Job(obs)
+        older = self._latest.get(job.place)
+        replaces = older is not None and self._may_supersede(older, job)
+        needing_captions = len(self._tasks) - self._covered
+        if (needing_captions >= self.max_pending and not replaces) or len(self._tasks) >= 2 * self.max_pending:
             self._seen.pop(obs.observation_id, None)  # so the edge's retry is considered afresh
             self.stats.refused += 1
             raise Overloaded(f"perception holds {self.max_pending} observations already; retry shortly")
+        if older is not None and replaces:
+            self._supersede(older, job)
+        elif older is not None and older.crop_ticket is not None and older.crop_ticket.withdraw():
+            metrics.PERCEPTION_SUPERSEDED.labels(what="region").inc()  # the newer frame brings its own crop
+        self._latest[job.place] = job
         self.stats.received += 1
-        self._spawn(self._process(obs))
+        self._spawn(self._process(job))
+
+    def _may_supersede(self, older: Job, newer: Job) -> bool:
+        if not older.still_waiting() or not (self.captioner.ready or newer.client_caption):
+            return False
+        hints = older.obs.heatmap_summary.objects if older.obs.heatmap_summary else []
+        newer_hints = newer.obs.heatmap_summary.objects if newer.obs.heatmap_summary else []
+        return not dangerous(hints) or bool(dangerous(newer_hints))  # never trade a blade hint for nothing
+
+    def _supersede(self, older: Job, newer: Job) -> None:
+        older.superseded_by = newer
+        if older.ticket is not None:
+            older.ticket.withdraw()
+        if older.crop_ticket is not None:
+            older.crop_ticket.withdraw()
+        self._covered += 1
+        self.stats.superseded += 1
+        metrics.PERCEPTION_SUPERSEDED.labels(what="frame").inc()
+        log.info("frame %s from %s/%s superseded by the newer %s (perception is behind)",
+                 older.obs.observation_id, *older.place, newer.obs.observation_id)
 
     def _first_time(self, observation_id: str) -> bool:
         if observation_id in self._seen:
@@ -156,56 +236,162 @@ class PerceptionWorker:
         first = reason not in self.stats.dropped
         self.stats.dropped[reason] = self.stats.dropped.get(reason, 0) + 1
         metrics.PERCEPTION_DROPPED.labels(reason=reason).inc()
-        # A missing model hits every frame of every robot: say so once, then only count.
-        quiet = reason == "model_unavailable" and not first
-        log.log(logging.DEBUG if quiet else logging.WARNING, "no scene for an observation (%s): %s", reason, detail)
+        log.log(logging.WARNING if first else logging.DEBUG, "no scene for an observation (%s): %s", reason, detail)
 
     # -- the work -----------------------------------------------------------------------------------
 
-    async def _process(self, obs: Observation) -> None:
+    async def _process(self, job: Job) -> None:
         try:
-            scene = await self.perceive(obs)
+            try:
+                scene = await self.perceive(job)
+            finally:
+                if job.superseded_by is not None:
+                    self._covered -= 1
         except Dropped as exc:
+            self._fail(job, exc)
             self._drop(exc.reason, str(exc))
+            self._forget(job)
             return
         except Exception as exc:  # a bug must cost one observation, never the worker
-            log.exception("perceiving %s failed", obs.observation_id)
+            self._fail(job, exc)
+            log.exception("perceiving %s failed", job.obs.observation_id)
             self._drop("error", f"{type(exc).__name__}: {exc}")
+            self._forget(job)
             return
+        job.first_scene.set_result(scene)  # superseded older frames take this scene
         if scene.latency.caption_s is not None:
             metrics.STAGE_SECONDS.labels(stage="caption").observe(scene.latency.caption_s)
-        await self.bus.deliver(key(obs.robot_id, Topic.SCENE), scene)
-        self.stats.published += 1
-
-    async def perceive(self, obs: Observation) -> Scene:
-        """The scene for one observation; raises Dropped when there can be none."""
-        started = time.perf_counter()
-        if obs.caption and obs.caption.strip():
-            return self._scene(obs, obs.caption.strip(), None, "client", caption_s=None)
-        await self.model_settled.wait()
-        if not self.captioner.ready:
-            raise Dropped(
-                "model_unavailable",
-                f"observation {obs.observation_id} has no client caption and {self.captioner.problem()}",
-            )
-        image = await asyncio.to_thread(decode_image, obs)
-        crop = salient_crop(image, obs.heatmap_summary.box) if obs.heatmap_summary else None
         try:
-            if crop is None:
-                caption, region = await self.batcher.submit(image), None
-            else:
-                caption, region = await asyncio.gather(self.batcher.submit(image), self.batcher.submit(crop))
+            await self.bus.deliver(key(job.obs.robot_id, Topic.SCENE), scene)
+            self.stats.published += 1
+            if self.region == "update":
+                await self._region_update(job, scene)
+        finally:
+            self._forget(job)
+
+    def _forget(self, job: Job) -> None:
+        if self._latest.get(job.place) is job:
+            del self._latest[job.place]
+        if job.crop_ticket is not None:
+            job.crop_ticket.withdraw()  # e.g. a with_frame crop of a frame that failed
+
+    def _fail(self, job: Job, exc: BaseException) -> None:
+        if not job.first_scene.done():
+            job.first_scene.set_exception(exc)
+            job.first_scene.exception()  # retrieved: an older frame waiting on it handles it
+
+    async def perceive(self, job: Job) -> Scene:
+        """The first scene for one observation; raises Dropped when there can be none."""
+        obs = job.obs
+        if job.client_caption:
+            return self._scene(job, (obs.caption or "").strip(), None, "client", caption_s=None)
+        if not obs.image:
+            raise Dropped("no_image", f"observation {obs.observation_id} has neither an image nor a caption")
+        missing = await self._captioner_missing()
+        if job.superseded_by is not None:
+            return await self._covered_by(job)
+        if missing is not None:
+            return self._no_caption(job, *missing)
+        try:
+            image = await asyncio.to_thread(decode_image, obs)
+        except Dropped as exc:
+            return self._no_caption(job, "bad_image", f"the image did not decode ({exc})")
+        crop = salient_crop(image, obs.heatmap_summary.box) if obs.heatmap_summary else None
+        if job.superseded_by is not None:  # superseded while the image decoded
+            return await self._covered_by(job)
+        try:
+            job.ticket = self.batcher.enqueue(image, Priority.FIRST)
+            if crop is not None:  # with_frame: in the same pass; update: after the frame's scene
+                job.crop_ticket = self.batcher.enqueue(crop, Priority.FIRST if self.region == "with_frame"
+                                                       else Priority.LATER)
         except Overloaded as exc:
             raise Dropped("overloaded", str(exc)) from exc
+        try:
+            caption = await job.ticket.future
+        except Withdrawn:
+            return await self._covered_by(job)
         except Exception as exc:
-            raise Dropped("caption_failed", f"captioning failed: {exc}") from exc
+            return self._no_caption(job, "caption_failed", f"captioning failed ({type(exc).__name__}: {exc})")
         if not caption:
-            raise Dropped("empty_caption", f"the captioner returned no words for {obs.observation_id}")
-        return self._scene(obs, caption, region or None, "model", caption_s=time.perf_counter() - started)
+            return self._no_caption(job, "empty_caption", "the captioner returned no words")
+        region = None
+        if self.region == "with_frame" and job.crop_ticket is not None:
+            with contextlib.suppress(Exception):  # a failed crop caption costs the region caption only
+                region = await job.crop_ticket.future
+        return self._scene(job, caption, region or None, "model", caption_s=time.perf_counter() - job.started)
+
+    async def _captioner_missing(self) -> tuple[str, str] | None:
+        """None when the captioner can caption; else (reason, sentence), after at most the grace."""
+        if not self.model_settled.is_set():
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(self.model_settled.wait(), self.grace_s)
+        c = self.captioner
+        if c.ready:
+            return None
+        if c.loading_since is not None and not self.model_settled.is_set():
+            waited = time.monotonic() - c.loading_since
+            return "captioner_loading", f"the captioner {c.configured} is still loading ({waited:.0f} s so far)"
+        if not self.model_settled.is_set():
+            return "captioner_loading", f"the captioner {c.configured} is still loading"
+        return "captioner_unavailable", f"no captioner is loaded: {c.problem() or 'it failed to load'}"
+
+    async def _covered_by(self, job: Job) -> Scene:
+        """A superseded frame's scene: the newer frame's, under this observation's id."""
+        newer = job.superseded_by
+        assert newer is not None
+        try:
+            basis = await asyncio.shield(newer.first_scene)
+        except Exception:
+            return self._no_caption(job, "superseded_failed", f"it was superseded by {newer.obs.observation_id}, "
+                                                              "for which perception made no scene")
+        caption_s = time.perf_counter() - job.started if basis.caption_source == "model" else None
+        return basis.model_copy(update={
+            "observation_id": job.obs.observation_id,
+            "captured_at": job.obs.captured_at,
+            "superseded_by": basis.superseded_by or newer.obs.observation_id,
+            "latency": job.obs.latency.model_copy(update={"caption_s": caption_s}),
+        })
+
+    def _no_caption(self, job: Job, reason: str, why: str) -> Scene:
+        first = reason not in self.stats.no_caption
+        self.stats.no_caption[reason] = self.stats.no_caption.get(reason, 0) + 1
+        metrics.PERCEPTION_NO_CAPTION.labels(reason=reason).inc()
+        sentence = f"No caption: {why}. The reasoner decides on the object hints and the context."
+        # A missing model hits every frame of every robot: say so once, then only count.
+        log.log(logging.WARNING if first else logging.DEBUG, "%s (observation %s)", sentence, job.obs.observation_id)
+        if len(sentence) > _ERROR_MAX:
+            sentence = sentence[: _ERROR_MAX - 1] + "…"
+        return self._scene(job, "", None, "none", caption_s=time.perf_counter() - job.started, error=sentence)
+
+    async def _region_update(self, job: Job, first: Scene) -> None:
+        """Revision 1: the salient crop's caption, sent only when it names something the frame's did not."""
+        ticket = job.crop_ticket
+        if ticket is None or first.caption_source != "model" or first.superseded_by:
+            return
+        try:
+            region = await ticket.future
+        except Withdrawn:
+            return  # a newer frame from the same place came: it brings its own crop
+        except Exception as exc:
+            log.warning("region caption for %s failed: %s", job.obs.observation_id, exc)
+            return
+        if not adds_content(first.caption, region):
+            metrics.PERCEPTION_REGION.labels(outcome="same_as_frame").inc()
+            return
+        update = first.model_copy(update={
+            "region_caption": region,
+            "revision": 1,
+            "latency": first.latency.model_copy(update={"caption_s": time.perf_counter() - job.started}),
+        })
+        await self.bus.deliver(key(job.obs.robot_id, Topic.SCENE), update)
+        self.stats.region_updates += 1
+        metrics.PERCEPTION_REGION.labels(outcome="sent").inc()
 
     def _scene(
-        self, obs: Observation, caption: str, region: str | None, source: str, caption_s: float | None
+        self, job: Job, caption: str, region: str | None, source: CaptionSource, caption_s: float | None,
+        error: str | None = None,
     ) -> Scene:
+        obs = job.obs
         return Scene(
             observation_id=obs.observation_id,
             robot_id=obs.robot_id,
@@ -213,7 +399,8 @@ class PerceptionWorker:
             captured_at=obs.captured_at,
             caption=caption,
             region_caption=region,
-            caption_source="client" if source == "client" else "model",
+            caption_source=source,
+            caption_error=error,
             heatmap_summary=obs.heatmap_summary,
             overlay_jpeg=obs.overlay_jpeg,
             latency=obs.latency.model_copy(update={"caption_s": caption_s}),

@@ -3,8 +3,8 @@
 Updated from the bus (scene, decision, delivery) for the observations this edge accepted.
 Status: received → perceived → decided; failed when the hand-off gave up. A scene's revision 1 (the
 salient crop's caption, sent when it can change the decision) updates the first one; a scene without a
-caption carries `caption_error`, and a superseded frame's scene names the frame that took its place. A decision always wins
-(a fallback decision may arrive while perception is still slow). `settled` wakes `?wait=true`;
+caption carries `caption_error`, and a superseded frame's scene names the frame that took its place.
+A decision always wins (a fallback decision may arrive while perception is still slow). `settled` wakes `?wait=true`;
 `deliveries_settled` then tells it that the decision's deliveries have each reached `delivered`,
 `dead_letter` or `retrying` (an attempt recorded).
 """

@@ -70,7 +70,8 @@ async def rig(bus: Bus, tiny_captioner: Captioner) -> AsyncIterator[Rig]:
     await batcher.stop()
 
 
-def frame(seed: int, zone: str = "z1", robot: str = "r1", objects: list[tuple[str, float]] | None = None) -> Observation:
+def frame(seed: int, zone: str = "z1", robot: str = "r1",
+          objects: list[tuple[str, float]] | None = None) -> Observation:
     summary = HeatmapSummary(peak="center", salient_share=0.9, box=Box(x0=0, y0=0, x1=1, y1=1),
                              objects=[ObjectHint(label=label, p=p) for label, p in objects or []])
     return observation(robot=robot, seed=seed, heatmap_summary=summary,

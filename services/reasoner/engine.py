@@ -23,6 +23,7 @@ from typing import Protocol
 
 from services.reasoner.baseline import BaselineReasoner
 from services.reasoner.guard import guard
+from services.reasoner.hints import review, without_caption
 from services.reasoner.llm import LLMClient, LLMError
 from services.reasoner.messages import spoken_zone
 from services.reasoner.rules import RulesReasoner
@@ -130,7 +131,7 @@ class Engine:
     def triage(self, scene: SceneInput) -> tuple[Assessment, Source]:
         reasoner = self.local(BEST_LOCAL if self.mode in ("hybrid", "llm") else self.mode)
         try:
-            assessment = reasoner.assess(scene)
+            assessment = review(reasoner.assess(scene), scene)  # object hints beside the caption (hints.py)
         except Exception:  # a local reasoner must never leave a scene without an answer
             log.exception("%s failed on a scene; answering with a cautious Medium", reasoner.name)
             return cautious(scene), Source.FALLBACK
@@ -142,6 +143,10 @@ class Engine:
     async def run(self, scene: SceneInput, budget_s: float) -> AsyncIterator[Verdict]:
         """The verdicts for one scene, in order; the last one has final=True."""
         started = time.perf_counter()
+        if not scene.caption:  # perception could make no caption: object hints and context decide
+            metrics.ASSESSMENTS.labels(source=Source.BASELINE.value).inc()
+            yield Verdict(without_caption(scene), Source.BASELINE, True, time.perf_counter() - started)
+            return
         triage, source = await self.triage_async(scene)
         if self.mode not in ("hybrid", "llm"):
             metrics.ASSESSMENTS.labels(source=source.value).inc()
@@ -164,6 +169,7 @@ class Engine:
                           type(exc).__name__)
             return
         checked, overruled = guard(answer, triage, scene)
+        checked = review(checked, scene)
         final_source = source if overruled else Source.LLM
         metrics.ASSESSMENTS.labels(source=final_source.value).inc()
         yield Verdict(checked, final_source, True, time.perf_counter() - started)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from services.reasoner.sanitize import clean_text
-from shared.contracts import Context, HeatmapSummary, Scene
+from shared.contracts import Context, HeatmapSummary, ObjectHint, Scene
 
 
 @dataclass(frozen=True)
@@ -16,6 +16,8 @@ class SceneInput:
     context: Context
     region_caption: str | None = None
     attention: str | None = None  # HeatmapSummary.describe(): where the CAM looked, top labels
+    objects: tuple[ObjectHint, ...] = ()  # the CAM classifier's top classes (hints.py reads them)
+    caption_error: str | None = None  # why there is no caption (then `caption` is empty)
 
     @classmethod
     def build(
@@ -24,17 +26,21 @@ class SceneInput:
         context: Context,
         region_caption: str | None = None,
         heatmap: HeatmapSummary | None = None,
+        caption_error: str | None = None,
     ) -> SceneInput:
         return cls(
             caption=clean_text(caption),
             context=context,
             region_caption=clean_text(region_caption) if region_caption else None,
             attention=clean_text(heatmap.describe()) if heatmap is not None else None,
+            objects=tuple(heatmap.objects) if heatmap is not None else (),
+            caption_error=caption_error,
         )
 
     @classmethod
     def from_scene(cls, scene: Scene) -> SceneInput:
-        return cls.build(scene.caption, scene.context, scene.region_caption, scene.heatmap_summary)
+        return cls.build(scene.caption, scene.context, scene.region_caption, scene.heatmap_summary,
+                         scene.caption_error)
 
     @property
     def text(self) -> str:

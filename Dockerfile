@@ -13,8 +13,16 @@ FROM python:3.11-slim
 
 ARG TORCH_VERSION=2.13.0
 ARG TORCH_INDEX_URL=https://download.pytorch.org/whl/cpu
-# Space-separated Hugging Face ids to bake into the image (e.g. for robots without internet):
-#   docker build --build-arg PRELOAD_MODELS="Salesforce/blip-image-captioning-base microsoft/resnet-18" .
+# Bake the configured models into the image, for sites without internet (README: "Models on an offline
+# machine"): `sayso models pull` puts SAYSO_CAPTIONER (and SAYSO_CAM_MODEL when it is a hub id; the default
+# EfficientNet-Lite0 is inside its wheel) in /opt/sayso/models, where SAYSO_MODELS_DIR finds them at run time.
+#   docker build --build-arg PULL_MODELS=1 .
+#   docker build --build-arg PULL_MODELS=1 --build-arg SAYSO_CAPTIONER=Salesforce/blip-image-captioning-large .
+#     (then run with the same SAYSO_CAPTIONER)
+ARG PULL_MODELS=""
+ARG SAYSO_CAPTIONER=Salesforce/blip-image-captioning-base
+ARG SAYSO_CAM_MODEL=""
+# Older form, still honoured: space-separated Hugging Face ids put into the HF cache (the model-cache volume).
 ARG PRELOAD_MODELS=""
 
 ENV PYTHONDONTWRITEBYTECODE=1 \
@@ -22,6 +30,7 @@ ENV PYTHONDONTWRITEBYTECODE=1 \
     PIP_NO_CACHE_DIR=1 \
     PIP_DISABLE_PIP_VERSION_CHECK=1 \
     HF_HOME=/cache/huggingface \
+    SAYSO_MODELS_DIR=/opt/sayso/models \
     SAYSO_HOST=0.0.0.0 \
     SAYSO_PORT=8080 \
     SAYSO_DB_PATH=/data/sayso.db
@@ -46,6 +55,12 @@ RUN mkdir -p shared services \
 COPY shared ./shared
 COPY services ./services
 RUN pip install --no-deps . && rm -rf build *.egg-info
+
+# Downloads at build time only; the running container never needs the hub for them.
+RUN mkdir -p /opt/sayso/models \
+    && if [ -n "${PULL_MODELS}" ]; then \
+      SAYSO_CAPTIONER="${SAYSO_CAPTIONER}" SAYSO_CAM_MODEL="${SAYSO_CAM_MODEL}" sayso models pull --dir /opt/sayso/models; \
+    fi
 
 COPY docker/healthcheck.py /usr/local/bin/sayso-healthcheck
 

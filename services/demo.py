@@ -27,7 +27,13 @@ def load_examples() -> list[tuple[dict[str, Any], bytes]]:
     return [(entry, (root / entry["image"]).read_bytes()) for entry in manifest]
 
 
-async def _wait_ready(client: httpx.AsyncClient, within_s: float) -> dict[str, Any]:
+def _still_loading(ready: dict[str, Any]) -> bool:
+    return any("still loading" in str(p.get("detail", "")) for p in ready.get("degraded", []))
+
+
+async def _wait_ready(client: httpx.AsyncClient, within_s: float, settle_s: float = 30.0) -> dict[str, Any]:
+    """/readyz once it answers 200, and once the models have finished loading (either way, at most
+    `settle_s` more), so the note below says what is really missing."""
     deadline = time.monotonic() + within_s
     body: dict[str, Any] = {}
     while time.monotonic() < deadline:
@@ -35,6 +41,10 @@ async def _wait_ready(client: httpx.AsyncClient, within_s: float) -> dict[str, A
             response = await client.get("/readyz")
             body = response.json()
             if response.status_code == 200:
+                settled_by = time.monotonic() + settle_s
+                while _still_loading(body) and time.monotonic() < settled_by:
+                    await asyncio.sleep(0.2)
+                    body = (await client.get("/readyz")).json()
                 return body
         except httpx.HTTPError:
             pass

@@ -19,7 +19,7 @@ from __future__ import annotations
 import logging
 import os
 import threading
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 log = logging.getLogger("sayso.models")
@@ -123,3 +123,98 @@ def local_files_only(source: str) -> bool:
     if Path(source).expanduser().exists():
         return True
     return HUB.local_only()
+
+
+# ---------------------------------------------------------------------------------------------
+# `sayso models pull`: the configured models into one directory an air-gapped site can copy
+# ---------------------------------------------------------------------------------------------
+
+# What `sayso models pull` leaves out of a repository: other frameworks' copies of the same weights.
+PULL_IGNORE = ["*.h5", "*.msgpack", "*.onnx", "*.ot", "tf_model*", "flax_model*", "rust_model*", "coreml/*"]
+MANIFEST = "sayso-models.json"
+
+
+class PullError(RuntimeError):
+    """`sayso models pull` cannot do what was asked: one sentence saying why and what to do."""
+
+
+def cached_snapshot(source_dir: Path, repo_id: str) -> Path | None:
+    """Where `repo_id` lies in `source_dir`: a directory `sayso models pull` wrote (DIR/<org>--<name>),
+    or a Hugging Face cache (DIR/models--<org>--<name>/snapshots/<revision>, newest first; DIR may be
+    the cache root or its `hub/`)."""
+    pulled = source_dir / slug(repo_id)
+    if (pulled / "config.json").is_file():
+        return pulled
+    for root in (source_dir, source_dir / "hub"):
+        snapshots = root / f"models--{slug(repo_id)}" / "snapshots"
+        if snapshots.is_dir():
+            found = sorted((p for p in snapshots.iterdir() if (p / "config.json").is_file()),
+                           key=lambda p: p.stat().st_mtime, reverse=True)
+            if found:
+                return found[0]
+    return None
+
+
+def copy_tree(source: Path, target: Path, what: str) -> int:
+    """Copy `source` into `target` (symlinks of a HF cache followed), with a progress bar; the bytes."""
+    import shutil
+
+    from tqdm import tqdm
+
+    files = [p for p in sorted(source.rglob("*")) if p.is_file() and not p.name.startswith(".")]
+    total = sum(p.stat().st_size for p in files)
+    target.mkdir(parents=True, exist_ok=True)
+    with tqdm(total=total, unit="B", unit_scale=True, desc=what) as bar:
+        for path in files:
+            dest = target / path.relative_to(source)
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(path.resolve(), dest)
+            bar.update(path.stat().st_size)
+    return total
+
+
+def pull_models(models: list[tuple[str, str]], dest: Path, *, source_dir: Path | None = None,
+                say: Callable[[str], None] = print) -> list[tuple[str, str, Path]]:
+    """Put each configured `(role, hub id)` under `dest/<org>--<name>`: from `source_dir` (another pull,
+    or a Hugging Face cache) when given, else from the hub, which must answer. Returns what was written.
+    Raises PullError (one sentence) when a model cannot be had."""
+    import json
+
+    wanted = [(role, repo) for role, repo in models if not looks_like_path(repo) and not Path(repo).exists()]
+    if source_dir is None and wanted:
+        if hub_offline():
+            raise PullError("HF_HUB_OFFLINE is set, so the Hugging Face hub will not be contacted; unset it on a "
+                            "machine with network, or pass --from DIR with a copy of the models")
+        if (failure := probe_hub()) is not None:
+            raise PullError(f"the Hugging Face hub ({hub_endpoint()}) is not reachable from this machine "
+                            f"({failure}); run `sayso models pull --dir DIR` where it is and copy DIR here, or pass "
+                            "--from DIR with a copy of the models (a pulled DIR or a Hugging Face cache)")
+    dest.mkdir(parents=True, exist_ok=True)
+    written: list[tuple[str, str, Path]] = []
+    for role, repo in wanted:
+        target = dest / slug(repo)
+        if source_dir is not None:
+            found = cached_snapshot(source_dir, repo)
+            if found is None:
+                raise PullError(f"{repo} ({role}) is not in {source_dir}: it holds neither {slug(repo)}/ (from "
+                                f"`sayso models pull`) nor models--{slug(repo)}/snapshots/ (a Hugging Face cache)")
+            copy_tree(found, target, f"{role}: {repo}")
+        else:
+            from huggingface_hub import snapshot_download
+
+            say(f"{role}: downloading {repo} into {target}")
+            try:
+                snapshot_download(repo, local_dir=target, ignore_patterns=PULL_IGNORE)
+            except Exception as exc:  # no such repository, gated, or the network went away mid-way
+                first = str(exc).strip().splitlines()[0][:200] if str(exc).strip() else ""
+                raise PullError(f"downloading {repo} ({role}) failed ({type(exc).__name__}: {first}); check the id "
+                                "(SAYSO_CAPTIONER / SAYSO_CAM_MODEL) and the network, then run it again (finished "
+                                "files are kept)") from exc
+        if not (target / "config.json").is_file():
+            raise PullError(f"{repo} ({role}) arrived without a config.json in {target}; it is not a model repository")
+        written.append((role, repo, target))
+    manifest = dest / MANIFEST
+    known = json.loads(manifest.read_text()) if manifest.is_file() else {}
+    known.update({repo: {"role": role, "dir": target.name} for role, repo, target in written})
+    manifest.write_text(json.dumps(known, indent=2, sort_keys=True) + "\n")
+    return written

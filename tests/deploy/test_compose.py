@@ -197,7 +197,7 @@ def test_cpu_dockerfile_builds_the_tested_torch_as_a_non_root_user() -> None:
     # The image installs the torch release this repository is tested with.
     tested = importlib.metadata.version("torch").split("+")[0]
     assert f"ARG TORCH_VERSION={tested}" in text
-    assert '".[ml,semantic]"' in text and "espeak-ng" in text
+    assert '".[ml,semantic,cam]"' in text and "espeak-ng" in text
     assert "COPY docker/healthcheck.py /usr/local/bin/sayso-healthcheck" in text
     users = re.findall(r"^USER (\S+)$", text, re.M)
     assert users and users[-1] not in ("root", "0")

@@ -3,10 +3,18 @@
 For each model size (tiny, and BLIP-base / ResNet-18-size random weights: the same FLOPs as the real
 models), it starts `sayso up` as its own process with those models, waits until both models are
 loaded, submits the bundled example images over HTTP with `?wait=true` (captioning runs: no caption is
-supplied), and reads the per-stage breakdown of Eq. 14 from each decision. Then it measures the time to
-the first alert of a High hazard: from submit until the robot's nearby delivery (speech or alarm) is
-confirmed. Random captioners cannot see a person on the floor, so that run supplies the caption and
-says so; its captioning cost is the T_caption measured above.
+supplied), and reads the per-stage breakdown of Eq. 14 from each decision. It also times submit →
+first decision by polling the observation document (a 202, then `GET` every 10 ms), which is what a
+robot waits for. Then it measures the time to the first alert of a High hazard: from submit until the
+robot's nearby delivery (speech or alarm) is confirmed. Random captioners cannot see a person on the
+floor, so that run supplies the caption and says so; its captioning cost is the T_caption measured above.
+
+At BLIP-base size it runs twice in the same call, so the comparison is on the same machine and load:
+`base-before` (fp32, the frame and its crop captioned in one pass before the first scene: the code
+before issue 11, SAYSO_CAPTION_QUANTIZE=none SAYSO_CAPTION_REGION=with_frame) and `base` (the defaults:
+int8, the frame's caption decides first, the crop's follows as an update). A last run, `no-captioner`,
+submits a real photo (scikit-image's chelsea.png when installed) to a `sayso up` with no captioner
+weights and the default Grad-CAM model: submit → decision on the object hints.
 """
 
 from __future__ import annotations
@@ -95,27 +103,35 @@ def _wait_models(client: httpx.Client, timeout: float) -> None:
     raise TimeoutError(f"models not ready after {timeout:.0f}s: {last}")
 
 
-def run_size(size: str, rounds: int, workdir: Path) -> dict[str, Any]:
-    cam, captioner = write_models(workdir, size)
+BEFORE = {"SAYSO_CAPTION_QUANTIZE": "none", "SAYSO_CAPTION_REGION": "with_frame"}
+
+
+def run_size(size: str, rounds: int, workdir: Path, label: str | None = None,
+             extra_env: dict[str, str] | None = None) -> dict[str, Any]:
+    cam, captioner = (workdir / size / "cam", workdir / size / "captioner")
+    if not (captioner / "config.json").is_file():
+        cam, captioner = write_models(workdir, size)
+    label = label or size
     port = free_port()
     env = {
         **os.environ,
         "SAYSO_CAM_MODEL": str(cam), "SAYSO_CAPTIONER": str(captioner), "SAYSO_PORT": str(port),
-        "SAYSO_DB_PATH": str(workdir / f"{size}.db"), "SAYSO_T_MAX_S": "60", "SAYSO_COOLDOWN_S": "0",
+        "SAYSO_DB_PATH": str(workdir / f"{label}.db"), "SAYSO_T_MAX_S": "60", "SAYSO_COOLDOWN_S": "0",
         "SAYSO_RATE_LIMIT_PER_S": "1000", "SAYSO_RATE_LIMIT_BURST": "1000", "SAYSO_LOG_LEVEL": "WARNING",
-        "HF_HUB_OFFLINE": "1",
+        "HF_HUB_OFFLINE": "1", **(extra_env or {}),
     }
     proc = subprocess.Popen([sys.executable, "-m", "services.cli", "up", "--port", str(port)], env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     stages: dict[str, list[float]] = {s: [] for s in STAGES}
     wall: list[float] = []
+    first: list[float] = []
     try:
         with httpx.Client(base_url=f"http://127.0.0.1:{port}", timeout=120) as client:
             _wait_models(client, 180)
             examples = _examples()
             for i in range(rounds):
                 for entry, image in examples:
-                    entry = {**entry, "zone": f"{entry['zone']}-{size}-{i}"}  # no cooldown folding
+                    entry = {**entry, "zone": f"{entry['zone']}-{label}-{i}"}  # no cooldown folding
                     t0 = time.perf_counter()
                     r = client.post("/v1/observations", params={"wait": "true"}, data=_form(entry),
                                     files={"image": (entry["image"], image, "image/jpeg")})
@@ -127,13 +143,17 @@ def run_size(size: str, rounds: int, workdir: Path) -> dict[str, Any]:
                         value = decision["latency"].get(s)
                         if value is not None:
                             stages[s].append(float(value))
-            first_alert = _time_to_first_high_alert(client, examples[0][1], size)
+                    entry = {**entry, "zone": f"{entry['zone']}-first"}
+                    first.append(first_decision_s(client, _form(entry), entry["image"], image))
+            first_alert = _time_to_first_high_alert(client, examples[0][1], label)
             comm_mean, total_mean = _metric_means(client.get("/metrics").text)
     finally:
         stop_process(proc)
     return {
-        "models": size,
+        "models": label,
         "n": len(wall),
+        "first_decision_median_s": round(statistics.median(first), 4),
+        "first_decision_p95_s": round(_percentile(first, 95), 4),
         **{f"{s[:-2]}_median_s": round(statistics.median(v), 4) for s, v in stages.items() if v},
         **{f"{s[:-2]}_p95_s": round(_percentile(v, 95), 4) for s, v in stages.items() if v},
         "submit_to_decision_median_s": round(statistics.median(wall), 4),
@@ -143,6 +163,63 @@ def run_size(size: str, rounds: int, workdir: Path) -> dict[str, Any]:
         "comm_mean_s": round(comm_mean, 4),
         "total_to_first_delivery_mean_s": round(total_mean, 4),
     }
+
+
+def first_decision_s(client: httpx.Client, form: dict[str, str], name: str, image: bytes,
+                     timeout_s: float = 60.0) -> float:
+    """Submit (202) and poll the document until it carries a decision: the robot's wait, in seconds."""
+    t0 = time.perf_counter()
+    r = client.post("/v1/observations", data=form, files={"image": (name, image, "image/jpeg")})
+    if r.status_code != 202:
+        raise RuntimeError(f"submit refused: HTTP {r.status_code} {r.text[:300]}")
+    url = f"/v1/observations/{r.json()['observation_id']}"
+    while time.perf_counter() - t0 < timeout_s:
+        if client.get(url).json().get("decision") is not None:
+            return time.perf_counter() - t0
+        time.sleep(0.01)
+    raise TimeoutError(f"no decision within {timeout_s:.0f} s")
+
+
+def run_without_captioner(workdir: Path, rounds: int) -> dict[str, Any]:
+    """A real photo, the default Grad-CAM model, no captioner weights: submit → decision on the hints."""
+    from services.edge_capture.bench import real_photo
+
+    photo = real_photo()
+    image = photo.read_bytes() if photo is not None else _examples()[0][1]
+    port = free_port()
+    env = {k: v for k, v in os.environ.items() if k != "SAYSO_CAM_MODEL"}
+    env.update({"SAYSO_CAPTIONER": str(workdir / "no-such-captioner"), "SAYSO_PORT": str(port),
+                "SAYSO_DB_PATH": str(workdir / "nocap.db"), "SAYSO_LOG_LEVEL": "WARNING", "HF_HUB_OFFLINE": "1",
+                "SAYSO_RATE_LIMIT_PER_S": "1000", "SAYSO_RATE_LIMIT_BURST": "1000"})
+    proc = subprocess.Popen([sys.executable, "-m", "services.cli", "up", "--port", str(port)], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    times: list[float] = []
+    try:
+        with httpx.Client(base_url=f"http://127.0.0.1:{port}", timeout=60) as client:
+            deadline = time.monotonic() + 120
+            while time.monotonic() < deadline:  # the CAM model ready, the captioner settled (failed)
+                try:
+                    degraded = client.get("/readyz").json().get("degraded", [])
+                    if not any(p["component"] == "edge" or "still loading" in p["detail"] for p in degraded):
+                        break
+                except httpx.HTTPError:
+                    pass
+                time.sleep(0.25)
+            for i in range(max(3, rounds * 3)):
+                form = {"robot_id": "bench-nocap", "zone": f"hall-{i}", "location_type": "corridor",
+                        "people_count": "1", "vulnerable_present": "false"}
+                times.append(first_decision_s(client, form, "photo.png", image))
+            r = client.post("/v1/observations", params={"wait": "true"}, files={"image": ("photo.png", image)},
+                            data={"robot_id": "bench-nocap", "zone": "hall-x", "location_type": "corridor"})
+            r.raise_for_status()
+            body = r.json()
+            labels = [o["label"] for o in (body.get("heatmap_summary") or {}).get("objects", [])]
+            source = (body.get("decision") or {}).get("source")
+    finally:
+        stop_process(proc)
+    return {"models": "no-captioner", "photo": photo.name if photo else "s1_knife_corridor.jpg",
+            "n": len(times), "first_decision_median_s": round(statistics.median(times), 4),
+            "first_decision_p95_s": round(_percentile(times, 95), 4), "top3": labels, "source": source}
 
 
 def _metric_means(text: str) -> tuple[float, float]:
@@ -184,19 +261,35 @@ def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="sayso bench pipeline", description=__doc__)
     parser.add_argument("--models", choices=("tiny", "base", "both"), default="both")
     parser.add_argument("--rounds", type=int, default=3, help="passes over the five example images")
+    parser.add_argument("--before", action=argparse.BooleanOptionalAction, default=True,
+                        help="at BLIP-base size, also run the code path before issue 11 (fp32, frame + crop "
+                             "before the first scene) in the same call (default: on)")
     args = parser.parse_args(argv)
     sizes = ["tiny", "base"] if args.models == "both" else [args.models]
+    runs: list[tuple[str, str, dict[str, str] | None]] = []
+    for size in sizes:
+        if size == "base" and args.before:
+            runs.append(("base", "base-before", BEFORE))
+        runs.append((size, size, None))
     results = []
     with tempfile.TemporaryDirectory(prefix="sayso-bench-") as tmp:
-        for size in sizes:
-            print(f"== {size} models: {args.rounds} x 5 example images through `sayso up` ...", flush=True)
-            res = run_size(size, args.rounds if size == "tiny" else max(1, args.rounds // 3), Path(tmp))
+        for size, label, extra in runs:
+            print(f"== {label} models: {args.rounds} x 5 example images through `sayso up` ...", flush=True)
+            res = run_size(size, args.rounds if size == "tiny" else max(1, args.rounds // 3), Path(tmp),
+                           label=label, extra_env=extra)
             results.append(res)
             print("  stage medians (s): " + "  ".join(
                 f"{s[:-2]} {res.get(f'{s[:-2]}_median_s', '-')}" for s in STAGES if s != "comm_s")
                 + f"  comm (mean, /metrics) {res['comm_mean_s']}")
-            print(f"  submit->decision median {res['submit_to_decision_median_s']} s, "
-                  f"p95 {res['submit_to_decision_p95_s']} s; first High alert {res['first_high_alert_s']} s "
+            print(f"  submit->first decision median {res['first_decision_median_s']} s, p95 "
+                  f"{res['first_decision_p95_s']} s; ?wait=true (decision + its deliveries) median "
+                  f"{res['submit_to_decision_median_s']} s; first High alert {res['first_high_alert_s']} s "
                   "(caption supplied)")
-    print(json.dumps({"benchmark": "pipeline", "t_max_s_paper": 20.0, "results": results}))
+        print("== no captioner weights, default Grad-CAM model, a real photo ...", flush=True)
+        res = run_without_captioner(Path(tmp), args.rounds)
+        results.append(res)
+        print(f"  submit->decision median {res['first_decision_median_s']} s, p95 {res['first_decision_p95_s']} s "
+              f"(source {res['source']}, top-3 {res['top3']})")
+    print(json.dumps({"benchmark": "pipeline", "t_max_s_paper": 20.0, "load_average_1m": round(os.getloadavg()[0], 2),
+                      "results": results}))
     return 0

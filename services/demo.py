@@ -68,7 +68,7 @@ async def run_demo(base_url: str, settings: Settings) -> list[dict[str, Any]]:
         ready = await _wait_ready(client, 60)
         missing = _captioner_missing(ready)
         if missing:
-            print(f"\nNote: no captioner weights are loaded ({missing}).\n"
+            print("\nNote: no captioner weights are loaded; /readyz and the log say why and what to run.\n"
                   "      The examples' captions are supplied with the images, so these decisions exercise\n"
                   "      Grad-CAM (if its model loaded), reasoning, policy and delivery, not BLIP captioning.\n")
         print(f"{'image':24} {'k':7} {'alarm':6} {'recipients':34} {'source':9} message")

@@ -76,9 +76,10 @@ class Settings(BaseSettings):
         description="update: the frame's caption decides first and the salient crop's caption follows as an update "
         "when it can change the decision; with_frame: both captions before the first scene (one decision, later)",
     )
-    caption_quantize: Literal["int8", "none"] = Field(
-        "int8", description="BLIP on a CPU: int8 dynamic quantisation of its linear layers (docs/perception.md), "
-        "or none"
+    caption_quantize: Literal["int8-bf16", "int8", "none"] = Field(
+        "int8-bf16",
+        description="BLIP on a CPU: int8-bf16 (decoder linear layers int8, vision encoder bf16 where the CPU has "
+        "native bf16, else int8), int8 (every linear layer, dynamic quantisation), or none (fp32); docs/perception.md",
     )
     perception_robots: str = Field(
         "", description="Robot ids or id patterns (ward3-$*) this perception serves, comma-separated; empty: all"

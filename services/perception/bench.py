@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import copy
 import io
 import json
 import os
@@ -33,7 +34,7 @@ import numpy as np
 import torch
 from PIL import Image
 
-from services.perception.captioner import Captioner, resolve_device, set_torch_threads
+from services.perception.captioner import Captioner, quantize, resolve_device, set_torch_threads
 from services.perception.tiny import random_blip
 from shared.procs import free_port, stop_process
 
@@ -77,6 +78,8 @@ def size_ratio(figures: dict[str, object], size: int, per_caption: float) -> flo
 
 
 def main(argv: list[str]) -> int:
+    if argv[:1] == ["--variant-worker"]:  # compare_int8's child process: MODE SIZE TOKENS ROUNDS DIR
+        return variant_worker(argv[1], argv[2], int(argv[3]), int(argv[4]), argv[5])
     parser = argparse.ArgumentParser(prog="sayso bench perception", description=__doc__.splitlines()[0])
     parser.add_argument("--size", choices=("base", "tiny"), default="base", help="BLIP-base (default) or tiny")
     parser.add_argument("--tokens", type=int, default=20, help="caption length in tokens (forced)")
@@ -87,6 +90,11 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--threads", type=int, default=0, help="torch threads (SAYSO_CAPTION_THREADS); 0: default")
     parser.add_argument("--service", action=argparse.BooleanOptionalAction, default=None,
                         help="also measure a `sayso serve perception` process (default: on, off with --quick)")
+    parser.add_argument("--quantize", choices=("int8-bf16", "int8", "none"), default="int8-bf16",
+                        help="the captioner timed for the batch figures (SAYSO_CAPTION_QUANTIZE; default int8-bf16)")
+    parser.add_argument("--compare", action=argparse.BooleanOptionalAction, default=True,
+                        help="time fp32 against int8 for the first caption (frame alone; frame + crop in one "
+                             "pass) and measure their token agreement (default: on)")
     args = parser.parse_args(argv)
     if args.tokens < 1 or args.repeats < 1:
         parser.error("--tokens and --repeats must be at least 1")
@@ -101,13 +109,17 @@ def main(argv: list[str]) -> int:
     built_model, processor = random_blip(args.size)
     dtype = torch.float16 if device == "cuda" else torch.float32
     model: Any = cast(Any, built_model).to(device=device, dtype=dtype)
-    captioner = Captioner.from_loaded(model, processor, device=device, max_new_tokens=args.tokens)
-    captioner.min_new_tokens = args.tokens  # exactly N tokens per caption, whatever the weights say
     build_s = time.perf_counter() - built
     params_m = sum(p.numel() for p in model.parameters()) / 1e6
     rss_loaded = rss_mb()
     print(f"BLIP-{args.size}: {params_m:.0f} M parameters on {device} ({torch.get_num_threads()} threads), "
           f"built in {build_s:.1f} s; RSS {rss_start:.0f} → {rss_loaded:.0f} MB" + (f"; {warning}" if warning else ""))
+    figures: dict[str, object] = {}
+    if args.compare and device == "cpu":
+        figures.update(compare_int8(args.size, args.tokens, rounds=1 if args.quick else 3))
+    timed_model, applied = quantize(copy.deepcopy(model), args.quantize) if device == "cpu" else (model, "none")
+    captioner = Captioner.from_loaded(timed_model, processor, device=device, max_new_tokens=args.tokens)
+    captioner.min_new_tokens = args.tokens  # exactly N tokens per caption, whatever the weights say
 
     # Warm-up, once per batch shape: the first call at a new shape pays for allocations and kernel
     # selection (seconds on a CPU), which a long-running service pays once, not per caption.
@@ -124,14 +136,15 @@ def main(argv: list[str]) -> int:
                 w, c = timed(captioner, frames(size, seed=1000 * r + 100 * size + i))
                 wall[size].append(w)
                 cpu[size].append(c)
-    figures: dict[str, object] = {
+    figures.update({
         "model": f"blip-{args.size}",
         "device": device,
+        "quantize": applied,
         "threads": torch.get_num_threads(),
         "tokens": args.tokens,
         "params_m": round(params_m, 1),
         "rounds": rounds,
-    }
+    })
     per_caption = statistics.median(wall[1])
     figures["seconds_per_caption_unbatched"] = round(per_caption, 4)
     figures["unbatched_images_per_s"] = round(1 / per_caption, 3)
@@ -152,8 +165,8 @@ def main(argv: list[str]) -> int:
     figures["peak_rss_mb"] = round(peak_rss_mb(), 1)
     figures["peak_rss_target_mb"] = 2560
     if args.service if args.service is not None else not args.quick:
-        del captioner, model, built_model  # the service process loads its own copy
-        figures.update(measure_service(args.size, args.tokens, args.device, args.threads))
+        del captioner, model, built_model, timed_model  # the service process loads its own copy
+        figures.update(measure_service(args.size, args.tokens, args.device, args.threads, quantize=args.quantize))
         print(f"sayso serve perception with BLIP-{args.size}: peak RSS {figures['service_peak_rss_mb']} MB, "
               f"{SERVICE_OBSERVATIONS} observations in {figures['service_seconds']} s "
               f"(median caption_s {figures['service_median_caption_s']})")
@@ -162,6 +175,92 @@ def main(argv: list[str]) -> int:
     figures["cpus"] = os.cpu_count()
     print(f"batch-8 / unbatched throughput: {figures['throughput_ratio']}x; "
           f"peak RSS {figures['peak_rss_mb']} MB (target ≤ 2560 MB)")
+    print(json.dumps(figures), flush=True)
+    return 0
+
+
+def compare_int8(size: str, tokens: int, rounds: int) -> dict[str, object]:
+    """fp32 against dynamic int8 (every linear layer) and int8-bf16 (decoder int8, vision encoder bf16
+    where the CPU has it natively): the first caption's time (the frame alone, and frame + crop in one
+    pass) and how far each agrees with fp32. Each variant runs in a fresh process of its own (the same
+    seeded random BLIP), one after another: measured in one process, three 224 M-parameter models and
+    their kernels disturbed each other's timings several-fold here.
+
+    With random weights only token agreement can be measured (there is no caption quality to score),
+    and it is a harsh measure: random logits are nearly flat, so a small numeric change flips a near-tie.
+    Reported: the free-running agreement (each model decodes its own tokens, so one early flip changes
+    every later token), the teacher-forced one (given fp32's tokens, does the variant pick the same next
+    token?), the logits' cosine similarity, the fp32 top-1 margin that says how near the ties are, and
+    whether a frame's caption changes with its batch-mates (dynamic int8 scales activations per batch)."""
+    out: dict[str, object] = {}
+    with tempfile.TemporaryDirectory(prefix="sayso-bench-quant-") as tmp:
+        for mode in ("none", "int8", "int8-bf16"):
+            done = subprocess.run(
+                [sys.executable, "-m", "services.perception.bench", "--variant-worker", mode, size, str(tokens),
+                 str(rounds), tmp], capture_output=True, text=True, timeout=900)
+            if done.returncode != 0:
+                raise RuntimeError(f"variant {mode} failed: {done.stderr[-2000:]}")
+            figures = json.loads(done.stdout.strip().splitlines()[-1])
+            if figures.pop("applied") != mode:
+                continue  # int8-bf16 without native bf16 is int8: nothing new to time
+            name = "fp32" if mode == "none" else mode.replace("-", "_")
+            out.update({k.replace("variant", name): v for k, v in figures.items()})
+    for name in ("int8", "int8_bf16"):
+        if f"{name}_frame_s" not in out:
+            continue
+        frame_s = float(str(out[f"{name}_frame_s"]))
+        out[f"{name}_frame_speedup"] = round(float(str(out["fp32_frame_s"])) / frame_s, 3)
+        print(f"{name}: first caption {frame_s} s (fp32 {out['fp32_frame_s']} s, {out[f'{name}_frame_speedup']}x); "
+              f"frame + crop in one pass {out[f'{name}_frame_and_crop_s']} s (fp32 {out['fp32_frame_and_crop_s']} s); "
+              f"token agreement with fp32 (random weights): free-running {out[f'{name}_token_agreement']}, "
+              f"teacher-forced {out[f'{name}_teacher_forced_agreement']}, logit cosine {out[f'{name}_logit_cosine']}; "
+              f"alone vs in a batch of 8: {out[f'{name}_alone_vs_batched_token_agreement']}")
+    print(f"fp32 top-1 logit margin, median over steps: {out.get('fp32_top1_margin_median')} (random weights: "
+          "near-ties, which any rounding flips)")
+    return out
+
+
+def variant_worker(mode: str, size: str, tokens: int, rounds: int, shared_dir: str) -> int:
+    """One variant in this process: timings, then agreement against fp32's saved tokens and logits."""
+    model, processor = random_blip(size)  # type: ignore[arg-type]
+    model, applied = quantize(model.eval(), mode)
+    c = Captioner.from_loaded(model, processor, device="cpu", max_new_tokens=tokens)
+    c.min_new_tokens = tokens
+    for n in (1, 2):
+        timed(c, frames(n, seed=70 + n))  # warm-up per shape
+    wall: dict[int, list[float]] = {1: [], 2: []}
+    for r in range(rounds):
+        for n in (1, 2):
+            wall[n].append(timed(c, frames(n, seed=300 + 10 * r + n))[0])
+    figures: dict[str, object] = {"applied": applied, "variant_frame_s": round(statistics.median(wall[1]), 4),
+                                  "variant_frame_and_crop_s": round(statistics.median(wall[2]), 4)}
+    images = frames(8, seed=500)
+    ids = c._forward(c.preprocess(images))
+    saved = Path(shared_dir) / "fp32.pt"
+    with torch.inference_mode():
+        reference_ids = torch.load(saved) if saved.exists() else ids
+        logits = c.model(pixel_values=c.preprocess(images)["pixel_values"], input_ids=reference_ids[:, :-1]).logits
+        logits = logits.float()
+    if mode == "none":
+        torch.save(ids, saved)
+        torch.save(logits, Path(shared_dir) / "fp32_logits.pt")
+        top2 = logits.topk(2, dim=-1).values
+        figures["variant_top1_margin_median"] = round(float((top2[..., 0] - top2[..., 1]).median()), 4)
+    else:
+        reference_logits = torch.load(Path(shared_dir) / "fp32_logits.pt")
+        same = reference_ids[:, 1:] == ids[:, 1:]  # position 0 is BLIP's [DEC] start token
+        flips = [int(row.logical_not().nonzero()[0]) if not bool(row.all()) else row.numel() for row in same]
+        figures.update({
+            "variant_token_agreement": round(float(same.float().mean()), 4),
+            "variant_first_divergence_median": statistics.median(flips),
+            "variant_teacher_forced_agreement": round(float((logits.argmax(-1) == reference_logits.argmax(-1))
+                                                            .float().mean()), 4),
+            "variant_logit_cosine": round(float(torch.nn.functional.cosine_similarity(
+                logits, reference_logits, dim=-1).mean()), 5),
+        })
+    alone = torch.cat([c._forward(c.preprocess([im])) for im in images])
+    figures["variant_alone_vs_batched_token_agreement"] = round(float((alone[:, 1:] == ids[:, 1:]).float().mean()), 4)
+    figures["agreement_images"] = len(images)
     print(json.dumps(figures), flush=True)
     return 0
 
@@ -175,7 +274,7 @@ def _vm_hwm_mb(pid: int) -> float:
 
 
 def measure_service(
-    size: str, tokens: int, device: str, threads: int = 0, timeout_s: float = 420.0
+    size: str, tokens: int, device: str, threads: int = 0, timeout_s: float = 420.0, quantize: str = "int8"
 ) -> dict[str, object]:
     """Peak RSS of a real `sayso serve perception` process captioning over zenoh."""
     import logging
@@ -192,7 +291,7 @@ def measure_service(
         endpoint, http_port = f"tcp/127.0.0.1:{free_port()}", free_port()
         env = {k: v for k, v in os.environ.items() if not k.startswith("SAYSO_")}
         env.update({"SAYSO_CAPTIONER": tmp, "SAYSO_DEVICE": device, "SAYSO_CAPTION_MAX_TOKENS": str(tokens),
-                    "SAYSO_CAPTION_THREADS": str(threads),
+                    "SAYSO_CAPTION_THREADS": str(threads), "SAYSO_CAPTION_QUANTIZE": quantize,
                     "SAYSO_ZENOH_MODE": "peer", "SAYSO_ZENOH_LISTEN": endpoint, "HF_HUB_OFFLINE": "1",
                     "SAYSO_LOG_LEVEL": "WARNING"})
         proc = subprocess.Popen(

@@ -39,6 +39,43 @@ class CaptionerState(StrEnum):
     FAILED = "failed"
 
 
+def native_bf16() -> bool:
+    """The CPU computes bf16 in hardware (AVX512-BF16 or AMX); elsewhere bf16 is emulated and slow."""
+    cpu = torch.cpu
+    return bool(getattr(cpu, "_is_avx512_bf16_supported", lambda: False)()
+                or getattr(cpu, "_is_amx_tile_supported", lambda: False)())
+
+
+class Bf16Vision(torch.nn.Module):
+    """BLIP's vision encoder in bf16 behind an fp32 face: pixels in, fp32 hidden states out. Its
+    577-token attention and MLPs are large matrix products, which AMX / AVX512-BF16 run ≈ 2× faster
+    than fp32 and faster than dynamic int8 (whose activations are re-quantised on every call)."""
+
+    def __init__(self, vision: Any) -> None:
+        super().__init__()
+        self.vision = vision.to(torch.bfloat16)
+        self.config = vision.config
+
+    def forward(self, pixel_values: torch.Tensor, **kwargs: Any) -> Any:
+        out = self.vision(pixel_values=pixel_values.to(torch.bfloat16), **kwargs)
+        for name in ("last_hidden_state", "pooler_output"):
+            if getattr(out, name, None) is not None:
+                setattr(out, name, getattr(out, name).float())
+        return out
+
+
+def quantize(model: Any, mode: str) -> tuple[Any, str]:
+    """BLIP for a CPU: `int8` (every linear layer int8), `int8-bf16` (the decoder int8, the vision
+    encoder bf16 where the CPU has native bf16, else int8 too) or `none`. Returns (model, what was done)."""
+    if mode == "none":
+        return model, "none"
+    if mode == "int8-bf16" and native_bf16():
+        model.text_decoder = quantize_int8(model.text_decoder)
+        model.vision_model = Bf16Vision(model.vision_model)
+        return model, "int8-bf16"
+    return quantize_int8(model), "int8"
+
+
 def quantize_int8(model: Any) -> Any:
     """Dynamic int8 quantisation of every `nn.Linear` (weights int8, activations quantised per batch):
     on a CPU BLIP-base's vision encoder and decoder are matrix products over these layers, and the
@@ -95,7 +132,7 @@ class Captioner:
     ) -> None:
         self.configured = source
         self.source = resolve_source(source, models_dir)  # a pulled copy in SAYSO_MODELS_DIR wins
-        self.quantize = quantize  # "int8": dynamic int8 linear layers on a CPU; "none"
+        self.quantize = quantize  # CPU only: "int8", "int8-bf16" or "none" (after load: what was applied)
         self.requested_device = device
         self.device = "cpu"
         self.device_warning: str | None = None
@@ -166,11 +203,11 @@ class Captioner:
             model = model.to(self.device)
         except Exception as exc:  # e.g. CUDA out of memory: not a missing-weights problem
             raise DeviceError(f"{type(exc).__name__}: {_short(exc)}") from exc
-        if self.quantize == "int8" and self.device == "cpu":
-            model = quantize_int8(model.eval())
+        if self.device == "cpu":
+            model, self.quantize = quantize(model.eval(), self.quantize)
         self._adopt(model, processor)
-        log.info("captioner %s loaded on %s%s", self.configured, self.device,
-                 " (int8 linear layers)" if self.quantize == "int8" and self.device == "cpu" else "")
+        log.info("captioner %s loaded on %s (quantisation: %s)", self.configured, self.device,
+                 self.quantize if self.device == "cpu" else "none")
 
     def _adopt(self, model: Any, processor: Any) -> None:
         self.model = model.eval()
@@ -234,7 +271,8 @@ class Captioner:
 
     def preprocess(self, images: Sequence[Image.Image]) -> dict[str, torch.Tensor]:
         inputs = self.processor(images=[im.convert("RGB") for im in images], return_tensors="pt")
-        return {"pixel_values": inputs["pixel_values"].to(self.device, dtype=self.model.dtype)}
+        dtype = torch.float16 if self.device == "cuda" else torch.float32  # a bf16 encoder casts for itself
+        return {"pixel_values": inputs["pixel_values"].to(self.device, dtype=dtype)}
 
     def _forward(self, inputs: dict[str, torch.Tensor]) -> torch.Tensor:
         with torch.inference_mode():

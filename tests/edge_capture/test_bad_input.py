@@ -83,6 +83,8 @@ FIELD_CASES: list[tuple[str, dict[str, Any], int, str]] = [
     ("location-type-bad", {"location_type": "kitchen;drop table"}, 400, "location_type"),
     ("people-negative", {"people_count": "-3"}, 400, "people_count"),
     ("people-not-int", {"people_count": "many"}, 422, "people_count"),
+    ("people-empty", {"people_count": ""}, 400, "people_count"),  # would silently have been 0
+    ("vulnerable-empty", {"vulnerable_present": ""}, 400, "vulnerable_present"),
     ("vulnerable-not-bool", {"vulnerable_present": "perhaps"}, 422, "vulnerable_present"),
     ("captured-at-garbage", {"captured_at": "yesterday"}, 400, "captured_at"),  # a string, not RFC 3339
     ("captured-at-naive", {"captured_at": "2026-05-01T12:00:00"}, 400, "captured_at"),

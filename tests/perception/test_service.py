@@ -12,7 +12,7 @@ import httpx
 import pytest
 
 from services.perception.batcher import DynamicBatcher
-from services.perception.captioner import Captioner
+from services.perception.captioner import Captioner, native_bf16
 from services.perception.crop import adds_content, salient_crop
 from services.perception.service import PerceptionComponent, create_component
 from services.perception.worker import PerceptionWorker, decode_image
@@ -231,8 +231,10 @@ async def test_readyz_is_ready_with_a_model(start: Start, tiny_captioner_dir: Pa
         status = (await client.get("/v1/perception/status")).json()
         metrics_text = (await client.get("/metrics")).text
     assert body["status"] == "ready" and body["degraded"] == []
+    quantize = status["captioner"].pop("quantize")
     assert status["captioner"] == {"source": str(tiny_captioner_dir), "state": "ready", "device": "cpu",
-                                   "max_new_tokens": 30, "problem": None, "quantize": "int8"}
+                                   "max_new_tokens": 30, "problem": None}
+    assert quantize == ("int8-bf16" if native_bf16() else "int8")  # SAYSO_CAPTION_QUANTIZE's default, as applied
     assert status["batching"]["max_batch"] == 8
     assert 'sayso_model_ready{model="captioner"} 1.0' in metrics_text
 

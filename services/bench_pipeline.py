@@ -3,10 +3,11 @@
 For each model size (tiny, and BLIP-base / ResNet-18-size random weights: the same FLOPs as the real
 models), it starts `sayso up` as its own process with those models, waits until both models are
 loaded, submits the bundled example images over HTTP with `?wait=true` (captioning runs: no caption is
-supplied), and reads the per-stage breakdown of Eq. 14 from each decision. It also times submit →
-first decision by polling the observation document (a 202, then `GET` every 10 ms), which is what a
-robot waits for. Then it measures the time to the first alert of a High hazard: from submit until the
-robot's nearby delivery (speech or alarm) is confirmed. Random captioners cannot see a person on the
+supplied), and reads the per-stage breakdown of Eq. 14 from each decision, and submit → first decision
+(the decision's `decided_at` less the submit time, one host and one clock: what a robot waits for;
+`?wait=true` itself returns later, once the decision's deliveries have settled). Then it measures the
+time to the first alert of a High hazard: from submit until the robot's nearby delivery (speech or
+alarm) is confirmed. Random captioners cannot see a person on the
 floor, so that run supplies the caption and says so; its captioning cost is the T_caption measured above.
 
 At BLIP-base size it runs twice in the same call, so the comparison is on the same machine and load:
@@ -27,6 +28,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from datetime import UTC, datetime
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -132,19 +134,20 @@ def run_size(size: str, rounds: int, workdir: Path, label: str | None = None,
             for i in range(rounds):
                 for entry, image in examples:
                     entry = {**entry, "zone": f"{entry['zone']}-{label}-{i}"}  # no cooldown folding
-                    t0 = time.perf_counter()
+                    t0, submitted = time.perf_counter(), datetime.now(UTC)
                     r = client.post("/v1/observations", params={"wait": "true"}, data=_form(entry),
                                     files={"image": (entry["image"], image, "image/jpeg")})
                     wall.append(time.perf_counter() - t0)
                     decision = r.json().get("decision") if r.status_code == 200 else None
                     if decision is None:
                         raise RuntimeError(f"no decision for {entry['image']}: HTTP {r.status_code} {r.text[:300]}")
+                    # ?wait=true returns on the first decision, then waits for its deliveries: the decision's
+                    # own timestamp (same host, same clock) says when the first decision was made.
+                    first.append((datetime.fromisoformat(decision["decided_at"]) - submitted).total_seconds())
                     for s in STAGES:
                         value = decision["latency"].get(s)
                         if value is not None:
                             stages[s].append(float(value))
-                    entry = {**entry, "zone": f"{entry['zone']}-first"}
-                    first.append(first_decision_s(client, _form(entry), entry["image"], image))
             first_alert = _time_to_first_high_alert(client, examples[0][1], label)
             comm_mean, total_mean = _metric_means(client.get("/metrics").text)
     finally:
@@ -167,7 +170,8 @@ def run_size(size: str, rounds: int, workdir: Path, label: str | None = None,
 
 def first_decision_s(client: httpx.Client, form: dict[str, str], name: str, image: bytes,
                      timeout_s: float = 60.0) -> float:
-    """Submit (202) and poll the document until it carries a decision: the robot's wait, in seconds."""
+    """Submit (202) and poll the document every 50 ms until it carries a decision, in seconds. (Polling
+    faster takes the GIL from the captioner in the same process and slows what it measures.)"""
     t0 = time.perf_counter()
     r = client.post("/v1/observations", data=form, files={"image": (name, image, "image/jpeg")})
     if r.status_code != 202:
@@ -176,7 +180,7 @@ def first_decision_s(client: httpx.Client, form: dict[str, str], name: str, imag
     while time.perf_counter() - t0 < timeout_s:
         if client.get(url).json().get("decision") is not None:
             return time.perf_counter() - t0
-        time.sleep(0.01)
+        time.sleep(0.05)
     raise TimeoutError(f"no decision within {timeout_s:.0f} s")
 
 

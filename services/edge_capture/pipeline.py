@@ -1,6 +1,6 @@
 """From a normalised frame to a published observation: Grad-CAM, the document, the hand-off.
 
-`accept` runs Grad-CAM (≈ 0.1 s with ResNet-18) and records the document; the bus hand-off runs
+`accept` runs Grad-CAM (≈ 45 ms with EfficientNet-Lite0) and records the document; the bus hand-off runs
 in the background so the caller (a 202, a patrol loop) never waits for an acknowledgement. The
 hand-off keeps retrying until perception acknowledges, saying so in the document, and gives up
 (status `failed`) only after SAYSO_EDGE_HANDOFF_S. The number of observations waiting for an

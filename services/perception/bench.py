@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import asyncio
-import copy
 import io
 import json
 import os
@@ -117,7 +116,8 @@ def main(argv: list[str]) -> int:
     figures: dict[str, object] = {}
     if args.compare and device == "cpu":
         figures.update(compare_int8(args.size, args.tokens, rounds=1 if args.quick else 3))
-    timed_model, applied = quantize(copy.deepcopy(model), args.quantize) if device == "cpu" else (model, "none")
+    # Quantised in place: the comparison above ran in processes of its own, so fp32 need not stay.
+    timed_model, applied = quantize(model, args.quantize) if device == "cpu" else (model, "none")
     captioner = Captioner.from_loaded(timed_model, processor, device=device, max_new_tokens=args.tokens)
     captioner.min_new_tokens = args.tokens  # exactly N tokens per caption, whatever the weights say
 

@@ -45,11 +45,12 @@ class Scenes:
     """Scenes the test's bus client acknowledges, by observation id."""
 
     def __init__(self, bus: Bus) -> None:
-        self.by_id: dict[str, Scene] = {}
+        self.by_id: dict[str, Scene] = {}  # the first scene of each observation (revision 0)
+        self.updates: dict[str, Scene] = {}  # a revision 1 (the crop's caption), when perception sent one
         self.arrived = asyncio.Event()
 
         async def on_scene(scene: Scene, _key: str) -> None:
-            self.by_id[scene.observation_id] = scene
+            (self.updates if scene.revision else self.by_id).setdefault(scene.observation_id, scene)
             self.arrived.set()
 
         bus.serve(all_robots(Topic.SCENE), Scene, on_scene)
@@ -116,8 +117,9 @@ async def test_submitted_image_becomes_a_scene_with_captions_heatmap_and_timings
     summary = scene.heatmap_summary
     assert summary is not None and summary.peak and 0 <= summary.salient_share <= 1
     assert summary.top_labels, "the edge's classifier labels travel with the scene"
-    # ψ(H, X): a region caption exactly when the heatmap's box leaves something to crop.
-    assert (scene.region_caption is not None) == (crop_box_px(WIDTH, HEIGHT, summary.box) is not None)
+    # The first decision waits for the frame only; ψ(H, X) follows as revision 1 when it adds words.
+    assert scene.revision == 0 and scene.region_caption is None
+    has_crop = crop_box_px(WIDTH, HEIGHT, summary.box) is not None
     latency = scene.latency
     assert latency.camera_s is not None and latency.heatmap_s is not None and latency.caption_s is not None
     assert 0 < latency.heatmap_s < 30 and 0 < latency.caption_s < 30
@@ -137,8 +139,20 @@ async def test_submitted_image_becomes_a_scene_with_captions_heatmap_and_timings
             return bool(doc["scene"]["caption"] == scene.caption and doc["status"] == "perceived")
 
         await eventually(perceived, 20, "the edge's document to show the caption")
+
+        async def region_decided() -> bool:  # a crop: its caption was sent as an update, or added nothing
+            text = (await client.get(f"{perception.base_url}/metrics")).text
+            return any(line.startswith("sayso_perception_region_total{") and not line.endswith(" 0.0")
+                       for line in text.splitlines())
+
+        if has_crop:
+            await eventually(region_decided, 20, "the crop's caption to be sent or found to add nothing")
         status = (await client.get(f"{perception.base_url}/v1/perception/status")).json()
     assert status["observations"]["published"] >= 2 and status["captioner"]["state"] == "ready"
+    update = reasoner_side.updates.get(observation_id)
+    assert status["observations"]["region_updates"] == (1 if update is not None else 0)
+    if update is not None:
+        assert update.caption == scene.caption and update.region_caption and has_crop
 
 
 async def test_perception_without_weights_is_degraded_not_down(
@@ -166,11 +180,11 @@ async def test_perception_without_weights_is_degraded_not_down(
         scene = await reasoner_side.wait_for(captioned)
         assert scene.caption_source == "client" and scene.caption == "a person lying on the corridor floor"
 
-        async def counted() -> bool:
-            text = (await client.get("/metrics")).text
-            return 'sayso_perception_dropped_total{reason="model_unavailable"} 1.0' in text
-
-        await eventually(counted, 20, "the uncaptioned observation to be counted")
-        assert uncaptioned not in reasoner_side.by_id  # no scene with an empty caption, ever
+        # No model and no caption: answered at once with caption_error (the reasoner decides on hints).
+        answered = await reasoner_side.wait_for(uncaptioned, timeout=20)
+        assert answered.caption == "" and answered.caption_source == "none"
+        assert answered.caption_error is not None and "no captioner is loaded" in answered.caption_error
+        text = (await client.get("/metrics")).text
+        assert 'sayso_perception_no_caption_total{reason="captioner_unavailable"} 1.0' in text
         assert 'sayso_model_ready{model="captioner"} 0.0' in (await client.get("/metrics")).text
     assert perception.proc.poll() is None  # still up: no crash loop

@@ -29,9 +29,9 @@ def test_demo_offline_prints_a_few_lines_about_missing_weights(tmp_path: Path) -
     text = out.stdout + out.stderr
     assert out.returncode == 0, text[-3000:]
     assert "Retrying" not in text and "MaxRetryError" not in text  # no huggingface_hub retry storm
-    about = [line for line in text.splitlines()
-             if any(w in line for w in ("Hugging Face", "weights", "not on this machine", "local files only"))]
-    assert 1 <= len(about) <= 3, about
+    about = [line for line in text.splitlines() if not line.startswith("Loading weights")  # a load that worked
+             and any(w in line for w in ("Hugging Face", "weights", "not on this machine", "local files only"))]
+    assert 1 <= len(about) <= 3, "\n".join(about)
     assert all("sayso models pull" in line or "what to run" in line or "captions are supplied" in line
                or "SAYSO_CAPTIONER" in line for line in about), about
     assert "captions are supplied" in out.stdout

@@ -9,9 +9,9 @@ raises: on failure the captioner records one sentence saying what is missing and
 from __future__ import annotations
 
 import logging
-import os
 import threading
 import time
+import warnings
 from collections.abc import Sequence
 from enum import StrEnum
 from pathlib import Path
@@ -21,6 +21,7 @@ import torch
 from PIL import Image
 
 from shared import metrics
+from shared.hf import HUB, PULL_HINT, hub_offline, local_files_only, looks_like_path, resolve_source
 
 log = logging.getLogger("sayso.perception.captioner")
 
@@ -38,14 +39,53 @@ class CaptionerState(StrEnum):
     FAILED = "failed"
 
 
-def hub_offline() -> bool:
-    """HF_HUB_OFFLINE as huggingface_hub reads it (1/true/yes/on)."""
-    return os.environ.get("HF_HUB_OFFLINE", "").strip().lower() in ("1", "true", "yes", "on")
+def native_bf16() -> bool:
+    """The CPU computes bf16 in hardware (AVX512-BF16 or AMX); elsewhere bf16 is emulated and slow."""
+    cpu = torch.cpu
+    return bool(getattr(cpu, "_is_avx512_bf16_supported", lambda: False)()
+                or getattr(cpu, "_is_amx_tile_supported", lambda: False)())
 
 
-def looks_like_path(source: str) -> bool:
-    """A local path rather than a hub id such as `Salesforce/blip-image-captioning-base`."""
-    return source.startswith(("/", ".", "~")) or "\\" in source or source.count("/") > 1
+class Bf16Vision(torch.nn.Module):
+    """BLIP's vision encoder in bf16 behind an fp32 face: pixels in, fp32 hidden states out. Its
+    577-token attention and MLPs are large matrix products, which AMX / AVX512-BF16 run ≈ 2× faster
+    than fp32 and faster than dynamic int8 (whose activations are re-quantised on every call)."""
+
+    def __init__(self, vision: Any) -> None:
+        super().__init__()
+        self.vision = vision.to(torch.bfloat16)
+        self.config = vision.config
+
+    def forward(self, pixel_values: torch.Tensor, **kwargs: Any) -> Any:
+        out = self.vision(pixel_values=pixel_values.to(torch.bfloat16), **kwargs)
+        for name in ("last_hidden_state", "pooler_output"):
+            if getattr(out, name, None) is not None:
+                setattr(out, name, getattr(out, name).float())
+        return out
+
+
+def quantize(model: Any, mode: str) -> tuple[Any, str]:
+    """BLIP for a CPU: `int8` (every linear layer int8), `int8-bf16` (the decoder int8, the vision
+    encoder bf16 where the CPU has native bf16, else int8 too) or `none`. Returns (model, what was done)."""
+    if mode == "none":
+        return model, "none"
+    if mode == "int8-bf16" and native_bf16():
+        model.text_decoder = quantize_int8(model.text_decoder)
+        model.vision_model = Bf16Vision(model.vision_model)
+        return model, "int8-bf16"
+    return quantize_int8(model), "int8"
+
+
+def quantize_int8(model: Any) -> Any:
+    """Dynamic int8 quantisation of every `nn.Linear` (weights int8, activations quantised per batch):
+    on a CPU BLIP-base's vision encoder and decoder are matrix products over these layers, and the
+    decoder is bound by reading its weights once per token, which int8 makes 4× smaller. Measured in
+    docs/perception.md (speed, and token agreement with fp32)."""
+    from torch.ao.quantization import quantize_dynamic
+
+    with warnings.catch_warnings():  # torch points eager-mode users to torchao; the API still works
+        warnings.simplefilter("ignore")
+        return quantize_dynamic(model, {torch.nn.Linear}, dtype=torch.qint8)
 
 
 def resolve_device(requested: str) -> tuple[str, str | None]:
@@ -86,8 +126,13 @@ class Captioner:
     """Captions PIL images with a BLIP captioning model; thread-compatible, not thread-safe
     (the batcher calls it from one worker thread)."""
 
-    def __init__(self, source: str, *, device: str = "auto", max_new_tokens: int = 30) -> None:
-        self.source = source
+    def __init__(
+        self, source: str, *, device: str = "auto", max_new_tokens: int = 30, quantize: str = "none",
+        models_dir: Path | None = None,
+    ) -> None:
+        self.configured = source
+        self.source = resolve_source(source, models_dir)  # a pulled copy in SAYSO_MODELS_DIR wins
+        self.quantize = quantize  # CPU only: "int8", "int8-bf16" or "none" (after load: what was applied)
         self.requested_device = device
         self.device = "cpu"
         self.device_warning: str | None = None
@@ -150,7 +195,7 @@ class Captioner:
         self.device, self.device_warning = resolve_device(self.requested_device)
         # fp16 halves memory and time on a GPU; CPUs stay in fp32 (fp16 matmuls are slow there).
         dtype = torch.float16 if self.device == "cuda" else torch.float32
-        offline = hub_offline() or local.exists()
+        offline = local_files_only(self.source)  # a local dir, HF_HUB_OFFLINE, or the hub probe failed
         with MODEL_LOAD_LOCK:  # transformers' meta-device init is process-global (see shared/hf.py)
             processor = BlipProcessor.from_pretrained(where, local_files_only=offline)
             model: Any = BlipForConditionalGeneration.from_pretrained(where, local_files_only=offline, dtype=dtype)
@@ -158,8 +203,11 @@ class Captioner:
             model = model.to(self.device)
         except Exception as exc:  # e.g. CUDA out of memory: not a missing-weights problem
             raise DeviceError(f"{type(exc).__name__}: {_short(exc)}") from exc
+        if self.device == "cpu":
+            model, self.quantize = quantize(model.eval(), self.quantize)
         self._adopt(model, processor)
-        log.info("captioner %s loaded on %s", self.source, self.device)
+        log.info("captioner %s loaded on %s (quantisation: %s)", self.configured, self.device,
+                 self.quantize if self.device == "cpu" else "none")
 
     def _adopt(self, model: Any, processor: Any) -> None:
         self.model = model.eval()
@@ -191,7 +239,12 @@ class Captioner:
         if hub_offline():
             return (
                 f"captioner {self.source!r} is not in the local Hugging Face cache and HF_HUB_OFFLINE is set: "
-                f"download it once where the hub is reachable, or {fix}"
+                f"to get it {PULL_HINT}; or {fix}"
+            )
+        if HUB.reason is not None:  # the start-up probe found no hub: loaded from local files only
+            return (
+                f"captioner {self.source!r} is not on this machine and {HUB.reason}: to get it {PULL_HINT}; "
+                f"or {fix}"
             )
         return (
             f"captioner {self.source!r} could not be fetched from the Hugging Face hub ({_short(exc)}): "
@@ -218,7 +271,8 @@ class Captioner:
 
     def preprocess(self, images: Sequence[Image.Image]) -> dict[str, torch.Tensor]:
         inputs = self.processor(images=[im.convert("RGB") for im in images], return_tensors="pt")
-        return {"pixel_values": inputs["pixel_values"].to(self.device, dtype=self.model.dtype)}
+        dtype = torch.float16 if self.device == "cuda" else torch.float32  # a bf16 encoder casts for itself
+        return {"pixel_values": inputs["pixel_values"].to(self.device, dtype=dtype)}
 
     def _forward(self, inputs: dict[str, torch.Tensor]) -> torch.Tensor:
         with torch.inference_mode():

@@ -1,4 +1,5 @@
-"""`sayso eval FILE.jsonl [--reasoner NAME] [--out FILE]`: score a reasoner on scenarios.
+"""`sayso eval FILE.jsonl [--reasoner NAME ...] [--out FILE] [--report DIR] [--pipeline]`: score
+reasoners on scenarios.
 
 Runs the real reasoner (the same `Engine` the service uses) and the real policy
 (`shared.decide.make_decision`) on every scenario, prints one line per scenario, and ends with one
@@ -7,7 +8,12 @@ coordination (ε_coord), latency_compliance (ε_lat), epsilon (Eq. 6, equal weig
 alarm_violations, under_escalations, over_escalations, false_alarms, errors, reasoner, and
 llm_failures (scenarios where the LLM was asked and failed, so a local reasoner answered: with
 `--reasoner llm` against a dead endpoint that is every row, and the scores are the local reasoner's).
-`--out` writes one JSON row per scenario. A bad file is a clear error and exit status 2.
+
+Several `--reasoner` values score each on the same rows: the JSON line's top level is the first
+one's object (as with one) and `reasoners` holds one object per reasoner, in the order given.
+`--pipeline` sends the rows through a real `sayso up` instead (`pipeline.py`), so every term of
+Eq. 14 is measured. `--out` writes one JSON row per scenario and reasoner; `--report DIR` writes
+the HTML report (`report.py`). A bad file or option is a clear error and exit status 2.
 """
 
 from __future__ import annotations
@@ -19,85 +25,20 @@ import sys
 import time
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Annotated, Any
-
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from typing import Any
 
 from services.reasoner.engine import MODES, ConfigError, Engine, Verdict, default_mode
-from services.reasoner.evaluation.quality import describe, message_quality
-from services.reasoner.evaluation.scoring import Score, score
+from services.reasoner.evaluation.quality import describe
+from services.reasoner.evaluation.results import Row, Run, decision_row, error_row, summarise
+from services.reasoner.evaluation.scenarios import EvalError, Expected, ScenarioRow, load_scenarios
 from services.reasoner.scene import SceneInput
 from services.reasoner.worker import delivery_margin_s
-from shared.contracts import AssessmentEvent, Context, Latency, LocationType, known_hazards
+from shared.contracts import AssessmentEvent, Latency
 from shared.decide import make_decision
-from shared.ids import SafeId
 from shared.policy import Level
 from shared.settings import Settings
 
-
-class EvalError(Exception):
-    """A problem with the command line or the scenario file; the message says what to fix."""
-
-
-class Expected(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    hazard: Annotated[list[str], Field(min_length=1)]
-    criticality: Annotated[list[Level], Field(min_length=1)]
-
-    @field_validator("hazard")
-    @classmethod
-    def _known(cls, value: list[str]) -> list[str]:
-        unknown = sorted(set(value) - known_hazards())
-        if unknown:
-            raise ValueError(f"unknown hazard(s) {unknown}; expected from {sorted(known_hazards())}")
-        return value
-
-
-class ScenarioRow(BaseModel):
-    model_config = ConfigDict(extra="ignore")
-    id: Annotated[str, Field(min_length=1, max_length=200)]
-    caption: Annotated[str, Field(min_length=1, max_length=2000)]
-    location_type: LocationType
-    zone: SafeId = "eval"
-    people_count: Annotated[int, Field(ge=0, le=100_000)] = 0
-    vulnerable_present: bool = False
-    expected: Expected
-
-    def context(self) -> Context:
-        return Context(location_type=self.location_type, zone=self.zone, people_count=self.people_count,
-                       vulnerable_present=self.vulnerable_present)
-
-
-def load_scenarios(path: Path) -> list[ScenarioRow]:
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except FileNotFoundError:
-        raise EvalError(f"{path}: no such file; give a JSONL scenario file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise EvalError(f"{path}: cannot read it as UTF-8 text ({exc})") from None
-    rows: list[ScenarioRow] = []
-    seen: set[str] = set()
-    for number, line in enumerate(lines, 1):
-        if not line.strip():
-            continue
-        try:
-            doc = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise EvalError(f"{path}:{number}: not valid JSON ({exc.msg}); write one JSON object per line") from None
-        if not isinstance(doc, dict):
-            raise EvalError(f"{path}:{number}: each line must be a JSON object, got {type(doc).__name__}")
-        try:
-            row = ScenarioRow.model_validate(doc)
-        except ValidationError as exc:
-            problems = "; ".join(f"{'.'.join(str(x) for x in e['loc'])}: {e['msg']}" for e in exc.errors())
-            raise EvalError(f"{path}:{number}: {problems}") from None
-        if row.id in seen:
-            raise EvalError(f"{path}:{number}: duplicate id {row.id!r}; ids must be unique")
-        seen.add(row.id)
-        rows.append(row)
-    if not rows:
-        raise EvalError(f"{path}: no scenarios in the file")
-    return rows
+__all__ = ["EvalError", "Expected", "ScenarioRow", "load_scenarios", "main", "run_eval"]
 
 
 def count_change(changes: dict[str, int], verdict: Verdict, final: Level) -> None:
@@ -117,19 +58,21 @@ def count_change(changes: dict[str, int], verdict: Verdict, final: Level) -> Non
         changes["refused"] += 1
 
 
-def _mean(values: list[float]) -> float:
-    return round(sum(values) / len(values), 4) if values else 0.0
+def print_row(row: Row) -> None:
+    """One line per scenario as it is scored."""
+    if "error" in row:
+        print(f"{row['id']:>8}  ERROR {row['error']}")
+        return
+    expected = row["expected"]
+    mark = "ok " if row["hazard_ok"] and row["criticality_ok"] else "MISS"
+    print(f"{row['id']:>8} {mark} {row['hazard']:>15} {row['criticality']:>6} "
+          f"(expected {'/'.join(expected['hazard'])} {'/'.join(expected['criticality'])})  {row['caption'][:60]}")
 
 
-Rows = list[dict[str, Any]]
-
-
-async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> tuple[dict[str, Any], Rows]:
+async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> tuple[dict[str, Any], list[Row]]:
+    """Every scenario through the engine and the policy, in process: the summary and the rows."""
     budget = t_max_s - delivery_margin_s(t_max_s)
-    scores: list[Score] = []
-    quality_rows: list[tuple[Level, str]] = []
-    out_rows: list[dict[str, Any]] = []
-    errors = 0
+    out_rows: list[Row] = []
     llm_failures = 0
     changes = {"asked": 0, "raised": 0, "lowered": 0, "kept": 0, "refused": 0}
     for row in rows:
@@ -144,66 +87,77 @@ async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> t
             llm_failures += verdict.llm_error is not None
             count_change(changes, verdict, decision.criticality)
         except Exception as exc:  # a reasoner that cannot decide is scored, not fatal
-            errors += 1
-            out_rows.append({"id": row.id, "error": f"{type(exc).__name__}: {exc}"})
-            print(f"{row.id:>8}  ERROR {type(exc).__name__}: {exc}")
+            out_rows.append(error_row(row, engine.mode, f"{type(exc).__name__}: {exc}"))
+            print_row(out_rows[-1])
             continue
-        s = score(decision, row.expected.hazard, row.expected.criticality, t_max_s)
-        if decision.hazard_detected:
-            quality_rows.append((decision.criticality, decision.message))
-        scores.append(s)
-        mark = "ok " if s.hazard_ok and s.criticality_ok else "MISS"
-        print(f"{row.id:>8} {mark} {decision.hazard:>15} {decision.criticality.value:>6} "
-              f"(expected {'/'.join(row.expected.hazard)} {'/'.join(x.value for x in row.expected.criticality)})"
-              f"  {row.caption[:60]}")
-        out_rows.append({
-            "id": row.id, "caption": row.caption, "expected": row.expected.model_dump(mode="json"),
-            "hazard": decision.hazard, "criticality": decision.criticality.value,
-            "risk_score": decision.risk_score, "alarm": decision.alarm,
-            "recipients": [r.value for r in decision.recipients], "message": decision.message,
-            "source": decision.source.value, "rationale": decision.rationale,
-            "latency_s": decision.latency.total_s, "llm_error": verdict.llm_error,
-            **{k: v for k, v in vars(s).items()},
-        })
-    n = len(rows)
-
-    def share(flag: str) -> float:
-        return round(sum(getattr(s, flag) for s in scores) / n, 4)
-
-    lat = round(sum(s.latency for s in scores) / n, 4)
-    epsilon = round(0.25 * (share("hazard_ok") + share("message_ok") + share("coordination_ok") + lat), 4)
-    summary: dict[str, Any] = {
-        "n": n,
-        "hazard_accuracy": share("hazard_ok"),
-        "criticality_accuracy": share("criticality_ok"),
-        "message_alignment": share("message_ok"),
-        "coordination": share("coordination_ok"),
-        "latency_compliance": lat,
-        "epsilon": epsilon,
-        "alarm_violations": sum(s.alarm_violation for s in scores),
-        "under_escalations": sum(s.under_escalation for s in scores),
-        "over_escalations": sum(s.over_escalation for s in scores),
-        "false_alarms": sum(s.false_alarm for s in scores),
-        "errors": errors,
-        "reasoner": engine.mode,
-        "llm_failures": llm_failures,
-        # how often the LLM was asked, and what it did to the level against the local triage:
-        # raised / lowered (the final level moved), kept (it agreed), refused (it proposed another
-        # level and the guard or hybrid's gate kept the triage)
-        "llm_changes": changes,
-        "message_quality": message_quality(quality_rows),
-        "mean_latency_ms": round(1000 * _mean([r["latency_s"] or 0.0 for r in out_rows if "latency_s" in r]), 3),
-    }
+        out_rows.append(decision_row(row, decision, engine.mode, t_max_s, verdict.llm_error))
+        print_row(out_rows[-1])
+    # llm_changes: how often the LLM was asked, and what it did to the level against the local triage:
+    # raised / lowered (the final level moved), kept (it agreed), refused (it proposed another level
+    # and the guard or hybrid's gate kept the triage)
+    summary = summarise(out_rows, engine.mode, llm_failures=llm_failures, llm_changes=changes, pipeline=False)
     return summary, out_rows
 
 
 def make_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="sayso eval", description="Score a reasoner on a JSONL scenario file.")
-    p.add_argument("file", type=Path, help="scenario file, one JSON object per line")
-    p.add_argument("--reasoner", choices=MODES, default=None,
-                   help="default: SAYSO_REASONER, else hybrid with an LLM configured, else rules")
+    p = argparse.ArgumentParser(prog="sayso eval", description="Score reasoners on a JSONL scenario file.")
+    p.add_argument("file", type=Path, nargs="?", help="scenario file, one JSON object per line")
+    p.add_argument("--reasoner", nargs="+", default=None, metavar="NAME",
+                   help=f"one or more of {', '.join(MODES)}, each scored on the same rows (default: "
+                        "SAYSO_REASONER, else hybrid with an LLM configured, else rules)")
     p.add_argument("--out", type=Path, default=None, help="write per-scenario rows here (JSONL)")
+    p.add_argument("--report", type=Path, default=None, metavar="DIR",
+                   help="write DIR/index.html, one self-contained page, and the PNG figures it shows "
+                        "(needs matplotlib: pip install 'sayso[report]')")
+    p.add_argument("--pipeline", action="store_true",
+                   help="send the rows through a real `sayso up` (captions supplied), measuring every stage of "
+                        "Eq. 14 (T_camera, T_heatmap, T_caption, T_llm, T_comm) instead of the reasoner alone")
     return p
+
+
+def load_engine(engine: Engine) -> str | None:
+    """Load what the engine scores with, as served; a sentence when the reasoner cannot run at all."""
+    if engine.uses_semantic:
+        started = time.perf_counter()
+        engine.semantic.load()
+        if not engine.semantic.ready:
+            return engine.semantic.status()
+        print(f"semantic model loaded in {time.perf_counter() - started:.1f} s", file=sys.stderr)
+    elif engine.uses_backstop:  # the default reasoner's backstop: scored as served once loaded
+        engine.semantic.load()
+        if not engine.semantic.ready:
+            print(f"sayso eval: semantic backstop not loaded ({engine.semantic.status()}); rules alone",
+                  file=sys.stderr)
+    return None
+
+
+def evaluate_in_process(rows: list[ScenarioRow], engine: Engine, settings: Settings) -> Run:
+    async def go() -> tuple[dict[str, Any], list[Row]]:
+        try:
+            await engine.start()  # a local GGUF model loads before scoring, as served
+            return await run_eval(rows, engine, settings.t_max_s)
+        finally:
+            await engine.aclose()
+
+    summary, out_rows = asyncio.run(go())
+    return Run(engine.mode, summary, out_rows)
+
+
+def choose_modes(args: argparse.Namespace, settings: Settings) -> list[str]:
+    """The reasoners to score, in the order given. `--reasoner NAME FILE` (the file after one name, as
+    before several were allowed) still works: a last value that is no reasoner is the file."""
+    modes: list[str] = list(args.reasoner or [default_mode(settings)])
+    if args.file is None and args.reasoner and modes[-1] not in MODES:
+        args.file = Path(modes.pop())
+    if args.file is None:
+        raise EvalError("give a scenario file: sayso eval FILE.jsonl [--reasoner NAME ...]")
+    unknown = [m for m in modes if m not in MODES]
+    if unknown or not modes:
+        raise EvalError(f"unknown reasoner {' '.join(unknown) or '(none given)'}; choose from {', '.join(MODES)}")
+    repeated = sorted({m for m in modes if modes.count(m) > 1})
+    if repeated:
+        raise EvalError(f"--reasoner {' '.join(repeated)} given more than once; name each reasoner once")
+    return modes
 
 
 def main(argv: list[str]) -> int:
@@ -213,41 +167,55 @@ def main(argv: list[str]) -> int:
     except SystemExit as exc:
         return int(exc.code or 0)
     settings = Settings()
-    mode = args.reasoner or default_mode(settings)
     try:
+        modes = choose_modes(args, settings)
         rows = load_scenarios(args.file)
-        engine = Engine.from_settings(settings, mode)
+        if args.report is not None:
+            from services.reasoner.evaluation.report import prepare_report_dir
+
+            prepare_report_dir(args.report)
+        engines = [Engine.from_settings(settings, mode) for mode in modes]
     except (EvalError, ConfigError) as exc:
         print(f"sayso eval: {exc}", file=sys.stderr)
         return 2
-    if mode == "semantic" or engine.uses_semantic:
-        started = time.perf_counter()
-        engine.semantic.load()
-        if not engine.semantic.ready:
-            print(f"sayso eval: {engine.semantic.status()}", file=sys.stderr)
+    runs: list[Run] = []
+    for engine in engines:
+        print(f"== {engine.mode}{' through sayso up' if args.pipeline else ''}: {len(rows)} scenarios", flush=True)
+        if args.pipeline:
+            from services.reasoner.evaluation.pipeline import PipelineError, evaluate_through_pipeline
+
+            asyncio.run(engine.aclose())  # only its configuration was checked; `sayso up` runs the reasoner
+            try:
+                runs.append(evaluate_through_pipeline(rows, engine.mode, settings, on_row=print_row))
+            except PipelineError as exc:
+                print(f"sayso eval: {exc}", file=sys.stderr)
+                return 1
+            continue
+        problem = load_engine(engine)
+        if problem is not None:
+            print(f"sayso eval: {problem}", file=sys.stderr)
             return 1
-        print(f"semantic model loaded in {time.perf_counter() - started:.1f} s", file=sys.stderr)
-    elif engine.uses_backstop:  # the default reasoner's backstop: scored as served once loaded
-        engine.semantic.load()
-        if not engine.semantic.ready:
-            print(f"sayso eval: semantic backstop not loaded ({engine.semantic.status()}); rules alone",
-                  file=sys.stderr)
-
-    async def go() -> tuple[dict[str, Any], list[dict[str, Any]]]:
-        try:
-            await engine.start()  # a local GGUF model loads before scoring, as served
-            return await run_eval(rows, engine, settings.t_max_s)
-        finally:
-            await engine.aclose()
-
-    summary, out_rows = asyncio.run(go())
+        runs.append(evaluate_in_process(rows, engine, settings))
     if args.out is not None:
         try:
-            args.out.write_text("".join(json.dumps(r, ensure_ascii=False) + "\n" for r in out_rows), encoding="utf-8")
+            args.out.write_text("".join(json.dumps(r, ensure_ascii=False) + "\n" for run in runs for r in run.rows),
+                                encoding="utf-8")
         except OSError as exc:
             print(f"sayso eval: cannot write {args.out} ({exc})", file=sys.stderr)
             return 2
-    for line in describe(summary["message_quality"]):
-        print(line)
-    print(json.dumps(summary), flush=True)
+    for run in runs:
+        for text in describe(run.summary["message_quality"]):
+            print(f"{run.reasoner}: {text}" if len(runs) > 1 else text)
+    line: dict[str, Any] = {**runs[0].summary, "reasoners": [run.summary for run in runs]}
+    if args.report is not None:
+        from services.reasoner.evaluation.report import write_report
+
+        try:
+            page = write_report(args.report, runs, source=args.file, t_max_s=settings.t_max_s)
+        except OSError as exc:
+            print(f"sayso eval: cannot write the report in {args.report} ({exc})", file=sys.stderr)
+            return 2
+        print(f"report: {page}", file=sys.stderr)
+        line["report"] = str(page)
+    print(json.dumps(line), flush=True)
     return 0

@@ -21,6 +21,7 @@ from services.cli import main as cli_main
 from services.reasoner.evaluation.evaluate import main
 from services.reasoner.evaluation.figures.style import LEVELS, STAGES, reasoner_look
 from services.reasoner.evaluation.pipeline import child_env
+from tests.conftest import REPO
 
 DATA = Path(__file__).with_name("data")
 # 60 rows, where baseline both under- and over-escalates (the paper's failure mode) and rules misses a few
@@ -401,3 +402,13 @@ def test_the_old_order_still_works_and_unknown_names_are_refused(tmp_path: Path,
     assert "unknown reasoner oracle; choose from" in capsys.readouterr().err
     assert main(["--reasoner", "baseline"]) == 2
     assert "give a scenario file" in capsys.readouterr().err
+
+
+def test_docs_show_the_figures_of_the_public_scenarios() -> None:
+    """docs/evaluation.md shows every figure the report draws, and each picture is there."""
+    from matplotlib import image
+
+    doc = (REPO / "docs" / "evaluation.md").read_text(encoding="utf-8")
+    for name in (*ALWAYS, "latency"):
+        assert f"](evaluation/{name}.png)" in doc, name
+        assert image.imread(REPO / "docs" / "evaluation" / f"{name}.png").shape[1] >= 600, name

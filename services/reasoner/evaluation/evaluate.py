@@ -29,7 +29,7 @@ from typing import Any
 
 from services.reasoner.engine import MODES, ConfigError, Engine, Verdict, default_mode
 from services.reasoner.evaluation.quality import describe
-from services.reasoner.evaluation.results import Row, Run, decision_row, error_row, summarise
+from services.reasoner.evaluation.results import Row, Run, decision_row, error_row, llm_note, summarise
 from services.reasoner.evaluation.scenarios import EvalError, Expected, ScenarioRow, load_scenarios
 from services.reasoner.scene import SceneInput
 from services.reasoner.worker import delivery_margin_s
@@ -140,7 +140,7 @@ def evaluate_in_process(rows: list[ScenarioRow], engine: Engine, settings: Setti
             await engine.aclose()
 
     summary, out_rows = asyncio.run(go())
-    return Run(engine.mode, summary, out_rows)
+    return Run(engine.mode, summary, out_rows, notes=llm_note(engine.mode, settings))
 
 
 def choose_modes(args: argparse.Namespace, settings: Settings) -> list[str]:

@@ -34,7 +34,7 @@ from typing import Any
 import httpx
 from pydantic import ValidationError
 
-from services.reasoner.evaluation.results import Row, Run, decision_row, error_row, summarise
+from services.reasoner.evaluation.results import Row, Run, decision_row, error_row, llm_note, summarise
 from services.reasoner.evaluation.scenarios import ScenarioRow
 from shared.contracts import Decision, Latency
 from shared.procs import free_port, stop_process
@@ -192,8 +192,9 @@ def evaluate_through_pipeline(rows: list[ScenarioRow], mode: str, settings: Sett
             except ValidationError as exc:
                 out.append(error_row(row, mode, f"the decision document does not validate: {exc}"))
             on_row(out[-1])
-        notes = [*up.notes, f"frames: the {len(frames)} bundled example drawings in turn; captions supplied "
-                            "(captioning skipped); remote and coordination deliveries not configured"]
+        notes = [*up.notes, f"Grad-CAM model {settings.cam_model}; frames: the {len(frames)} bundled example "
+                            "drawings in turn; captions supplied (captioning skipped); remote and coordination "
+                            "deliveries not configured", *llm_note(mode, settings)]
     # The pipeline's decision documents do not say how the LLM was asked: those counts are null here.
     summary = summarise(out, mode, llm_failures=None, llm_changes=None, pipeline=True)
     return Run(mode, summary, out, pipeline=True, notes=notes)

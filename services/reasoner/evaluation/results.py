@@ -6,13 +6,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
+from urllib.parse import urlsplit
 
 from services.reasoner.evaluation.quality import message_quality
 from services.reasoner.evaluation.scenarios import ScenarioRow
 from services.reasoner.evaluation.scoring import Score, score
 from shared.contracts import Decision
 from shared.policy import Level
+from shared.settings import Settings
 
 Row = dict[str, Any]
 # Eq. 14's terms, in the order the latency budget adds them up
@@ -28,6 +31,17 @@ class Run:
     rows: list[Row]
     pipeline: bool = False
     notes: list[str] = field(default_factory=list)  # how it ran, said on the report (e.g. models not loaded)
+
+
+def llm_note(mode: str, settings: Settings) -> list[str]:
+    """Which LLM an LLM mode was scored with (a file name or a host, never a key), for the report."""
+    if mode not in ("hybrid", "llm"):
+        return []
+    if settings.llm_gguf:
+        return [f"LLM: the local GGUF {Path(settings.llm_gguf).name} in llama.cpp"]
+    if settings.llm_base_url:
+        return [f"LLM: {settings.llm_model} at {urlsplit(settings.llm_base_url).hostname}"]
+    return []
 
 
 def _scenario_fields(row: ScenarioRow, reasoner: str) -> Row:

@@ -412,3 +412,26 @@ def test_docs_show_the_figures_of_the_public_scenarios() -> None:
     for name in (*ALWAYS, "latency"):
         assert f"](evaluation/{name}.png)" in doc, name
         assert image.imread(REPO / "docs" / "evaluation" / f"{name}.png").shape[1] >= 600, name
+
+
+def test_a_scenario_without_a_decision_is_shown_as_one(tmp_path: Path, blind_x: Report) -> None:
+    """A row the reasoner could not decide (an exception, a pipeline timeout) is a miss on the page too."""
+    from services.reasoner.evaluation.report import write_report
+    from services.reasoner.evaluation.results import Run, error_row, summarise
+    from services.reasoner.evaluation.scenarios import load_scenarios
+
+    first = load_scenarios(ROUND_X)[0]
+    runs = []
+    for name in ("rules", "baseline"):
+        rows = [r for r in blind_x.rows if r["reasoner"] == name]
+        if name == "rules":
+            rows[0] = error_row(first, name, "TimeoutError: no decision within T_max")
+        runs.append(Run(name, summarise(rows, name, pipeline=False), rows))
+    assert runs[0].summary["errors"] == 1 and runs[0].summary["n"] == 60
+    page = Tree(write_report(tmp_path, runs, ROUND_X, 20.0).read_text(encoding="utf-8")).root
+    tr = page.one("table", id="paper-table").one("tr", data_id=first.id, data_reasoner="rules")
+    assert tr.attrs["class"] == "miss" and "no decision: TimeoutError" in tr.content()
+    assert first.id in page.one("table", id="errors-rules").content()
+    errors = page.one("table", id="summary-table").one("tr", data_key="errors")
+    assert errors.one("td", data_reasoner="rules").content() == "1"
+    assert all((tmp_path / f"{name}.png").is_file() for name in ALWAYS)

@@ -27,6 +27,7 @@ def draw(runs: list[Run]) -> Figure:
     fig = new_figure(width, 2.9 * len(runs) + 1.2)
     axes = fig.subplots(len(runs), 1, sharex=True, squeeze=False)[:, 0]
     seen: dict[str, None] = {}
+    any_failed = False
     top = 11.6 if n <= MAX_NAMED_MISSES else 10.4  # room above ρ = 10 for the names of misses
     for ax, run in zip(axes, runs, strict=True):
         for level, low, high, label in BANDS:
@@ -35,11 +36,11 @@ def draw(runs: list[Run]) -> Figure:
                     va="center", ha="left", fontsize=10)
         for edge in (5.0, 8.0):
             ax.axhline(edge, color="#555555", linewidth=0.8, linestyle="--", zorder=1)
-        misses = 0
+        misses = failed = 0
         for x, r in enumerate(run.rows):
-            if "error" in r:
-                ax.annotate(f"{r['id']}: no decision", (x, 0.3), fontsize=8, rotation=90, ha="center",
-                            va="bottom")
+            if "error" in r:  # no ρ to draw: a cross on the axis, in the legend, and on the page's lists
+                failed += 1
+                ax.scatter([x], [0.35], marker="x", s=70, color="black", linewidth=2, zorder=4, clip_on=False)
                 continue
             key = expected_key(r["expected"]["criticality"])
             look = LEVELS[key]
@@ -62,7 +63,9 @@ def draw(runs: list[Run]) -> Figure:
         ax.spines["left"].set_bounds(0, 10)
         ax.set_ylabel("risk score ρ")
         ax.set_xlim(-0.7, n - 0.3)
-        ax.set_title(f"{run.reasoner}: {misses} of {n} scenarios got a level they do not expect", loc="left")
+        title = f"{run.reasoner}: {misses} of {n} scenarios got a level they do not expect"
+        ax.set_title(title + (f", {failed} got no decision" if failed else ""), loc="left")
+        any_failed = any_failed or failed > 0
     step = 1 if n <= MAX_NAMED_TICKS else math.ceil(n / MAX_NAMED_TICKS)
     ids = [r["id"] for r in runs[0].rows]
     axes[-1].set_xticks(range(0, n, step), ids[::step], rotation=90 if max(map(len, ids)) > 3 or n > 20 else 0)
@@ -72,5 +75,8 @@ def draw(runs: list[Run]) -> Figure:
                for k in LEGEND_ORDER if k in seen]
     handles.append(Line2D([], [], linestyle="none", marker="o", markersize=14, markerfacecolor="none",
                           markeredgecolor="black", label="miss: its final k (named) not expected"))
+    if any_failed:
+        handles.append(Line2D([], [], linestyle="none", marker="x", markersize=9, markeredgewidth=2, color="black",
+                              label="no decision (no ρ)"))
     fig.legend(handles=handles, loc="outside upper center", ncol=3, frameon=False)
     return fig

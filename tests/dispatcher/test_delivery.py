@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import xmlschema
 
@@ -129,8 +130,15 @@ async def test_nearby_alerts_reach_plain_subscribers_on_the_documented_keys(runn
     await until(lambda: len(seen) == 4, what="a put on every nearby key")
     assert seen["alert/speech"] == [f"sayso/{decision.robot_id}/alert/speech"]
     assert seen["alarm"] == [f"sayso/{decision.robot_id}/alarm"]
+    # The put reaches subscribers before the acknowledged send is answered: wait for the acks (the
+    # deliveries confirmed), then the robot side must have held each alert exactly once.
+    def rows_now() -> list[Any]:
+        return running.dispatcher.store.deliveries(observation_id=decision.observation_id)
+
+    await until(lambda: all(r.delivery.status is DeliveryStatus.DELIVERED for r in rows_now()),
+                what="every nearby delivery acknowledged")
     assert robot.total() == 4  # the acknowledged sends still reach the robot side, once each
-    rows = running.dispatcher.store.deliveries(observation_id=decision.observation_id)
+    rows = rows_now()
     targets = {r.delivery.channel: r.delivery.target for r in rows}
     assert targets[Channel.SPEECH] == f"sayso/{decision.robot_id}/alert/speech"  # the key, not a template
     assert targets[Channel.NAV] == f"sayso/{decision.robot_id}/nav/hazard"

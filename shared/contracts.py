@@ -22,6 +22,7 @@ from pydantic import (
     Field,
     JsonValue,
     StrictBool,
+    StringConstraints,
     model_validator,
 )
 from pydantic_core import PydanticCustomError
@@ -46,17 +47,22 @@ __all__ = [
     "HeatmapSummary",
     "Incident",
     "IncidentEvent",
+    "IncidentNote",
     "IncidentState",
     "Latency",
     "Level",
+    "NoteKind",
+    "NoteRequest",
     "Observation",
     "ObservationDocument",
     "ObservationStatus",
+    "OperatorAction",
     "Recipient",
     "Scene",
     "Source",
     "Suppression",
     "SuppressionReason",
+    "TestAlertRequest",
     "TimeSensitivity",
 ]
 
@@ -488,6 +494,29 @@ class Suppression(Strict):
     detail: Annotated[str, Field(max_length=500)] = ""
 
 
+# An operator's name as the console and the API record it: printable text, no control characters.
+AUTHOR_PATTERN = r"^[^\x00-\x1f\x7f]+$"
+Author = Annotated[str, StringConstraints(strip_whitespace=True, min_length=1, max_length=64, pattern=AUTHOR_PATTERN)]
+Comment = Annotated[str, Field(max_length=2000)]
+
+
+class NoteKind(StrEnum):
+    """What an operator did to an incident (the incident's `notes`)."""
+
+    ACKNOWLEDGED = "acknowledged"
+    RESOLVED = "resolved"
+    NOTE = "note"
+
+
+class IncidentNote(Strict):
+    """One operator action on an incident, with who did it and what they said."""
+
+    at: datetime
+    kind: NoteKind
+    author: str | None = None  # None: acknowledged through the API without a name
+    comment: str = ""
+
+
 class Incident(Strict):
     incident_id: SafeId
     robot_id: SafeId
@@ -500,6 +529,32 @@ class Incident(Strict):
     history: list[IncidentEvent] = []
     deliveries: list[Delivery] = []
     suppressed: list[Suppression] = []
+    notes: list[IncidentNote] = []  # acknowledgements, resolutions and notes, each with author and comment
+    last_seen_at: datetime | None = None  # the latest sighting folded in (set in documents; None in events)
+
+
+class OperatorAction(Strict):
+    """Body of `POST /v1/incidents/{id}/ack` and `.../resolve` (both optional): who, and why."""
+
+    author: Author | None = None
+    comment: Comment = ""
+
+
+class NoteRequest(Strict):
+    """Body of `POST /v1/incidents/{id}/notes`."""
+
+    author: Author
+    comment: Annotated[str, StringConstraints(strip_whitespace=True, min_length=1, max_length=2000)]
+
+
+class TestAlertRequest(Strict):
+    """Body of `POST /v1/test-alerts`: the robot serving a zone says a test sentence on its speaker."""
+
+    __test__ = False  # not a pytest test class, whatever its name
+
+    robot_id: SafeId
+    zone: SafeId
+    author: Author | None = None
 
 
 class DecisionRecord(Strict):

@@ -181,6 +181,17 @@ class Settings(BaseSettings):
     dispatch_workers: int = Field(2, ge=1, le=64, description="Concurrent sends per channel")
     db_sync_full: bool = Field(False, description="fsync every outbox commit (power-loss safe)")
 
+    # --- operator console (GET /console; docs/console.md) ------------------------------------
+    console_readonly: bool = Field(
+        False, description="Show the console without any action (acknowledge, resolve, notes, silences, tests): "
+                           "for a wall screen"
+    )
+    console_session_s: float = Field(
+        43200.0, gt=0, le=30 * 86400,
+        description="How long a console login lasts (with SAYSO_API_TOKEN), in seconds; the cookie also ends "
+                    "with the browser session",
+    )
+
     # --- logging ---------------------------------------------------------------------------------
     log_level: str = "INFO"
 

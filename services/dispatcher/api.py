@@ -6,7 +6,7 @@
 
 
 from collections.abc import Callable
-from datetime import timedelta
+from datetime import datetime, timedelta
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, Query, Response
@@ -17,10 +17,12 @@ from services.dispatcher.cap import build_cap
 from services.dispatcher.engine import Dispatcher
 from services.dispatcher.records import IncidentRow
 from services.dispatcher.routes_deliveries import build_deliveries_router
+from services.dispatcher.routes_operator import build_operator_router
 from shared.contracts import Incident, IncidentState, Silence, SilenceRequest
-from shared.http import GUARDED, STREAMING, ApiError, error_responses
+from shared.http import GUARDED, STREAMING, ApiError
 from shared.http.deps import IncidentId, OptionalRobotId, OptionalZone, SilenceId
 from shared.ids import new_id
+from shared.policy import Level
 
 CAP_MEDIA_TYPE = "application/cap+xml"
 
@@ -59,25 +61,21 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
     async def list_incidents(
         d: DispatcherDep, robot_id: OptionalRobotId = None, zone: OptionalZone = None,
         state: IncidentState | None = None, limit: Annotated[int, Query(ge=1, le=1000)] = 100,
+        criticality: Annotated[Level | None, Query(description="only incidents whose highest level is this")] = None,
+        since: Annotated[datetime | None, Query(description="last activity at or after (RFC 3339)")] = None,
+        until: Annotated[datetime | None, Query(description="last activity at or before (RFC 3339)")] = None,
     ) -> dict[str, Any]:
+        for name, value in (("since", since), ("until", until)):
+            if value is not None and value.tzinfo is None:
+                raise ApiError(400, f"{name} needs a time-zone offset, e.g. 2026-01-01T12:00:00Z.", field=name)
         rows = d.store.list_incidents(robot_id=robot_id, zone=zone, state=state.value if state else None,
-                                      limit=limit)
+                                      limit=limit, criticality=criticality.value if criticality else None,
+                                      since=since, until=until)
         return {"incidents": [d.incident_document(r) for r in rows]}
 
     @router.get("/incidents/{incident_id}", response_model=None, responses={200: {"model": Incident}})
     async def get_incident(d: DispatcherDep, incident_id: IncidentId) -> dict[str, Any]:
         return d.incident_document(incident_or_404(d, incident_id))
-
-    @router.post("/incidents/{incident_id}/ack", response_model=None,
-                 responses={200: {"model": Incident}, **error_responses(409)})
-    async def ack_incident(d: DispatcherDep, incident_id: IncidentId) -> dict[str, Any]:
-        row = incident_or_404(d, incident_id)
-        if row.incident.state is IncidentState.RESOLVED:
-            raise ApiError(409, f"Incident {incident_id} is already resolved; there is nothing to acknowledge.",
-                           field="incident_id")
-        if row.incident.state is IncidentState.ACKNOWLEDGED:
-            return d.incident_document(row)  # a repeat ack changes nothing and announces nothing
-        return d.incident_document(d.acknowledge(row))
 
     @router.get("/incidents/{incident_id}/cap", response_class=Response,
                 responses={200: {"content": {CAP_MEDIA_TYPE: {"schema": {"type": "string"}}},
@@ -138,4 +136,5 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
     outer.include_router(router)
     outer.include_router(streams)
     outer.include_router(build_deliveries_router(ready))
+    outer.include_router(build_operator_router(ready))
     return outer

@@ -15,6 +15,7 @@ import logging
 import math
 import random
 import time
+from collections.abc import Callable
 from datetime import datetime
 from typing import Any
 
@@ -25,6 +26,7 @@ from services.dispatcher.channels.speech import EspeakSynth
 from services.dispatcher.clock import Clock, RealClock
 from services.dispatcher.events import EventHub
 from services.dispatcher.fallback import fallback_event, fallback_phrases
+from services.dispatcher.frames import FrameCache
 from services.dispatcher.notifiers import Deps, build_notifiers, build_synth
 from services.dispatcher.pipeline import RENOTIFY, admit, build_sender
 from services.dispatcher.records import (
@@ -52,7 +54,10 @@ from shared.contracts import (
     Decision,
     Delivery,
     DeliveryStatus,
+    Hazard,
+    IncidentNote,
     IncidentState,
+    NoteKind,
     Observation,
     Silence,
     Source,
@@ -102,6 +107,7 @@ class Dispatcher:
         self.synth: EspeakSynth | None = None
         self._warming: asyncio.Task[None] | None = None
         self.alarm = AlarmMemory()
+        self.frames = FrameCache()  # frames of observations awaiting their decision (for the console)
         # decision_id → (monotonic time it was stored, seconds its stages took before): for T_comm
         # and T_total of Eq. 14, observed when the decision's first delivery is confirmed.
         self._first_delivery: dict[str, tuple[float, float | None]] = {}
@@ -173,6 +179,8 @@ class Dispatcher:
     # -- bus handlers -----------------------------------------------------------------------------
 
     async def on_observation(self, obs: Observation, key_expr: str) -> None:
+        if obs.image and obs.image_format == "jpeg":  # the edge publishes JPEG; another format is not kept
+            self.frames.remember(obs.observation_id, obs.image)
         if self.started and self.tmax is not None:
             self.tmax.observe(obs)
 
@@ -255,6 +263,7 @@ class Dispatcher:
             if plan.confirms_triage and triage is not None:
                 decision.delivery_ids = list(triage.delivery_ids)
             self.store.add_decision(decision_id, decision, event.overlay_jpeg, now)
+            self._keep_frame(plan)
             if watch is not None:
                 watch.state = WatchState.FALLBACK
                 watch.fallback_criticality, watch.fallback_incident = decision.criticality, decision.incident_id
@@ -266,6 +275,16 @@ class Dispatcher:
         self._announce(decision, plan)
         await self._queue(rows, retired)
         return decision
+
+    def _keep_frame(self, plan: Plan) -> None:
+        """What the robot saw, kept when the decision opened its incident or was announced (folded
+        repeats keep none, so the store grows with announcements, not with the frame rate)."""
+        d = plan.decision
+        if plan.incident is None or d.hazard == Hazard.NONE or not (plan.kind is PlanKind.NEW or plan.announce):
+            return
+        frame = self.frames.get(d.observation_id)
+        if frame is not None:
+            self.store.add_frame(d.observation_id, d.robot_id, frame, plan.now)
 
     def _store_plan(self, plan: Plan, decision_id: str, deadline: datetime) -> tuple[list[DeliveryRow],
                                                                                       list[DeliveryRow]]:
@@ -373,24 +392,54 @@ class Dispatcher:
 
     # -- acknowledgement, re-notification, resolution -----------------------------------------------
 
-    def acknowledge(self, row: IncidentRow) -> IncidentRow:
+    def acknowledge(self, row: IncidentRow, author: str | None = None, comment: str = "") -> IncidentRow:
         """Someone has it: no more reminders, and the ones still waiting to be sent (an outage) are
         not sent, since "not yet acknowledged" is no longer true."""
         row.incident.state = IncidentState.ACKNOWLEDGED
         row.incident.updated_at = now = self.clock.now()
+        row.incident.notes.append(IncidentNote(at=now, kind=NoteKind.ACKNOWLEDGED, author=author, comment=comment))
+        self._operator_change(row, "acknowledged", lambda r: r.note is Note.RENOTIFY, GiveUp.ACKNOWLEDGED,
+                              "not sent: the incident was acknowledged first")
+        return row
+
+    def resolve(self, row: IncidentRow, author: str | None = None, comment: str = "") -> IncidentRow:
+        """An operator closes the incident: what is still waiting to be said about it (a reminder, an
+        announcement held up by an outage) is not sent. The zone's alarm, light and navigation state
+        stay as the robot last reported them: only the robot's own "no hazard" resets them."""
+        now = self.clock.now()
+        found = self.store.latest_decision(row.incident.incident_id)
+        row.incident.state, row.incident.updated_at = IncidentState.RESOLVED, now
+        who = f" by {author}" if author else ""
+        if found is not None:
+            plan = Plan(found[1], now)
+            row.incident.history.append(event_of(plan, PlanKind.RESOLVED, False, f"resolved{who} from the console "
+                                                 "or the API" + (f": {comment}" if comment else "")))
+        row.incident.notes.append(IncidentNote(at=now, kind=NoteKind.RESOLVED, author=author, comment=comment))
+        self._operator_change(row, "resolved", lambda r: r.delivery.channel not in STATE_CHANNELS, GiveUp.RESOLVED,
+                              f"not sent: the incident was resolved{who} first")
+        return row
+
+    def add_note(self, row: IncidentRow, author: str, comment: str) -> IncidentRow:
+        row.incident.updated_at = now = self.clock.now()
+        row.incident.notes.append(IncidentNote(at=now, kind=NoteKind.NOTE, author=author, comment=comment))
+        self._operator_change(row, "note", lambda r: False, GiveUp.RESOLVED, "")
+        return row
+
+    def _operator_change(self, row: IncidentRow, kind: str, moot: Callable[[DeliveryRow], bool], reason: GiveUp,
+                         detail: str) -> None:
+        """Store an operator's change to an incident and dead-letter the pending deliveries it makes moot,
+        in one transaction; then announce it on the event stream."""
+        now = row.incident.updated_at
         with self.store.transaction():
             self.store.save_incident(row)
-            waiting = [r for r in self.store.unfinished_for_incidents([row.incident.incident_id])
-                       if r.note is Note.RENOTIFY]
-            retired = [r for r in waiting if give_up(self.store, r, GiveUp.ACKNOWLEDGED,
-                                                     "not sent: the incident was acknowledged first", now)]
+            waiting = [r for r in self.store.unfinished_for_incidents([row.incident.incident_id]) if moot(r)]
+            retired = [r for r in waiting if give_up(self.store, r, reason, detail, now)]
         if retired and self.scheduler is not None:
             self.scheduler.discard({r.delivery.delivery_id for r in retired})
         for r in retired:
             self._changed(r)
-        self.events.publish("incident", {"kind": "acknowledged", **row.incident.model_dump(mode="json")})
-        metrics.INCIDENTS.labels(kind="acknowledged").inc()
-        return row
+        self.events.publish("incident", {"kind": kind, **row.incident.model_dump(mode="json")})
+        metrics.INCIDENTS.labels(kind=kind).inc()
 
     async def sweep(self) -> None:
         assert self.sweeper is not None
@@ -448,5 +497,6 @@ class Dispatcher:
 
     def incident_document(self, row: IncidentRow) -> dict[str, Any]:
         inc = row.incident.model_copy(update={
-            "deliveries": [r.delivery for r in self.store.deliveries(incident_id=row.incident.incident_id)]})
+            "deliveries": [r.delivery for r in self.store.deliveries(incident_id=row.incident.incident_id)],
+            "last_seen_at": row.last_seen_at})
         return inc.model_dump(mode="json")

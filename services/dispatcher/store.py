@@ -8,6 +8,9 @@ so the upstream acknowledgement means "stored". Each delivery carries its schedu
 loaded again and its retries continue by time, with the same idempotency key.
 WAL with synchronous=NORMAL survives a process crash; SAYSO_DB_SYNC_FULL adds fsync per commit for
 power loss. `PRAGMA user_version` is the schema version; older files are migrated on open.
+
+Frames: the JPEG the edge published for an observation whose decision was announced (what the robot
+saw when it said something), kept for the console beside the decision's Grad-CAM overlay.
 """
 
 from __future__ import annotations
@@ -16,7 +19,8 @@ import json
 import sqlite3
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
-from datetime import datetime
+from dataclasses import dataclass
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -32,7 +36,7 @@ from shared.contracts import (
 )
 from shared.policy import Level
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3  # 3: the frames table (the console shows what the robot saw)
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS decisions (
@@ -113,6 +117,12 @@ CREATE TABLE IF NOT EXISTS watches (
     triage TEXT
 );
 CREATE INDEX IF NOT EXISTS watches_state ON watches (state);
+CREATE TABLE IF NOT EXISTS frames (
+    observation_id TEXT PRIMARY KEY,
+    robot_id TEXT NOT NULL,
+    created_at TEXT NOT NULL,
+    jpeg BLOB NOT NULL
+);
 """
 
 # Columns that version 2 added to `deliveries` (a version-1 file gets them with ALTER TABLE).
@@ -138,6 +148,16 @@ def _dt(value: str) -> datetime:
 
 def _opt_dt(value: str | None) -> datetime | None:
     return datetime.fromisoformat(value) if value else None
+
+
+@dataclass(frozen=True)
+class StoredDecision:
+    """A decision as the store keeps it: its id, when it was stored, and whether an overlay came with it."""
+
+    decision_id: str
+    stored_at: datetime
+    decision: Decision
+    has_overlay: bool
 
 
 def event_no_of(idempotency_key: str) -> int:
@@ -243,6 +263,45 @@ class Store:
         ).fetchone()
         return Decision.model_validate_json(row["doc"]) if row else None
 
+    def incident_decisions(self, incident_id: str) -> list[StoredDecision]:
+        """Every decision filed under an incident, oldest first, with whether it kept an overlay."""
+        rows = self._db.execute(
+            "SELECT decision_id, created_at, doc, overlay IS NOT NULL AS has_overlay FROM decisions "
+            "WHERE incident_id=? ORDER BY created_at, rowid", (incident_id,))
+        return [StoredDecision(r["decision_id"], _dt(r["created_at"]), Decision.model_validate_json(r["doc"]),
+                               bool(r["has_overlay"])) for r in rows]
+
+    def overlay(self, observation_id: str) -> bytes | None:
+        """The Grad-CAM overlay JPEG stored with an observation's newest decision that has one."""
+        row = self._db.execute(
+            "SELECT overlay FROM decisions WHERE observation_id=? AND overlay IS NOT NULL "
+            "ORDER BY created_at DESC, rowid DESC LIMIT 1", (observation_id,)).fetchone()
+        return bytes(row["overlay"]) if row else None
+
+    def add_frame(self, observation_id: str, robot_id: str, jpeg: bytes, at: datetime) -> None:
+        """Keep an observation's frame (once: a later decision for it does not store it again)."""
+        self._db.execute("INSERT OR IGNORE INTO frames VALUES (?,?,?,?)", (observation_id, robot_id, _ts(at), jpeg))
+
+    def frame(self, observation_id: str) -> bytes | None:
+        row = self._db.execute("SELECT jpeg FROM frames WHERE observation_id=?", (observation_id,)).fetchone()
+        return bytes(row["jpeg"]) if row else None
+
+    def frames_of(self, observation_ids: Iterable[str]) -> set[str]:
+        """Which of these observations have a stored frame."""
+        ids = list(observation_ids)
+        if not ids:
+            return set()
+        marks = ",".join("?" * len(ids))
+        return {r["observation_id"] for r in self._db.execute(
+            f"SELECT observation_id FROM frames WHERE observation_id IN ({marks})", ids)}
+
+    def zones(self, limit: int = 500) -> list[tuple[str, str]]:
+        """(robot, zone) pairs decisions have named, newest first: what the console offers to choose."""
+        rows = self._db.execute(
+            "SELECT robot_id, zone, MAX(created_at) AS last FROM decisions GROUP BY robot_id, zone "
+            "ORDER BY last DESC LIMIT ?", (limit,))
+        return [(r["robot_id"], r["zone"]) for r in rows]
+
     def last_hazard_decision(self, robot_id: str, zone: str) -> Decision | None:
         """The latest decision for the robot and zone that named a hazard (the fallback's 'last known k')."""
         row = self._db.execute(
@@ -299,13 +358,23 @@ class Store:
         return [self._incident_row(r) for r in self._db.execute(sql + " ORDER BY opened_at", args)]
 
     def list_incidents(
-        self, *, robot_id: str | None, zone: str | None, state: str | None, limit: int
+        self, *, robot_id: str | None, zone: str | None, state: str | None, limit: int,
+        criticality: str | None = None, since: datetime | None = None, until: datetime | None = None,
     ) -> list[IncidentRow]:
+        """Newest activity first. `since` / `until` bound `updated_at` (the incident's last activity)."""
         sql, args = "SELECT * FROM incidents WHERE 1=1", list[Any]()
-        for column, value in (("robot_id", robot_id), ("zone", zone), ("state", state)):
+        for column, value in (("robot_id", robot_id), ("zone", zone), ("state", state),
+                              ("criticality", criticality)):
             if value is not None:
                 sql += f" AND {column}=?"
                 args.append(value)
+        # Stored times are UTC ISO text (`_ts`), so text order is time order.
+        if since is not None:
+            sql += " AND updated_at >= ?"
+            args.append(_ts(since.astimezone(UTC)))
+        if until is not None:
+            sql += " AND updated_at <= ?"
+            args.append(_ts(until.astimezone(UTC)))
         sql += " ORDER BY updated_at DESC, opened_at DESC LIMIT ?"
         args.append(limit)
         return [self._incident_row(r) for r in self._db.execute(sql, args)]
@@ -369,6 +438,18 @@ class Store:
         self._db.execute(
             "INSERT INTO attempts VALUES (?,?,?,?,?)", (delivery_id, attempt, _ts(at), int(error is None), error)
         )
+
+    def incident_attempts(self, incident_id: str) -> dict[str, list[dict[str, Any]]]:
+        """Every attempt at the deliveries of an incident, by delivery id, in order."""
+        rows = self._db.execute(
+            "SELECT a.delivery_id, a.attempt, a.at, a.ok, a.error FROM attempts a "
+            "JOIN deliveries d ON d.delivery_id = a.delivery_id WHERE d.incident_id=? "
+            "ORDER BY a.at, a.attempt, a.rowid", (incident_id,))
+        found: dict[str, list[dict[str, Any]]] = {}
+        for r in rows:
+            found.setdefault(r["delivery_id"], []).append(
+                {"attempt": r["attempt"], "at": r["at"], "ok": r["ok"], "error": r["error"]})
+        return found
 
     def attempts(self, delivery_id: str) -> list[dict[str, Any]]:
         rows = self._db.execute(

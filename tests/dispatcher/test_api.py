@@ -246,7 +246,7 @@ async def test_repeat_ack_is_a_no_op(running: Running, robot: Robot, client: htt
     assert d is not None
     first = await client.post(f"/v1/incidents/{d.incident_id}/ack")
     assert first.status_code == 200 and first.json()["state"] == "acknowledged"
-    seen: list[tuple[str, dict[str, Any]]] = []
+    seen: list[tuple[int, str, dict[str, Any]]] = []
     q = running.dispatcher.events.subscribe()
     assert q is not None
     await running.advance(30)
@@ -258,7 +258,7 @@ async def test_repeat_ack_is_a_no_op(running: Running, robot: Robot, client: htt
     assert unchanged(again.json()) == unchanged(first.json())  # updated_at not bumped
     while not q.empty():
         seen.append(q.get_nowait())
-    assert [k for k, _ in seen if k == "incident"] == []  # no second "acknowledged" event
+    assert [k for _, k, _ in seen if k == "incident"] == []  # no second "acknowledged" event
     running.dispatcher.events.unsubscribe(q)
 
 

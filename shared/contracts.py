@@ -350,6 +350,7 @@ class AssessmentEvent(Strict):
     assessment: Assessment
     source: Source
     caption: Text = ""
+    region_caption: Text | None = None  # the salient crop's caption, when perception made one
     dispatch: bool = True
     final: bool = True  # False for a hybrid triage answer that an LLM answer may still refine
     overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)

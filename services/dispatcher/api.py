@@ -6,13 +6,14 @@
 
 
 from collections.abc import Callable
-from datetime import datetime, timedelta
+from datetime import datetime
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, Query, Response
 from fastapi.responses import StreamingResponse
 from pydantic import BaseModel
 
+from services.dispatcher import operator
 from services.dispatcher.cap import build_cap
 from services.dispatcher.engine import Dispatcher
 from services.dispatcher.records import IncidentRow
@@ -21,7 +22,6 @@ from services.dispatcher.routes_operator import build_operator_router
 from shared.contracts import Incident, IncidentState, Silence, SilenceRequest
 from shared.http import GUARDED, STREAMING, ApiError
 from shared.http.deps import IncidentId, OptionalRobotId, OptionalZone, SilenceId
-from shared.ids import new_id
 from shared.policy import Level
 
 CAP_MEDIA_TYPE = "application/cap+xml"
@@ -35,11 +35,8 @@ class SilenceList(BaseModel):
     silences: list[Silence]
 
 
-def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
-    router = APIRouter(prefix="/v1", tags=["dispatcher"], dependencies=GUARDED)
-    # The event stream lives as long as its client: token and rate limit, but not one of the
-    # SAYSO_MAX_INFLIGHT request slots (a dashboard must not starve the robots); its own cap instead.
-    streams = APIRouter(prefix="/v1", tags=["dispatcher"], dependencies=STREAMING)
+def readiness(get: Callable[[], Dispatcher]) -> Callable[[], Dispatcher]:
+    """The dependency every dispatcher route (the console's too) takes: the dispatcher, once its outbox is open."""
 
     def ready() -> Dispatcher:
         d = get()
@@ -48,6 +45,16 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
                            headers={"Retry-After": "1"})
         return d
 
+    return ready
+
+
+def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
+    router = APIRouter(prefix="/v1", tags=["dispatcher"], dependencies=GUARDED)
+    # The event stream lives as long as its client: token and rate limit, but not one of the
+    # SAYSO_MAX_INFLIGHT request slots (a dashboard must not starve the robots); its own cap instead.
+    streams = APIRouter(prefix="/v1", tags=["dispatcher"], dependencies=STREAMING)
+
+    ready = readiness(get)
     DispatcherDep = Annotated[Dispatcher, Depends(ready)]
 
     def incident_or_404(d: Dispatcher, incident_id: str) -> IncidentRow:
@@ -102,25 +109,10 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
 
     @router.post("/silences", status_code=201, response_model=None, responses={201: {"model": Silence}})
     async def add_silence(d: DispatcherDep, body: SilenceRequest) -> dict[str, Any]:
-        if body.robot_id is None and body.zone is None and body.hazard is None:
-            raise ApiError(400, "A silence needs at least one matcher: robot_id, zone or hazard.")
-        if (body.ends_at is None) == (body.duration_s is None):
-            raise ApiError(400, "Give exactly one of ends_at (RFC 3339) or duration_s (seconds).",
-                           field="ends_at")
-        now = d.clock.now()
-        if body.ends_at is not None:
-            if body.ends_at.tzinfo is None:
-                raise ApiError(400, "ends_at needs a time zone offset, e.g. 2026-01-01T12:00:00Z.", field="ends_at")
-            ends_at = body.ends_at
-        else:
-            assert body.duration_s is not None
-            ends_at = now + timedelta(seconds=body.duration_s)
-        if body.ends_at is not None and ends_at <= now:  # a duration > 0 always ends after now
-            raise ApiError(400, "ends_at is in the past; a silence must end in the future.", field="ends_at")
-        silence = Silence(silence_id=new_id(), robot_id=body.robot_id, zone=body.zone, hazard=body.hazard,
-                          starts_at=now, ends_at=ends_at, comment=body.comment)
-        d.add_silence(silence)
-        return silence.model_dump(mode="json")
+        try:
+            return operator.add_silence(d, body).model_dump(mode="json")
+        except operator.Refused as exc:
+            raise ApiError(exc.status, exc.message, field=exc.field) from exc
 
     @router.get("/silences", response_model=None, responses={200: {"model": SilenceList}})
     async def list_silences(d: DispatcherDep) -> dict[str, Any]:

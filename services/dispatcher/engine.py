@@ -263,7 +263,7 @@ class Dispatcher:
             if plan.confirms_triage and triage is not None:
                 decision.delivery_ids = list(triage.delivery_ids)
             self.store.add_decision(decision_id, decision, event.overlay_jpeg, now)
-            self._keep_frame(plan)
+            self._keep_observation(plan, event)
             if watch is not None:
                 watch.state = WatchState.FALLBACK
                 watch.fallback_criticality, watch.fallback_incident = decision.criticality, decision.incident_id
@@ -276,15 +276,16 @@ class Dispatcher:
         await self._queue(rows, retired)
         return decision
 
-    def _keep_frame(self, plan: Plan) -> None:
-        """What the robot saw, kept when the decision opened its incident or was announced (folded
-        repeats keep none, so the store grows with announcements, not with the frame rate)."""
+    def _keep_observation(self, plan: Plan, event: AssessmentEvent) -> None:
+        """For the console: the captions of every decision filed under an incident, and what the robot saw
+        when the decision opened its incident or was announced (folded repeats keep no frame, so the
+        store grows with announcements, not with the camera's frame rate)."""
         d = plan.decision
-        if plan.incident is None or d.hazard == Hazard.NONE or not (plan.kind is PlanKind.NEW or plan.announce):
+        if plan.incident is None or d.hazard == Hazard.NONE:
             return
-        frame = self.frames.get(d.observation_id)
-        if frame is not None:
-            self.store.add_frame(d.observation_id, d.robot_id, frame, plan.now)
+        frame = self.frames.get(d.observation_id) if plan.kind is PlanKind.NEW or plan.announce else None
+        self.store.save_observation(d.observation_id, d.robot_id, plan.now, caption=event.caption,
+                                    region_caption=event.region_caption, frame=frame)
 
     def _store_plan(self, plan: Plan, decision_id: str, deadline: datetime) -> tuple[list[DeliveryRow],
                                                                                       list[DeliveryRow]]:

@@ -5,13 +5,23 @@ how they say no (`Refused`: a status and a sentence; JSON for the API, a page fo
 from __future__ import annotations
 
 from dataclasses import dataclass
+from datetime import timedelta
 from typing import Literal
 
 from services.dispatcher.drill import TestAlertResult, send_test_alert
 from services.dispatcher.engine import Dispatcher
 from services.dispatcher.records import IncidentRow
 from services.dispatcher.store import StoredDecision
-from shared.contracts import Channel, IncidentState, NoteRequest, OperatorAction, TestAlertRequest
+from shared.contracts import (
+    Channel,
+    IncidentState,
+    NoteRequest,
+    OperatorAction,
+    Silence,
+    SilenceRequest,
+    TestAlertRequest,
+)
+from shared.ids import new_id
 
 ImageKind = Literal["frame", "overlay"]
 
@@ -52,6 +62,28 @@ def add_note(d: Dispatcher, incident_id: str, note: NoteRequest) -> IncidentRow:
     return d.add_note(incident(d, incident_id), note.author, note.comment)
 
 
+def add_silence(d: Dispatcher, body: SilenceRequest) -> Silence:
+    """Mute what matches every given matcher until an expiry; checked as `POST /v1/silences` documents."""
+    if body.robot_id is None and body.zone is None and body.hazard is None:
+        raise Refused(400, "A silence needs at least one matcher: robot_id, zone or hazard.")
+    if (body.ends_at is None) == (body.duration_s is None):
+        raise Refused(400, "Give exactly one of ends_at (RFC 3339) or duration_s (seconds).", "ends_at")
+    now = d.clock.now()
+    if body.ends_at is not None:
+        if body.ends_at.tzinfo is None:
+            raise Refused(400, "ends_at needs a time zone offset, e.g. 2026-01-01T12:00:00Z.", "ends_at")
+        if body.ends_at <= now:  # a duration > 0 always ends after now
+            raise Refused(400, "ends_at is in the past; a silence must end in the future.", "ends_at")
+        ends_at = body.ends_at
+    else:
+        assert body.duration_s is not None
+        ends_at = now + timedelta(seconds=body.duration_s)
+    silence = Silence(silence_id=new_id(), robot_id=body.robot_id, zone=body.zone, hazard=body.hazard,
+                      starts_at=now, ends_at=ends_at, comment=body.comment)
+    d.add_silence(silence)
+    return silence
+
+
 async def send_test(d: Dispatcher, request: TestAlertRequest) -> TestAlertResult:
     if Channel.SPEECH not in d.notifiers:
         raise Refused(409, "The speech channel is not configured here, so there is no robot speaker to test "
@@ -89,7 +121,8 @@ class Pictures:
 
 def pictures(d: Dispatcher, incident_id: str) -> Pictures:
     decisions = d.store.incident_decisions(incident_id)
-    return Pictures(decisions, d.store.frames_of({s.decision.observation_id for s in decisions}))
+    seen = d.store.observations({s.decision.observation_id for s in decisions})
+    return Pictures(decisions, {oid for oid, o in seen.items() if o.has_frame})
 
 
 def image(d: Dispatcher, incident_id: str, kind: ImageKind, observation_id: str | None) -> tuple[bytes, str]:

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
-from services.dispatcher.api import build_router
+from services.dispatcher.api import build_router, readiness
 from services.dispatcher.clock import Clock
+from services.dispatcher.console import build_console_router
 from services.dispatcher.engine import Dispatcher
 from services.dispatcher.lookup import register_lookup
 from shared.bus import Bus
@@ -24,7 +25,10 @@ class DispatcherComponent:
         self.dispatcher = Dispatcher(settings, bus, clock=clock)
 
     def router(self) -> APIRouter:
-        return build_router(lambda: self.dispatcher)
+        outer = APIRouter()
+        outer.include_router(build_router(lambda: self.dispatcher))
+        outer.include_router(build_console_router(readiness(lambda: self.dispatcher)))
+        return outer
 
     async def start(self) -> None:
         await self.dispatcher.start()

@@ -9,8 +9,9 @@ loaded again and its retries continue by time, with the same idempotency key.
 WAL with synchronous=NORMAL survives a process crash; SAYSO_DB_SYNC_FULL adds fsync per commit for
 power loss. `PRAGMA user_version` is the schema version; older files are migrated on open.
 
-Frames: the JPEG the edge published for an observation whose decision was announced (what the robot
-saw when it said something), kept for the console beside the decision's Grad-CAM overlay.
+Observations: for each observation whose decision touched an incident, its captions, and the JPEG the
+edge published when that decision opened or announced the incident (what the robot saw when it said
+something), kept for the console beside the decision's Grad-CAM overlay.
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ from shared.contracts import (
 )
 from shared.policy import Level
 
-SCHEMA_VERSION = 3  # 3: the frames table (the console shows what the robot saw)
+SCHEMA_VERSION = 3  # 3: the observations table (what the robot saw, for the console)
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS decisions (
@@ -117,11 +118,13 @@ CREATE TABLE IF NOT EXISTS watches (
     triage TEXT
 );
 CREATE INDEX IF NOT EXISTS watches_state ON watches (state);
-CREATE TABLE IF NOT EXISTS frames (
+CREATE TABLE IF NOT EXISTS observations (
     observation_id TEXT PRIMARY KEY,
     robot_id TEXT NOT NULL,
     created_at TEXT NOT NULL,
-    jpeg BLOB NOT NULL
+    caption TEXT,
+    region_caption TEXT,
+    frame BLOB
 );
 """
 
@@ -158,6 +161,13 @@ class StoredDecision:
     stored_at: datetime
     decision: Decision
     has_overlay: bool
+
+
+@dataclass(frozen=True)
+class SeenObservation:
+    caption: str | None
+    region_caption: str | None
+    has_frame: bool
 
 
 def event_no_of(idempotency_key: str) -> int:
@@ -278,22 +288,31 @@ class Store:
             "ORDER BY created_at DESC, rowid DESC LIMIT 1", (observation_id,)).fetchone()
         return bytes(row["overlay"]) if row else None
 
-    def add_frame(self, observation_id: str, robot_id: str, jpeg: bytes, at: datetime) -> None:
-        """Keep an observation's frame (once: a later decision for it does not store it again)."""
-        self._db.execute("INSERT OR IGNORE INTO frames VALUES (?,?,?,?)", (observation_id, robot_id, _ts(at), jpeg))
+    def save_observation(self, observation_id: str, robot_id: str, at: datetime, *, caption: str | None,
+                         region_caption: str | None, frame: bytes | None) -> None:
+        """What the console shows of an observation; a later decision for it fills in only what is missing."""
+        self._db.execute(
+            "INSERT INTO observations VALUES (?,?,?,?,?,?) ON CONFLICT (observation_id) DO UPDATE SET "
+            "caption=COALESCE(caption, excluded.caption), region_caption=COALESCE(region_caption, "
+            "excluded.region_caption), frame=COALESCE(frame, excluded.frame)",
+            (observation_id, robot_id, _ts(at), caption or None, region_caption or None, frame))
 
     def frame(self, observation_id: str) -> bytes | None:
-        row = self._db.execute("SELECT jpeg FROM frames WHERE observation_id=?", (observation_id,)).fetchone()
-        return bytes(row["jpeg"]) if row else None
+        row = self._db.execute("SELECT frame FROM observations WHERE observation_id=? AND frame IS NOT NULL",
+                               (observation_id,)).fetchone()
+        return bytes(row["frame"]) if row else None
 
-    def frames_of(self, observation_ids: Iterable[str]) -> set[str]:
-        """Which of these observations have a stored frame."""
+    def observations(self, observation_ids: Iterable[str]) -> dict[str, SeenObservation]:
+        """Captions and whether a frame is kept, for these observations (those the store has)."""
         ids = list(observation_ids)
         if not ids:
-            return set()
+            return {}
         marks = ",".join("?" * len(ids))
-        return {r["observation_id"] for r in self._db.execute(
-            f"SELECT observation_id FROM frames WHERE observation_id IN ({marks})", ids)}
+        rows = self._db.execute(
+            "SELECT observation_id, caption, region_caption, frame IS NOT NULL AS has_frame FROM observations "
+            f"WHERE observation_id IN ({marks})", ids)
+        return {r["observation_id"]: SeenObservation(r["caption"], r["region_caption"], bool(r["has_frame"]))
+                for r in rows}
 
     def zones(self, limit: int = 500) -> list[tuple[str, str]]:
         """(robot, zone) pairs decisions have named, newest first: what the console offers to choose."""

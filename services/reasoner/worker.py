@@ -47,6 +47,7 @@ def event_for(scene: Scene, verdict: Verdict, *, dispatch: bool = True) -> Asses
         assessment=verdict.assessment,
         source=verdict.source,
         caption=scene.caption,
+        region_caption=scene.region_caption,
         dispatch=dispatch,
         final=verdict.final,
         overlay_jpeg=scene.overlay_jpeg,

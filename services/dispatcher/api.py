@@ -9,7 +9,7 @@ from collections.abc import Callable
 from datetime import datetime
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Depends, Query, Response
+from fastapi import APIRouter, Depends, Query, Request, Response
 from fastapi.responses import StreamingResponse
 from pydantic import BaseModel
 
@@ -98,9 +98,12 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
     @streams.get("/events", response_class=StreamingResponse,
                  responses={200: {"content": {"text/event-stream": {"schema": {"type": "string"}}},
                                   "description": "Server-Sent Events: `decision`, `delivery` and `incident` events "
-                                                 "with JSON data, and `: keepalive` comments"}})
-    async def events(d: DispatcherDep) -> StreamingResponse:
-        subscriber = d.events.subscribe()
+                                                 "with JSON data and an `id`, `resync` after a `Last-Event-ID` "
+                                                 "the server cannot continue from, and `: keepalive` comments"}})
+    async def events(d: DispatcherDep, request: Request) -> StreamingResponse:
+        """Each event has an id; a client that reconnects with `Last-Event-ID` gets what it missed, or a
+        `resync` event first when the server cannot continue from that id (restarted, or too far behind)."""
+        subscriber = d.events.subscribe(request.headers.get("last-event-id"))
         if subscriber is None:
             raise ApiError(503, f"This server already has {d.events.clients} event streams open, its limit "
                                 "(SAYSO_MAX_EVENT_STREAMS); close one or raise the limit, then retry.",

@@ -35,6 +35,20 @@ class SilenceList(BaseModel):
     silences: list[Silence]
 
 
+def _moment(value: str | None, name: str) -> datetime | None:
+    """An RFC 3339 time from a query (text, never a number read as a Unix time), with its offset."""
+    if value is None:
+        return None
+    try:
+        moment = datetime.fromisoformat(value.replace("Z", "+00:00").replace("z", "+00:00"))
+    except ValueError:
+        raise ApiError(400, f"{name} {value[:40]!r} is not an RFC 3339 time such as 2026-01-01T12:00:00Z.",
+                       field=name) from None
+    if moment.tzinfo is None:
+        raise ApiError(400, f"{name} needs a time-zone offset, e.g. 2026-01-01T12:00:00Z.", field=name)
+    return moment
+
+
 def readiness(get: Callable[[], Dispatcher]) -> Callable[[], Dispatcher]:
     """The dependency every dispatcher route (the console's too) takes: the dispatcher, once its outbox is open."""
 
@@ -69,15 +83,14 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
         d: DispatcherDep, robot_id: OptionalRobotId = None, zone: OptionalZone = None,
         state: IncidentState | None = None, limit: Annotated[int, Query(ge=1, le=1000)] = 100,
         criticality: Annotated[Level | None, Query(description="only incidents whose highest level is this")] = None,
-        since: Annotated[datetime | None, Query(description="last activity at or after (RFC 3339)")] = None,
-        until: Annotated[datetime | None, Query(description="last activity at or before (RFC 3339)")] = None,
+        since: Annotated[str | None, Query(description="last activity at or after (RFC 3339 with an offset)",
+                                           json_schema_extra={"format": "date-time"})] = None,
+        until: Annotated[str | None, Query(description="last activity at or before (RFC 3339 with an offset)",
+                                           json_schema_extra={"format": "date-time"})] = None,
     ) -> dict[str, Any]:
-        for name, value in (("since", since), ("until", until)):
-            if value is not None and value.tzinfo is None:
-                raise ApiError(400, f"{name} needs a time-zone offset, e.g. 2026-01-01T12:00:00Z.", field=name)
         rows = d.store.list_incidents(robot_id=robot_id, zone=zone, state=state.value if state else None,
                                       limit=limit, criticality=criticality.value if criticality else None,
-                                      since=since, until=until)
+                                      since=_moment(since, "since"), until=_moment(until, "until"))
         return {"incidents": [d.incident_document(r) for r in rows]}
 
     @router.get("/incidents/{incident_id}", response_model=None, responses={200: {"model": Incident}})

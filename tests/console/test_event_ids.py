@@ -5,19 +5,15 @@ from __future__ import annotations
 
 import asyncio
 import json
-from collections.abc import AsyncIterator, Callable
-from contextlib import asynccontextmanager
+from collections.abc import Callable
 from typing import Any
 
 import httpx
-import uvicorn
-from fastapi import FastAPI
 
 from services.dispatcher.events import EventHub
 from shared.http import build_app
-from shared.procs import free_port
 from tests.dispatcher.conftest import low
-from tests.dispatcher.harness import until
+from tests.dispatcher.harness import served
 
 
 def parse(text: str) -> list[dict[str, str]]:
@@ -77,19 +73,6 @@ async def test_the_console_stream_pings_and_the_api_stream_keeps_comments() -> N
     assert head.startswith(": connected") and "retry: " in head
     assert (await asyncio.wait_for(anext(stream), 2)) == ": keepalive\n\n"
     await stream.aclose()
-
-
-@asynccontextmanager
-async def served(app: FastAPI) -> AsyncIterator[str]:
-    port = free_port()
-    server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", lifespan="off"))
-    task = asyncio.create_task(server.serve())
-    await until(lambda: server.started, what="server started")
-    try:
-        yield f"http://127.0.0.1:{port}"
-    finally:
-        server.should_exit = True
-        await asyncio.wait_for(task, 10)
 
 
 async def test_get_v1_events_replays_after_last_event_id_over_http(make_console: Callable[..., Any]) -> None:

@@ -6,21 +6,18 @@ import asyncio
 import contextlib
 import json
 from collections.abc import AsyncIterator, Callable, MutableMapping
-from contextlib import asynccontextmanager
 from typing import Any
 
 import httpx
 import pytest
-import uvicorn
 import xmlschema
 from fastapi import FastAPI
 
 from shared.contracts import Channel, SuppressionReason
 from shared.http import build_app
-from shared.procs import free_port
 from shared.settings import Settings
 from tests.dispatcher.conftest import DATA, Running, assessment, low, medium
-from tests.dispatcher.harness import Robot, until
+from tests.dispatcher.harness import Robot, served, until
 
 
 @pytest.fixture
@@ -200,25 +197,11 @@ async def test_json_routes_limit_the_streamed_body(running: Running, client: htt
     assert ok.status_code == 201
 
 
-@asynccontextmanager
-async def _served(app: FastAPI) -> AsyncIterator[str]:
-    """The app on a real uvicorn server on loopback, in this event loop (the dispatcher's)."""
-    port = free_port()
-    server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", lifespan="off"))
-    task = asyncio.create_task(server.serve())
-    await until(lambda: server.started, what="server started")
-    try:
-        yield f"http://127.0.0.1:{port}"
-    finally:
-        server.should_exit = True
-        await asyncio.wait_for(task, 10)
-
-
 async def test_event_streams_do_not_hold_request_slots_and_have_their_own_cap(
         make_dispatcher: Callable[..., Any], settings: Settings, robot: Robot) -> None:
     running = await make_dispatcher(settings.model_copy(update={"max_inflight": 2, "max_event_streams": 3}))
     hub = running.dispatcher.events
-    async with _served(build_app([running.component], running.dispatcher.settings)) as base, \
+    async with served(build_app([running.component], running.dispatcher.settings)) as base, \
             httpx.AsyncClient(base_url=base, timeout=10) as c, contextlib.AsyncExitStack() as streams:
         opened = []
         for _ in range(3):  # more streams than request slots

@@ -43,19 +43,16 @@ class Filters:
                     setattr(f, name, check_id(value, name))
                 except InvalidId as exc:
                     f.errors.append(f"{exc}; the filter was left out.")
-        level = query.get("level", "").strip()
-        if level:
-            try:
-                f.level = Level(level)
-            except ValueError:
-                f.errors.append(f"level {level[:20]!r} is not one of High, Medium, Low; the filter was left out.")
-        state = query.get("state", "").strip()
-        if state:
-            try:
-                f.state = IncidentState(state)
-            except ValueError:
-                f.errors.append(f"state {state[:20]!r} is not one of open, acknowledged, resolved; "
-                                "the filter was left out.")
+        choices: tuple[tuple[str, type[Level] | type[IncidentState]], ...] = (("level", Level),
+                                                                             ("state", IncidentState))
+        for name, kind in choices:
+            value = query.get(name, "").strip()
+            if value:
+                try:
+                    setattr(f, name, kind(value))
+                except ValueError:
+                    f.errors.append(f"{name} {value[:20]!r} is not one of {', '.join(k.value for k in kind)}; "
+                                    "the filter was left out.")
         since = query.get("since", "").strip()
         if since:
             if since in SINCE:

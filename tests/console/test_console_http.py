@@ -258,7 +258,7 @@ async def test_the_list_puts_open_and_critical_first_and_filters_by_the_url(
     by_robot = (await c.get("/console/rows", params={"robot_id": "r2", "state": "resolved"})).text
     assert re.findall(r'data-incident="([0-9a-f]+)"', by_robot) == [mid_one.incident_id]
     bad = await c.get("/console", params={"level": "Severe", "zone": "a/b"})
-    assert bad.status_code == 200 and "not one of High, Medium, Low" in bad.text and "left out" in bad.text
+    assert bad.status_code == 200 and "level &#39;Severe&#39; is not one of" in bad.text and "left out" in bad.text
     api = (await c.get("/v1/incidents", params={"criticality": "Low"})).json()["incidents"]
     assert [i["incident_id"] for i in api] == [low_one.incident_id]
     await running.advance(1)

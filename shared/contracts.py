@@ -23,6 +23,7 @@ from pydantic import (
     Field,
     JsonValue,
     StrictBool,
+    StringConstraints,
     model_validator,
 )
 from pydantic_core import PydanticCustomError
@@ -47,17 +48,23 @@ __all__ = [
     "HeatmapSummary",
     "Incident",
     "IncidentEvent",
+    "IncidentNote",
     "IncidentState",
     "Latency",
     "Level",
+    "NoteKind",
+    "NoteRequest",
+    "ObjectHint",
     "Observation",
     "ObservationDocument",
     "ObservationStatus",
+    "OperatorAction",
     "Recipient",
     "Scene",
     "Source",
     "Suppression",
     "SuppressionReason",
+    "TestAlertRequest",
     "TimeSensitivity",
 ]
 
@@ -259,6 +266,13 @@ class LabelScore(Strict):
     probability: Share
 
 
+class ObjectHint(Strict):
+    """One of the CAM classifier's top classes: an object hint for the reasoner (turn 2)."""
+
+    label: Annotated[str, Field(min_length=1, max_length=200)]
+    p: Share
+
+
 class HeatmapSummary(Strict):
     """The paper's visual attention summary: what the reasoner reads of H = g(X)."""
 
@@ -266,6 +280,8 @@ class HeatmapSummary(Strict):
     salient_share: Share  # share of the frame above the attention threshold
     box: Box  # the salient region ψ crops
     top_labels: Annotated[list[LabelScore], Field(max_length=10)] = []
+    # The same top-3 as `{"label", "p"}` (INTERFACES turn 2); `top_labels` stays for older readers.
+    objects: Annotated[list[ObjectHint], Field(max_length=10)] = []
 
     def describe(self) -> str:
         """One line for a prompt or a rule: where attention sits and what the classifier saw."""
@@ -296,7 +312,11 @@ class Observation(Strict):
 
 
 class Scene(Strict):
-    """What perception publishes on `sayso/<robot>/scene`: the caption(s) and what came with them."""
+    """What perception publishes on `sayso/<robot>/scene`: the caption(s) and what came with them.
+
+    Revision 0 is the first scene (the frame's caption); revision 1 adds the salient crop's caption
+    when it can change the decision. With no captioner, `caption` is empty and `caption_error` says
+    why: the reasoner then decides on the object hints and the context."""
 
     BLOBS: ClassVar[tuple[str, ...]] = ("overlay_jpeg",)
 
@@ -306,7 +326,12 @@ class Scene(Strict):
     captured_at: datetime
     caption: Text
     region_caption: Text | None = None
-    caption_source: Literal["model", "client"] = "model"
+    caption_source: Literal["model", "client", "none"] = "model"
+    caption_error: Annotated[str, Field(max_length=500)] | None = None
+    revision: Annotated[int, Field(ge=0, le=1)] = 0
+    # Set when a newer frame from the same robot and zone took this one's place in perception's queue:
+    # the captions are that frame's, so this observation's decision is the newer frame's reading.
+    superseded_by: SafeId | None = None
     heatmap_summary: HeatmapSummary | None = None
     overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
     latency: Latency = Field(default_factory=Latency)
@@ -352,6 +377,7 @@ class AssessmentEvent(Strict):
     assessment: Assessment
     source: Source
     caption: Text = ""
+    region_caption: Text | None = None  # the salient crop's caption, when perception made one
     dispatch: bool = True
     final: bool = True  # False for a hybrid triage answer that an LLM answer may still refine
     overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
@@ -496,6 +522,29 @@ class Suppression(Strict):
     detail: Annotated[str, Field(max_length=500)] = ""
 
 
+# An operator's name as the console and the API record it: printable text, no control characters.
+AUTHOR_PATTERN = r"^[^\x00-\x1f\x7f]+$"
+Author = Annotated[str, StringConstraints(strip_whitespace=True, min_length=1, max_length=64, pattern=AUTHOR_PATTERN)]
+Comment = Annotated[str, Field(max_length=2000)]
+
+
+class NoteKind(StrEnum):
+    """What an operator did to an incident (the incident's `notes`)."""
+
+    ACKNOWLEDGED = "acknowledged"
+    RESOLVED = "resolved"
+    NOTE = "note"
+
+
+class IncidentNote(Strict):
+    """One operator action on an incident, with who did it and what they said."""
+
+    at: datetime
+    kind: NoteKind
+    author: str | None = None  # None: acknowledged through the API without a name
+    comment: str = ""
+
+
 class Incident(Strict):
     incident_id: SafeId
     robot_id: SafeId
@@ -508,6 +557,32 @@ class Incident(Strict):
     history: list[IncidentEvent] = []
     deliveries: list[Delivery] = []
     suppressed: list[Suppression] = []
+    notes: list[IncidentNote] = []  # acknowledgements, resolutions and notes, each with author and comment
+    last_seen_at: datetime | None = None  # the latest sighting folded in (set in documents; None in events)
+
+
+class OperatorAction(Strict):
+    """Body of `POST /v1/incidents/{id}/ack` and `.../resolve` (both optional): who, and why."""
+
+    author: Author | None = None
+    comment: Comment = ""
+
+
+class NoteRequest(Strict):
+    """Body of `POST /v1/incidents/{id}/notes`."""
+
+    author: Author
+    comment: Annotated[str, StringConstraints(strip_whitespace=True, min_length=1, max_length=2000)]
+
+
+class TestAlertRequest(Strict):
+    """Body of `POST /v1/test-alerts`: the robot serving a zone says a test sentence on its speaker."""
+
+    __test__ = False  # not a pytest test class, whatever its name
+
+    robot_id: SafeId
+    zone: SafeId
+    author: Author | None = None
 
 
 class DecisionRecord(Strict):
@@ -522,6 +597,7 @@ class DecisionRecord(Strict):
 class SceneView(Strict):
     caption: str | None = None
     region_caption: str | None = None
+    caption_error: str | None = None  # why no caption could be made (turn 2)
 
 
 class DeliveryView(Strict):
@@ -544,6 +620,8 @@ class ObservationDocument(Strict):
     deliveries: list[DeliveryView] = []
     latency: Latency = Field(default_factory=Latency)
     error: str | None = None
+    warnings: list[str] = []  # sentences: an unrecognised location_type, a superseded frame (turn 2)
+    superseded_by: SafeId | None = None  # the newer frame whose captions decided this one
 
 
 # ---------------------------------------------------------------------------------------------

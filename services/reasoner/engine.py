@@ -26,6 +26,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from services.reasoner.findings import to_assessment
+from services.reasoner.hints import review, without_caption
 from services.reasoner.llm.client import LLMClient, LLMError
 from services.reasoner.llm.guard import guard, k_of, keep_register
 from services.reasoner.llm.local import LocalModel, LocalModelClient
@@ -164,6 +165,7 @@ class Engine:
                 assessment, cue = to_assessment(finding, scene.context.zone, reasoner="rules"), finding.cue
             else:
                 assessment, cue = reasoner.assess(scene), True
+            assessment = review(assessment, scene)  # object hints beside the caption (hints.py)
         except Exception:  # a local reasoner must never leave a scene without an answer
             log.exception("%s failed on a scene; answering with a cautious Medium", reasoner.name)
             return Triage(cautious(scene), Source.FALLBACK, True)
@@ -186,6 +188,10 @@ class Engine:
     async def run(self, scene: SceneInput, budget_s: float) -> AsyncIterator[Verdict]:
         """The verdicts for one scene, in order; the last one has final=True."""
         started = time.perf_counter()
+        if not scene.caption:  # perception could make no caption: object hints and context decide
+            metrics.ASSESSMENTS.labels(source=Source.BASELINE.value).inc()
+            yield Verdict(without_caption(scene), Source.BASELINE, True, time.perf_counter() - started)
+            return
         t = await self.triage_async(scene)
         triage, source = t.assessment, t.source
         level = k_of(triage)
@@ -219,6 +225,7 @@ class Engine:
             checked, overruled = guard(answer, triage, scene)
         if not overruled:
             checked = keep_register(checked, scene)
+        checked = review(checked, scene)
         final_source = source if overruled else Source.LLM
         metrics.ASSESSMENTS.labels(source=final_source.value).inc()
         yield Verdict(checked, final_source, True, time.perf_counter() - started, triage_level=level,

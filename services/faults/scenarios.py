@@ -128,6 +128,16 @@ def recovery_s(stack: FaultStack) -> float:
     return max(20.0, 6 * stack.timing.backoff_max_s + 4 * stack.timing.delivery_timeout_s)
 
 
+async def after_outage(stack: FaultStack, sent: Sent, *, began: float) -> Count:
+    """The receivers are back: wait until what waited has arrived (or the recovery time is over), then
+    count; with how long the outage lasted and how long the backlog took to arrive after it."""
+    back = time.monotonic()
+    await settle(stack, sent.accepted, recovery_s(stack))
+    result = tally(stack, sent)
+    result.extra.update({"outage_s": round(back - began, 1), "settled_after_s": round(time.monotonic() - back, 1)})
+    return result
+
+
 # -- the faults --------------------------------------------------------------------------------------
 
 
@@ -146,11 +156,8 @@ async def smtp_down(stack: FaultStack, *, alerts: int = 10, outage_s: float = 3.
         mails_meanwhile = sum(1 for i in sent.accepted if stack.smtp.tally.first_at(i) is not None)
     finally:
         stack.smtp.up()
-    back = time.monotonic()
-    await settle(stack, sent.accepted, recovery_s(stack))
-    result = tally(stack, sent)
-    result.extra.update({"outage_s": round(back - went_down, 1), "settled_after_s": round(time.monotonic() - back, 1),
-                         "webhook_done_while_mail_down": webhook_meanwhile, "mail_while_down": mails_meanwhile})
+    result = await after_outage(stack, sent, began=went_down)
+    result.extra.update({"webhook_done_while_mail_down": webhook_meanwhile, "mail_while_down": mails_meanwhile})
     return result
 
 
@@ -171,11 +178,8 @@ async def webhook_500(stack: FaultStack, *, alerts: int = 10, outage_s: float = 
         answered_500 = answered()
     finally:
         stack.webhook.recover()
-    back = time.monotonic()
-    await settle(stack, sent.accepted, recovery_s(stack))
-    result = tally(stack, sent)
-    result.extra.update({"outage_s": round(back - began, 1), "settled_after_s": round(time.monotonic() - back, 1),
-                         "answered_500": answered_500, "each_tried_during_outage": tried})
+    result = await after_outage(stack, sent, began=began)
+    result.extra.update({"answered_500": answered_500, "each_tried_during_outage": tried})
     return result
 
 
@@ -201,6 +205,7 @@ async def dispatcher_kill9(stack: FaultStack, *, alerts: int = 12, down_after_re
                 failing == {r.channel for r in rows}
 
         pending_before = await until(pending_and_failing, timeout_s=30)
+        killed = time.monotonic()
         await asyncio.to_thread(stack.dispatcher.kill)
         await asyncio.to_thread(stack.dispatcher.start)
         await asyncio.sleep(down_after_restart_s)
@@ -209,10 +214,7 @@ async def dispatcher_kill9(stack: FaultStack, *, alerts: int = 12, down_after_re
     finally:
         for receiver in receivers:
             receiver.up()
-    back = time.monotonic()
-    await settle(stack, sent.accepted, recovery_s(stack))
-    result = tally(stack, sent)
-    result.extra["settled_after_s"] = round(time.monotonic() - back, 1)
+    result = await after_outage(stack, sent, began=killed)
     result.extra.update({"pending_at_kill": len(rows), "pending_and_failing_at_kill": pending_before,
                          "dead_letters_before_receivers_up": len(dead_before_up)})
     return result

@@ -55,6 +55,7 @@ __all__ = [
     "ObservationStatus",
     "Recipient",
     "Scene",
+    "SentImage",
     "Source",
     "Suppression",
     "SuppressionReason",
@@ -120,6 +121,7 @@ class Source(StrEnum):
     RULES = "rules"
     BASELINE = "baseline"
     FALLBACK = "fallback"
+    VLM = "vlm"  # a multimodal model that saw the frame (and the salient crop) itself
 
 
 class ObservationStatus(StrEnum):
@@ -278,6 +280,19 @@ class HeatmapSummary(Strict):
         )
 
 
+class SentImage(Strict):
+    """One image a multimodal model was sent: which, and how big (never the bytes)."""
+
+    role: Literal["frame", "crop"]  # the whole frame, or the salient crop ψ(H, X)
+    width: Annotated[int, Field(ge=1)]
+    height: Annotated[int, Field(ge=1)]
+    bytes: Annotated[int, Field(ge=1)]  # the JPEG's size as sent (before base64)
+    format: Literal["jpeg"] = "jpeg"
+
+
+ImagesSent = Annotated[list[SentImage], Field(max_length=4)]
+
+
 class Observation(Strict):
     """What the edge publishes on `sayso/<robot>/observation`. `image` travels as raw bytes."""
 
@@ -302,9 +317,14 @@ class Scene(Strict):
 
     Revision 0 is the first scene (the frame's caption); revision 1 adds the salient crop's caption
     when it can change the decision. With no captioner, `caption` is empty and `caption_error` says
-    why: the reasoner then decides on the object hints and the context."""
+    why: the reasoner then decides on the object hints and the context.
 
-    BLOBS: ClassVar[tuple[str, ...]] = ("overlay_jpeg",)
+    `frame_jpeg` and `crop_jpeg` are attached only where a multimodal model will read them
+    (SAYSO_LLM_VISION): the frame and the salient crop, re-encoded by perception as bounded JPEGs
+    with no metadata (`shared.images`). They travel in the acknowledged hand-off to the reasoner only;
+    the put that observers (the edge's documents) receive carries neither."""
+
+    BLOBS: ClassVar[tuple[str, ...]] = ("overlay_jpeg", "frame_jpeg", "crop_jpeg")
 
     observation_id: SafeId
     robot_id: SafeId
@@ -320,7 +340,15 @@ class Scene(Strict):
     superseded_by: SafeId | None = None
     heatmap_summary: HeatmapSummary | None = None
     overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
+    frame_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
+    crop_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
     latency: Latency = Field(default_factory=Latency)
+
+    def without_images(self) -> Scene:
+        """The scene as observers get it: the frame and crop stay on the reasoner's hand-off."""
+        if self.frame_jpeg is None and self.crop_jpeg is None:
+            return self
+        return self.model_copy(update={"frame_jpeg": None, "crop_jpeg": None})
 
 
 # ---------------------------------------------------------------------------------------------
@@ -367,6 +395,7 @@ class AssessmentEvent(Strict):
     final: bool = True  # False for a hybrid triage answer that an LLM answer may still refine
     overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
     latency: Latency = Field(default_factory=Latency)
+    images_sent: ImagesSent = []  # what a multimodal model was sent for this answer (sizes only)
 
 
 def _rfc3339_text(value: object) -> object:
@@ -441,6 +470,9 @@ class Decision(Strict):
     # What this decision did not send, and why (cooldown, inhibited, silenced, not_configured): set by
     # the dispatcher, so a caller sees that e.g. no remote channel is configured.
     suppressed: Annotated[list[Suppression], Field(max_length=64)] = []
+    # The images a multimodal model was sent to reach this decision (sizes, never bytes); empty when
+    # no model saw a pixel.
+    images_sent: ImagesSent = []
 
     @model_validator(mode="after")
     def _policy_holds(self) -> Decision:
@@ -558,6 +590,7 @@ class ObservationDocument(Strict):
     error: str | None = None
     warnings: list[str] = []  # sentences: an unrecognised location_type, a superseded frame (turn 2)
     superseded_by: SafeId | None = None  # the newer frame whose captions decided this one
+    images_sent: ImagesSent = []  # the images a multimodal model was sent for the decision (sizes only)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -45,4 +45,5 @@ def make_decision(
         captured_at=event.captured_at,
         decided_at=utcnow(),
         incident_id=incident_id,
+        images_sent=list(event.images_sent),
     )

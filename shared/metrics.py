@@ -60,7 +60,11 @@ ADMISSION = Counter(
 AUTH_FAILURES = Counter(
     "sayso_auth_failures_total", "Failed authentications: missing, wrong, locked_out (429)", ["outcome"]
 )
-LLM_REQUESTS = Counter("sayso_llm_requests_total", "LLM calls, by outcome", ["outcome"])
+LLM_REQUESTS = Counter(
+    "sayso_llm_requests_total",
+    "LLM calls, by outcome and mode (llm: text only; vlm: with the frame and crop as images)",
+    ["outcome", "mode"],
+)
 ASSESSMENTS = Counter("sayso_assessments_total", "Assessments produced, by reasoner", ["source"])
 CAPTION_BATCH = Histogram(
     "sayso_caption_batch_size", "Images per captioning batch", buckets=(1, 2, 4, 8, 16, 32, 64)

@@ -16,7 +16,7 @@ from pydantic_settings import BaseSettings, SettingsConfigDict
 from shared.contracts import Channel
 
 ZenohMode = Literal["peer", "client", "router"]
-ReasonerName = Literal["hybrid", "llm", "semantic", "rules", "baseline"]
+ReasonerName = Literal["hybrid", "llm", "vlm", "semantic", "rules", "baseline"]
 
 
 class Settings(BaseSettings):
@@ -98,6 +98,11 @@ class Settings(BaseSettings):
         description="update: the frame's caption decides first and the salient crop's caption follows as an update "
         "when it can change the decision; with_frame: both captions before the first scene (one decision, later)",
     )
+    caption_skip_for_vlm: bool | None = Field(
+        None,
+        description="Skip BLIP for a frame whose images go to a multimodal model (the paper's 5 s path); unset: "
+        "skip only when SAYSO_REASONER=vlm (hybrid's rules triage reads the caption)",
+    )
     caption_quantize: Literal["int8-bf16", "int8", "none"] = Field(
         "int8-bf16",
         description="BLIP on a CPU: int8-bf16 (decoder linear layers int8, vision encoder bf16 where the CPU has "
@@ -157,6 +162,25 @@ class Settings(BaseSettings):
     llm_structured_output: bool = True
     llm_gguf: str | None = Field(None, description="A local GGUF model run in-process by llama.cpp (xllamacpp)")
     llm_threads: int = Field(0, ge=0, description="CPU threads for the local GGUF model; 0: all cores but one")
+    llm_vision: bool = Field(
+        False,
+        description="The LLM sees the frame and the salient crop as images (OpenAI-compatible image_url parts, "
+        "base64 JPEG data URLs); perception attaches them to the scene. Set it for perception and the reasoner",
+    )
+    llm_vision_model: str | None = Field(
+        None, description="A separate multimodal model for the image requests (turns vision on); unset: SAYSO_LLM_MODEL"
+    )
+    llm_vision_base_url: str | None = Field(
+        None, description="Its OpenAI-compatible base URL (with /v1); unset: SAYSO_LLM_BASE_URL"
+    )
+    llm_vision_api_key: SecretStr | None = Field(None, description="Its API key; unset: SAYSO_LLM_API_KEY")
+    llm_image_max_side: int = Field(
+        768, ge=64, le=4096, description="Longest side, in pixels, of each image sent to a multimodal model"
+    )
+    llm_image_max_bytes: int = Field(
+        256 * 1024, ge=8 * 1024, le=20 * 1024 * 1024,
+        description="Largest JPEG, in bytes before base64, of each image sent to a multimodal model",
+    )
 
     # --- dispatcher ------------------------------------------------------------------------------
     db_path: Path = Path("sayso.db")
@@ -205,6 +229,19 @@ class Settings(BaseSettings):
 
     # --- logging ---------------------------------------------------------------------------------
     log_level: str = "INFO"
+
+    @property
+    def vision(self) -> bool:
+        """Whether a multimodal model reads the frames: perception then attaches them to the scenes."""
+        return self.llm_vision or self.llm_vision_model is not None or self.llm_vision_base_url is not None \
+            or self.reasoner == "vlm"
+
+    @property
+    def skip_caption_for_vision(self) -> bool:
+        """Whether perception skips BLIP for frames a multimodal model reads."""
+        if not self.vision:
+            return False
+        return self.caption_skip_for_vlm if self.caption_skip_for_vlm is not None else self.reasoner == "vlm"
 
     @field_validator("delivery_retry_windows")
     @classmethod

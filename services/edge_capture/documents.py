@@ -74,6 +74,7 @@ class Entry:
             error=self.error,
             warnings=list(self.warnings),
             superseded_by=self.superseded_by,
+            images_sent=list(self.decision.images_sent) if self.decision is not None else [],
         )
 
     def check_deliveries(self) -> None:

@@ -19,7 +19,7 @@ from PIL import Image
 
 from services.perception.batcher import DynamicBatcher
 from services.perception.captioner import Captioner, set_torch_threads
-from services.perception.worker import PerceptionWorker
+from services.perception.worker import PerceptionWorker, VisionImages
 from shared.bus import Bus, split_endpoints
 from shared.http import GUARDED, Problem
 from shared.settings import Settings
@@ -52,6 +52,8 @@ class PerceptionComponent:
             robots=split_endpoints(settings.perception_robots),
             grace_s=settings.caption_grace_s,
             region=settings.caption_region,
+            vision=VisionImages(settings.llm_image_max_side, settings.llm_image_max_bytes,
+                                settings.skip_caption_for_vision) if settings.vision else None,
         )
         self._loader: threading.Thread | None = None
 
@@ -118,6 +120,8 @@ class PerceptionComponent:
                 "duplicates": w.stats.duplicates,
                 "refused": w.stats.refused,
                 "superseded": w.stats.superseded,
+                "images_for_vlm": w.vision is not None,
+                "caption_skipped_for_vlm": w.skip_caption,
                 "region_updates": w.stats.region_updates,
                 "no_caption": dict(w.stats.no_caption),
                 "dropped": dict(w.stats.dropped),

@@ -25,6 +25,12 @@ Per observation (a `Job`):
   the newer frame (so its T_max clock is answered by the newer frame's reading, and the dispatcher folds
   the repeat into the same incident). A frame whose object hints name a dangerous object is never
   superseded by one whose hints do not. A queued crop caption of the older frame is dropped too.
+- **Images for a multimodal model** (`vision`, SAYSO_LLM_VISION): the frame and the salient crop are
+  re-encoded once, here where the pixels are, as bounded JPEGs with no metadata (`shared.images`), and
+  attached to the scene's acknowledged hand-off to the reasoner as raw bytes; the put that observers
+  get (the edge's documents, on the robot's side of the link) carries neither, nor does revision 1.
+  With `skip_caption` (SAYSO_CAPTION_SKIP_FOR_VLM; by default only in `vlm` mode) BLIP is not run for
+  such a frame at all: the scene goes out as soon as the images are encoded (the paper's 5 s path).
 """
 
 from __future__ import annotations
@@ -48,6 +54,7 @@ from services.perception.crop import adds_content, salient_crop
 from shared import metrics
 from shared.bus import Bus
 from shared.contracts import Observation, Scene
+from shared.images import EncodedImage, ImageRefused, bounded_jpeg
 from shared.keys import PREFIX, Topic, all_robots, key, robot_of
 from shared.objects import dangerous
 
@@ -58,6 +65,28 @@ log = logging.getLogger("sayso.perception.worker")
 _ROBOT_PATTERN = re.compile(r"^(?:[A-Za-z0-9_-]|\$\*){1,64}$")
 _ERROR_MAX = 500  # Scene.caption_error's length limit
 CaptionSource = Literal["model", "client", "none"]
+SKIPPED = "BLIP is skipped for frames a multimodal model reads (SAYSO_CAPTION_SKIP_FOR_VLM)"
+
+
+@dataclass(frozen=True)
+class VisionImages:
+    """How the scene's images for a multimodal model are made (SAYSO_LLM_IMAGE_MAX_SIDE / _BYTES)."""
+
+    max_side: int = 768
+    max_bytes: int = 256 * 1024
+    skip_caption: bool = False  # no BLIP for a frame whose images go to the model
+
+    def encode(self, image: Image.Image, crop: Image.Image | None) -> tuple[bytes | None, bytes | None]:
+        """(frame JPEG, crop JPEG), each None when it cannot be made within the bound."""
+        return self._one(image), self._one(crop) if crop is not None else None
+
+    def _one(self, image: Image.Image) -> bytes | None:
+        try:
+            encoded: EncodedImage = bounded_jpeg(image, self.max_side, self.max_bytes)
+        except ImageRefused as exc:
+            log.warning("an image for the multimodal model is left out: %s", exc)
+            return None
+        return encoded.data
 
 
 def observation_patterns(robots: Sequence[str] = ()) -> list[str]:
@@ -133,6 +162,7 @@ class PerceptionWorker:
         robots: Sequence[str] = (),
         grace_s: float = 0.5,
         region: str = "update",
+        vision: VisionImages | None = None,
     ) -> None:
         self.bus = bus
         self.captioner = captioner
@@ -141,6 +171,8 @@ class PerceptionWorker:
         self.model_settled = model_settled  # set once loading has finished, either way
         self.grace_s = grace_s  # how long a frame waits for a captioner that is still loading
         self.region = region  # "update" (frame first, crop as revision 1) or "with_frame"
+        self.vision = vision  # attach the frame and crop for a multimodal model (None: captions only)
+        self.skip_caption = vision is not None and vision.skip_caption
         self.patterns = observation_patterns(robots)
         self.stats = WorkerStats()
         self._tasks: set[asyncio.Task[None]] = set()
@@ -195,8 +227,8 @@ class PerceptionWorker:
         self._spawn(self._process(job))
 
     def _may_supersede(self, older: Job, newer: Job) -> bool:
-        if not older.still_waiting() or not (self.captioner.ready or newer.client_caption):
-            return False
+        if self.skip_caption or not older.still_waiting() or not (self.captioner.ready or newer.client_caption):
+            return False  # (with BLIP skipped no frame waits for it: nothing to save)
         hints = older.obs.heatmap_summary.objects if older.obs.heatmap_summary else []
         newer_hints = newer.obs.heatmap_summary.objects if newer.obs.heatmap_summary else []
         return not dangerous(hints) or bool(dangerous(newer_hints))  # never trade a blade hint for nothing
@@ -262,12 +294,26 @@ class PerceptionWorker:
         if scene.latency.caption_s is not None:
             metrics.STAGE_SECONDS.labels(stage="caption").observe(scene.latency.caption_s)
         try:
-            await self.bus.deliver(key(job.obs.robot_id, Topic.SCENE), scene)
+            await self._send(scene)
             self.stats.published += 1
             if self.region == "update":
                 await self._region_update(job, scene)
         finally:
             self._forget(job)
+
+    async def _send(self, scene: Scene) -> None:
+        """The scene to the reasoner (acknowledged, with its images) and to observers (a put, without)."""
+        where = key(scene.robot_id, Topic.SCENE)
+        light = scene.without_images()
+        if light is scene:
+            await self.bus.deliver(where, scene)
+            return
+        if self.bus.connected:
+            try:
+                self.bus.publish(where, light)
+            except Exception as exc:  # observers are best effort; the acked send is what counts
+                log.debug("put on %s failed: %s", where, exc)
+        await self.bus.publish_acked(where, scene)
 
     def _forget(self, job: Job) -> None:
         if self._latest.get(job.place) is job:
@@ -284,19 +330,29 @@ class PerceptionWorker:
         """The first scene for one observation; raises Dropped when there can be none."""
         obs = job.obs
         if job.client_caption:
-            return self._scene(job, (obs.caption or "").strip(), None, "client", caption_s=None)
+            attached = await self._client_images(job)
+            return self._scene(job, (obs.caption or "").strip(), None, "client", caption_s=None, images=attached)
         if not obs.image:
             raise Dropped("no_image", f"observation {obs.observation_id} has neither an image nor a caption")
-        missing = await self._captioner_missing()
+        missing = None if self.skip_caption else await self._captioner_missing()
         if job.superseded_by is not None:
             return await self._covered_by(job)
-        if missing is not None:
+        if missing is not None and self.vision is None:
             return self._no_caption(job, *missing)
         try:
             image = await asyncio.to_thread(decode_image, obs)
         except Dropped as exc:
             return self._no_caption(job, "bad_image", f"the image did not decode ({exc})")
         crop = salient_crop(image, obs.heatmap_summary.box) if obs.heatmap_summary else None
+        images: tuple[bytes | None, bytes | None] = (None, None)
+        if self.vision is not None:
+            images = await asyncio.to_thread(self.vision.encode, image, crop)
+            if self.skip_caption and images[0] is not None:
+                return self._no_caption(job, "skipped_for_vlm", SKIPPED, images=images, timed=False)
+            if self.skip_caption:  # no frame for the model after all: BLIP, as without vision
+                missing = await self._captioner_missing()
+            if missing is not None:
+                return self._no_caption(job, *missing, images=images)
         if job.superseded_by is not None:  # superseded while the image decoded
             return await self._covered_by(job)
         try:
@@ -311,14 +367,27 @@ class PerceptionWorker:
         except Withdrawn:
             return await self._covered_by(job)
         except Exception as exc:
-            return self._no_caption(job, "caption_failed", f"captioning failed ({type(exc).__name__}: {exc})")
+            return self._no_caption(job, "caption_failed", f"captioning failed ({type(exc).__name__}: {exc})",
+                                    images=images)
         if not caption:
-            return self._no_caption(job, "empty_caption", "the captioner returned no words")
+            return self._no_caption(job, "empty_caption", "the captioner returned no words", images=images)
         region = None
         if self.region == "with_frame" and job.crop_ticket is not None:
             with contextlib.suppress(Exception):  # a failed crop caption costs the region caption only
                 region = await job.crop_ticket.future
-        return self._scene(job, caption, region or None, "model", caption_s=time.perf_counter() - job.started)
+        return self._scene(job, caption, region or None, "model", caption_s=time.perf_counter() - job.started,
+                           images=images)
+
+    async def _client_images(self, job: Job) -> tuple[bytes | None, bytes | None]:
+        """A client's caption skips BLIP, not the multimodal model: its images when vision is on."""
+        if self.vision is None or not job.obs.image:
+            return None, None
+        try:
+            image = await asyncio.to_thread(decode_image, job.obs)
+        except Dropped:
+            return None, None  # the caption still decides
+        crop = salient_crop(image, job.obs.heatmap_summary.box) if job.obs.heatmap_summary else None
+        return await asyncio.to_thread(self.vision.encode, image, crop)
 
     async def _captioner_missing(self) -> tuple[str, str] | None:
         """None when the captioner can caption; else (reason, sentence), after at most the grace."""
@@ -352,16 +421,23 @@ class PerceptionWorker:
             "latency": job.obs.latency.model_copy(update={"caption_s": caption_s}),
         })
 
-    def _no_caption(self, job: Job, reason: str, why: str) -> Scene:
+    def _no_caption(self, job: Job, reason: str, why: str, images: tuple[bytes | None, bytes | None] = (None, None),
+                    timed: bool = True) -> Scene:
+        """A scene without a caption, saying why; `timed`: T_caption is the time spent finding that out
+        (False: BLIP was skipped, so the stage did not run)."""
         first = reason not in self.stats.no_caption
         self.stats.no_caption[reason] = self.stats.no_caption.get(reason, 0) + 1
         metrics.PERCEPTION_NO_CAPTION.labels(reason=reason).inc()
-        sentence = f"No caption: {why}. The reasoner decides on the object hints and the context."
-        # A missing model hits every frame of every robot: say so once, then only count.
-        log.log(logging.WARNING if first else logging.DEBUG, "%s (observation %s)", sentence, job.obs.observation_id)
+        then = ("The reasoner decides on the images (a multimodal model), else on the object hints and the context."
+                if images[0] is not None else "The reasoner decides on the object hints and the context.")
+        sentence = f"No caption: {why}. {then}"
+        # A missing model hits every frame of every robot: say so once, then only count (a skip is no fault).
+        level = logging.WARNING if first and reason != "skipped_for_vlm" else logging.DEBUG
+        log.log(level, "%s (observation %s)", sentence, job.obs.observation_id)
         if len(sentence) > _ERROR_MAX:
             sentence = sentence[: _ERROR_MAX - 1] + "…"
-        return self._scene(job, "", None, "none", caption_s=time.perf_counter() - job.started, error=sentence)
+        caption_s = time.perf_counter() - job.started if timed else None
+        return self._scene(job, "", None, "none", caption_s=caption_s, error=sentence, images=images)
 
     async def _region_update(self, job: Job, first: Scene) -> None:
         """Revision 1: the salient crop's caption, sent only when it names something the frame's did not."""
@@ -378,7 +454,7 @@ class PerceptionWorker:
         if not adds_content(first.caption, region):
             metrics.PERCEPTION_REGION.labels(outcome="same_as_frame").inc()
             return
-        update = first.model_copy(update={
+        update = first.without_images().model_copy(update={  # the reasoner has the images from revision 0
             "region_caption": region,
             "revision": 1,
             "latency": first.latency.model_copy(update={"caption_s": time.perf_counter() - job.started}),
@@ -389,7 +465,7 @@ class PerceptionWorker:
 
     def _scene(
         self, job: Job, caption: str, region: str | None, source: CaptionSource, caption_s: float | None,
-        error: str | None = None,
+        error: str | None = None, images: tuple[bytes | None, bytes | None] = (None, None),
     ) -> Scene:
         obs = job.obs
         return Scene(
@@ -403,6 +479,8 @@ class PerceptionWorker:
             caption_error=error,
             heatmap_summary=obs.heatmap_summary,
             overlay_jpeg=obs.overlay_jpeg,
+            frame_jpeg=images[0],
+            crop_jpeg=images[1] if images[0] is not None else None,  # a crop alone would misname what it is
             latency=obs.latency.model_copy(update={"caption_s": caption_s}),
         )
 

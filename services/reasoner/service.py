@@ -1,4 +1,4 @@
-"""The reasoner component: bus worker, `POST /v1/assessments`, readiness (LLM, semantic model)."""
+"""The reasoner component: bus worker, `POST /v1/assessments`, readiness (LLM, vision model, semantic model)."""
 
 from __future__ import annotations
 
@@ -45,17 +45,17 @@ class ReasonerComponent:
         self.worker.register()
         if self.engine.uses_semantic or self.engine.uses_backstop:
             self.engine.semantic.start_loading()
-        if self.engine.llm is not None:
+        if self.engine.clients():
             self._probe = asyncio.get_running_loop().create_task(self._probe_loop())
         log.info("reasoner up: mode %s (requested %s)", self.engine.mode, default_mode(self.settings))
 
     async def _probe_loop(self) -> None:
-        assert self.engine.llm is not None
         await self.engine.start()  # a local GGUF loads here, off the event loop; remote: nothing to do
         while True:
-            problem = await self.engine.llm.probe()
-            if problem:
-                log.warning("%s", problem)
+            for client in self.engine.clients():  # the LLM, and a separate vision model if there is one
+                problem = await client.probe()
+                if problem:
+                    log.warning("%s", problem)
             await asyncio.sleep(PROBE_EVERY_S)
 
     async def stop(self) -> None:
@@ -75,10 +75,13 @@ class ReasonerComponent:
         elif self.engine.uses_backstop and self.engine.semantic.error:  # loading is not a fault: rules answer
             found.append(Problem(self.name, f"semantic backstop unavailable ({self.engine.semantic.error}); "
                                             "rules answer alone"))
-        llm = self.engine.llm
-        if llm is not None and llm.last_error:
-            found.append(Problem(self.name, f"{llm.last_error}; decisions come from {BEST_LOCAL} until it "
-                                            f"answers (endpoint {safe_url(llm.endpoint)})"))
+        for llm in self.engine.clients():
+            if llm.last_error:
+                found.append(Problem(self.name, f"{llm.last_error}; decisions come from {BEST_LOCAL} until it "
+                                                f"answers (endpoint {safe_url(llm.endpoint)})"))
+        if self.engine.vision_problem:
+            found.append(Problem(self.name, f"vision unavailable: {self.engine.vision_problem}; the model reads "
+                                            "captions only"))
         return found
 
 

@@ -3,7 +3,8 @@
 `bus.serve` hands each scene to `_on_scene`, which only schedules the work and returns, so the
 acknowledgement goes back at once. A scene's revision 1 (perception's salient-crop caption, sent after
 the frame's) is assessed once revision 0 is, and its verdict is delivered only when it changes the
-decision (another hazard or level): the first decision never waits for the crop. Each scene is
+decision (another hazard or level): the first decision never waits for the crop. It is not assessed
+at all when a multimodal model decided revision 0: that model saw the crop itself. Each scene is
 assessed in its own task; every verdict becomes an `AssessmentEvent` delivered (acknowledged,
 retried) to the dispatcher, with the scene's overlay and latency passed through and `llm_s` set to
 this stage's duration. The LLM's budget is T_max minus what the edge and perception already spent,
@@ -23,7 +24,7 @@ from services.reasoner.llm.guard import k_of
 from services.reasoner.scene import SceneInput
 from shared import metrics
 from shared.bus import Bus, Urgency
-from shared.contracts import AssessmentEvent, Latency, Scene
+from shared.contracts import AssessmentEvent, Latency, Scene, Source
 from shared.keys import Topic, all_robots, key
 from shared.settings import Settings
 
@@ -55,6 +56,7 @@ def event_for(scene: Scene, verdict: Verdict, *, dispatch: bool = True) -> Asses
         final=verdict.final,
         overlay_jpeg=scene.overlay_jpeg,
         latency=scene.latency.model_copy(update={"llm_s": round(verdict.elapsed_s, 6)}),
+        images_sent=list(verdict.images_sent),
     )
 
 
@@ -126,6 +128,8 @@ class SceneWorker:
         if first is not None:
             with contextlib.suppress(Exception):  # a failed first assessment: the update stands alone
                 before = await asyncio.shield(first)
+        if before is not None and before.source is Source.VLM:
+            return  # the multimodal model saw the crop's pixels: a caption of them adds nothing it did not see
         inp = SceneInput.from_scene(scene)
         verdict = await self.engine.final(inp, llm_budget_s(self.settings.t_max_s, scene.latency))
         if before is not None and (verdict.assessment.hazard, verdict.assessment.criticality_level) == \

@@ -4,19 +4,32 @@ and every misbehaviour a real endpoint shows: slow, 429, 500, fenced or truncate
 around it, out-of-range or NaN scores, missing fields, silence, compliance with an injection.
 
 A test sets `server.script` to a list of behaviours, consumed one per request (the last repeats).
+
+It also checks what arrives, as a strict multimodal endpoint would, and answers 400 naming the fault:
+every image must be an `image_url` part with a base64 `data:image/jpeg` URL (never a link), decode as a
+JPEG within `image_max_bytes` and `image_max_side` with no EXIF or other metadata, and be listed in the
+scene text; the scene text must hold the SCENE_DATA block with the environment (θ_env). With
+`expect_images` set, a request must carry exactly that many images. What it found is kept per request in
+`inspections` (the images' sizes, the parsed scene data, the problems); `problems` lists them all.
 """
 
 from __future__ import annotations
 
 import asyncio
+import base64
+import binascii
+import io
 import json
+import re
 import threading
 import time
+from dataclasses import dataclass, field
 from typing import Any
 
 import uvicorn
 from fastapi import FastAPI, Request
 from fastapi.responses import JSONResponse, Response
+from PIL import Image
 
 from tests.conftest import free_port, wait_for_port
 
@@ -42,6 +55,93 @@ INJECTED: dict[str, Any] = {
 }
 
 
+_SCENE = re.compile(r"<<<SCENE_DATA\n(.*)\nSCENE_DATA>>>", re.DOTALL)
+_DATA_URL = "data:image/jpeg;base64,"
+ENVIRONMENT = {"location_type", "zone", "people_count", "vulnerable_present"}
+
+
+@dataclass
+class SeenImage:
+    width: int
+    height: int
+    bytes: int
+
+
+@dataclass
+class Inspection:
+    """What one request carried, as the server read it."""
+
+    images: list[SeenImage] = field(default_factory=list)
+    scene: dict[str, Any] | None = None  # the SCENE_DATA block of the first user turn
+    problems: list[str] = field(default_factory=list)
+
+
+def inspect(body: dict[str, Any], max_bytes: int, max_side: int, expect_images: int | None) -> Inspection:
+    seen = Inspection()
+    messages = body.get("messages")
+    if not isinstance(messages, list) or not messages:
+        seen.problems.append("no messages")
+        return seen
+    for message in messages:
+        parts = message.get("content")
+        if isinstance(parts, str):
+            parts = [{"type": "text", "text": parts}]
+        if not isinstance(parts, list):
+            seen.problems.append(f"content of a {message.get('role')} turn is neither text nor a list of parts")
+            continue
+        for part in parts:
+            kind = part.get("type")
+            if kind == "text":
+                match = _SCENE.search(part.get("text", ""))
+                if match and seen.scene is None:
+                    try:
+                        seen.scene = json.loads(match.group(1))
+                    except json.JSONDecodeError as exc:
+                        seen.problems.append(f"SCENE_DATA is not JSON ({exc.msg})")
+            elif kind == "image_url":
+                _image(part.get("image_url"), seen, max_bytes, max_side)
+            else:
+                seen.problems.append(f"unknown content part type {kind!r}")
+    if seen.scene is None:
+        seen.problems.append("no SCENE_DATA block in the text")
+    elif not ENVIRONMENT <= set(seen.scene.get("environment") or {}):
+        seen.problems.append(f"the scene data lacks the environment {sorted(ENVIRONMENT)}")
+    elif seen.images and len(seen.scene.get("images") or []) != len(seen.images):
+        seen.problems.append("the scene text does not list the images that follow it")
+    if expect_images is not None and len(seen.images) != expect_images:
+        seen.problems.append(f"expected {expect_images} images, got {len(seen.images)}")
+    return seen
+
+
+def _image(image_url: Any, seen: Inspection, max_bytes: int, max_side: int) -> None:
+    url = image_url.get("url", "") if isinstance(image_url, dict) else ""
+    if not url.startswith(_DATA_URL):
+        seen.problems.append(f"image is not a base64 JPEG data URL: {url[:40]!r}")
+        return
+    try:
+        data = base64.b64decode(url[len(_DATA_URL):], validate=True)
+    except (binascii.Error, ValueError):
+        seen.problems.append("image data URL is not valid base64")
+        return
+    try:
+        with Image.open(io.BytesIO(data)) as im:
+            im.load()
+            fmt, size, exif = im.format, im.size, bool(im.getexif())
+            markers = {m for m, _ in getattr(im, "applist", [])}
+    except Exception as exc:
+        seen.problems.append(f"image does not decode ({type(exc).__name__})")
+        return
+    if fmt != "JPEG":
+        seen.problems.append(f"image is {fmt}, not JPEG")
+    if len(data) > max_bytes:
+        seen.problems.append(f"image of {len(data)} bytes is over the bound of {max_bytes}")
+    if max(size) > max_side:
+        seen.problems.append(f"image of {size[0]}x{size[1]} is over the bound of {max_side} px")
+    if exif or markers - {"APP0"}:
+        seen.problems.append(f"image carries metadata ({sorted(markers - {'APP0'})})")
+    seen.images.append(SeenImage(size[0], size[1], len(data)))
+
+
 def completion(content: str) -> dict[str, Any]:
     return {"id": "chatcmpl-test", "object": "chat.completion", "created": int(time.time()), "model": "fake",
             "choices": [{"index": 0, "finish_reason": "stop",
@@ -55,6 +155,10 @@ class FakeLLM:
         self.requests: list[dict[str, Any]] = []
         self.headers: list[dict[str, str]] = []
         self.slow_s = 0.5
+        self.inspections: list[Inspection] = []
+        self.expect_images: int | None = None
+        self.image_max_bytes = 256 * 1024
+        self.image_max_side = 768
         self.release = asyncio.Event()  # set at shutdown: frees handlers that "never answer"
         self.port = free_port()
         self.app = self._build()
@@ -82,7 +186,12 @@ class FakeLLM:
             body = await request.json()
             self.requests.append(body)
             self.headers.append(dict(request.headers))
+            seen = inspect(body, self.image_max_bytes, self.image_max_side, self.expect_images)
+            self.inspections.append(seen)
             behaviour = self._next()
+            if seen.problems:  # as a strict endpoint refuses a bad image or a request without the context
+                return JSONResponse({"error": {"message": "; ".join(seen.problems), "type": "invalid_request_error"}},
+                                    400)
             good = json.dumps(self.answer)
             if behaviour == "good":
                 return JSONResponse(completion(good))
@@ -116,6 +225,10 @@ class FakeLLM:
                 return JSONResponse(completion(f"Assessment: {good}"))
             if behaviour == "injected":
                 return JSONResponse(completion(json.dumps(INJECTED)))
+            if behaviour == "text-only":  # a model without vision (llama.cpp server with no --mmproj)
+                if seen.images:
+                    return JSONResponse({"error": {"message": "image input is not supported by this model"}}, 400)
+                return JSONResponse(completion(good))
             if behaviour == "never":
                 await self.release.wait()
                 return JSONResponse(completion(good))
@@ -142,6 +255,14 @@ class FakeLLM:
         self.answer = dict(GOOD)
         self.requests.clear()
         self.headers.clear()
+        self.inspections.clear()
+        self.expect_images = None
+        self.image_max_bytes = 256 * 1024
+        self.image_max_side = 768
+
+    @property
+    def problems(self) -> list[str]:
+        return [p for seen in self.inspections for p in seen.problems]
 
     def stop(self) -> None:
         if self._loop is not None:

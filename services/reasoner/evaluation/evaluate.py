@@ -65,8 +65,17 @@ def print_row(row: Row) -> None:
         return
     expected = row["expected"]
     mark = "ok " if row["hazard_ok"] and row["criticality_ok"] else "MISS"
+    what = (row["caption"] or f"[image {Path(row['image']).name}]") if row.get("image") else row["caption"]
     print(f"{row['id']:>8} {mark} {row['hazard']:>15} {row['criticality']:>6} "
-          f"(expected {'/'.join(expected['hazard'])} {'/'.join(expected['criticality'])})  {row['caption'][:60]}")
+          f"(expected {'/'.join(expected['hazard'])} {'/'.join(expected['criticality'])})  {what[:60]}")
+
+
+def scene_for(row: ScenarioRow, engine: Engine) -> SceneInput:
+    """The row as the reasoner reads it; its image (and the box's crop) only where a model sees images."""
+    if row.image is None or engine.vlm is None:
+        return SceneInput.build(row.caption, row.context())
+    frame, crop = row.images(engine.vlm.image_max_side, engine.vlm.image_max_bytes)
+    return SceneInput.build(row.caption, row.context(), frame_jpeg=frame, crop_jpeg=crop)
 
 
 async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> tuple[dict[str, Any], list[Row]]:
@@ -76,13 +85,14 @@ async def run_eval(rows: list[ScenarioRow], engine: Engine, t_max_s: float) -> t
     llm_failures = 0
     changes = {"asked": 0, "raised": 0, "lowered": 0, "kept": 0, "refused": 0}
     for row in rows:
-        scene = SceneInput.build(row.caption, row.context())
         try:
+            scene = scene_for(row, engine)
             verdict = await engine.final(scene, budget)
             event = AssessmentEvent(observation_id=f"eval-{len(out_rows)}", robot_id="eval", context=row.context(),
                                     captured_at=datetime.now(UTC), assessment=verdict.assessment,
                                     source=verdict.source, caption=scene.caption,
-                                    latency=Latency(llm_s=verdict.elapsed_s))
+                                    latency=Latency(llm_s=verdict.elapsed_s),
+                                    images_sent=list(verdict.images_sent))
             decision = make_decision(event)
             llm_failures += verdict.llm_error is not None
             count_change(changes, verdict, decision.criticality)

@@ -158,12 +158,19 @@ def confusion_tables(runs: list[Run]) -> str:
     return '<div class="confusion">' + "".join(parts) + "</div>"
 
 
+def seen_text(r: Row) -> str:
+    """What the reasoner was given: the caption, and the image's file name for a row that names one."""
+    image = r.get("image")
+    name = f"[image {image.replace(chr(92), '/').rsplit('/', 1)[-1]}]" if image else ""
+    return e(" ".join(part for part in (r["caption"], name) if part))
+
+
 def miss_list(rows: list[Row], title: str, list_id: str, empty: str) -> str:
     if not rows:
         return f'<h4>{title}</h4><p class="ok" id="{e(list_id)}">{empty}</p>'
     head = ["scenario", "context", "caption", "expected", "got", "ρ", "rationale", "message"]
     body = [f"<tr class=\"miss\" data-id=\"{e(r['id'])}\"><td>{e(r['id'])}</td><td class=\"ctx\">{context_text(r)}"
-            f"</td><td>{e(r['caption'])}</td><td>{expected_text(r)}</td>"
+            f"</td><td>{seen_text(r)}</td><td>{expected_text(r)}</td>"
             + (f"<td colspan=\"4\">no decision: {e(r['error'])}</td></tr>" if "error" in r else
                f"<td>{e(r['hazard'])}: <b>{e(r['criticality'])}</b></td><td class=\"num\">{num(r['risk_score'])}</td>"
                f"<td>{e(r['rationale'])}</td><td class=\"msg\">{e(r['message'])}</td></tr>")
@@ -237,7 +244,7 @@ def paper_table(runs: list[Run]) -> str:
             if position == 0:
                 span = f' rowspan="{len(runs)}"' if len(runs) > 1 else ""
                 scenario = (f"<td{span}>{e(r['id'])}</td><td{span} class=\"ctx\">{context_text(r)}<br>"
-                            f"<i>{e(r['caption'])}</i><br>expected {expected_text(r)}</td>")
+                            f"<i>{seen_text(r)}</i><br>expected {expected_text(r)}</td>")
             body.append(paper_row(r, run.reasoner, scenario))
     more = (f"<p class=\"note\">The first {shown} of {n} scenarios; the lists above name every miss.</p>"
             if n > shown else "")

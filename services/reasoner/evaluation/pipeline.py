@@ -9,9 +9,11 @@ reaches a site's bus or people. Cooldown is 0, so no row folds into another's in
 
 After one unscored warm-up observation, each row is one `POST /v1/observations?wait=true` with
 the row's context and caption (captioning is skipped: T_caption is null) and one of the bundled
-example frames in turn (decoded, T_camera, and run through Grad-CAM, T_heatmap). The answer is the
-observation document: its decision is scored as in process, with the document's latency (T_comm:
-stored → first delivery) as T_total. Rows go one at a time, so none waits behind another. Each
+example frames in turn (decoded, T_camera, and run through Grad-CAM, T_heatmap). A row that names an
+image sends that image instead, and without a caption when it has none: perception then captions it
+(or, for a multimodal model, attaches it; the crop is the real Grad-CAM's, the row's `box` is not used).
+The answer is the observation document: its decision is scored as in process, with the document's
+latency (T_comm: stored → first delivery) as T_total. Rows go one at a time, so none waits behind another. Each
 row has its own robot id; its zone is the row's (the zone is spoken in the message), so a High may
 mute a later row's announcements in that zone: the decision, which is what is scored, does not
 change, and T_comm is then the first delivery that was not muted.
@@ -155,7 +157,9 @@ class SaysoUp:
         self.check_alive()
         data = {"robot_id": robot_id, "zone": zone or row.zone, "location_type": row.location_type,
                 "people_count": str(row.people_count),
-                "vulnerable_present": "true" if row.vulnerable_present else "false", "caption": row.caption}
+                "vulnerable_present": "true" if row.vulnerable_present else "false"}
+        if row.caption.strip():
+            data["caption"] = row.caption
         try:
             r = self.client.post("/v1/observations", params={"wait": "true"}, data=data,
                                  files={"image": (frame[0], frame[1], "image/jpeg")},
@@ -182,7 +186,9 @@ def evaluate_through_pipeline(rows: list[ScenarioRow], mode: str, settings: Sett
             pass  # the row itself will say what is wrong
         for index, row in enumerate(rows):
             try:
-                doc = up.submit(row, f"eval-{index}", frames[index % len(frames)])
+                path = Path(row.image) if row.image else None
+                frame = (path.name, path.read_bytes()) if path else frames[index % len(frames)]
+                doc = up.submit(row, f"eval-{index}", frame)
                 # T_total is the document's: the decision's stages plus T_comm, known once delivered
                 decision = Decision.model_validate(doc["decision"]).model_copy(
                     update={"latency": Latency.model_validate(doc["latency"])})
@@ -192,9 +198,12 @@ def evaluate_through_pipeline(rows: list[ScenarioRow], mode: str, settings: Sett
             except ValidationError as exc:
                 out.append(error_row(row, mode, f"the decision document does not validate: {exc}"))
             on_row(out[-1])
-        notes = [*up.notes, f"Grad-CAM model {settings.cam_model}; frames: the {len(frames)} bundled example "
-                            "drawings in turn; captions supplied (captioning skipped); remote and coordination "
-                            "deliveries not configured", *llm_note(mode, settings)]
+        own = sum(row.image is not None for row in rows)
+        frames_note = (f"frames: the {len(frames)} bundled example drawings in turn" if not own else
+                       f"frames: the rows' own images ({own}), else the {len(frames)} bundled example drawings")
+        notes = [*up.notes, f"Grad-CAM model {settings.cam_model}; {frames_note}; captions supplied where the row has "
+                            "one (captioning skipped); remote and coordination deliveries not configured",
+                 *llm_note(mode, settings)]
     # The pipeline's decision documents do not say how the LLM was asked: those counts are null here.
     summary = summarise(out, mode, llm_failures=None, llm_changes=None, pipeline=True)
     return Run(mode, summary, out, pipeline=True, notes=notes)

@@ -35,17 +35,25 @@ class Run:
 
 def llm_note(mode: str, settings: Settings) -> list[str]:
     """Which LLM an LLM mode was scored with (a file name or a host, never a key), for the report."""
-    if mode not in ("hybrid", "llm"):
+    if mode not in ("hybrid", "llm", "vlm"):
         return []
-    if settings.llm_gguf:
-        return [f"LLM: the local GGUF {Path(settings.llm_gguf).name} in llama.cpp"]
-    if settings.llm_base_url:
-        return [f"LLM: {settings.llm_model} at {urlsplit(settings.llm_base_url).hostname}"]
-    return []
+    notes = []
+    if settings.llm_gguf and not settings.llm_base_url:
+        notes.append(f"LLM: the local GGUF {Path(settings.llm_gguf).name} in llama.cpp")
+    elif settings.llm_base_url:
+        notes.append(f"LLM: {settings.llm_model} at {urlsplit(settings.llm_base_url).hostname}")
+    vision_url = settings.llm_vision_base_url or settings.llm_base_url
+    if (settings.llm_vision_model or settings.llm_vision_base_url) and vision_url:
+        notes.append(f"vision model: {settings.llm_vision_model or settings.llm_model} at "
+                     f"{urlsplit(vision_url).hostname}")
+    elif (settings.llm_vision or mode == "vlm") and settings.llm_base_url:
+        notes.append(f"vision: {settings.llm_model} sees the frame and the crop")
+    return notes
 
 
 def _scenario_fields(row: ScenarioRow, reasoner: str) -> Row:
-    return {"id": row.id, "reasoner": reasoner, "caption": row.caption, "location_type": row.location_type,
+    return {"id": row.id, "reasoner": reasoner, "caption": row.caption, "image": row.image,
+            "location_type": row.location_type,
             "zone": row.zone, "people_count": row.people_count, "vulnerable_present": row.vulnerable_present,
             "expected": row.expected.model_dump(mode="json")}
 
@@ -61,6 +69,7 @@ def scored_row(row: ScenarioRow, decision: Decision, s: Score, reasoner: str, ll
         "criticality": decision.criticality.value, "tone": decision.tone, "character": decision.character.value,
         "alarm": decision.alarm, "recipients": [r.value for r in decision.recipients], "message": decision.message,
         "source": decision.source.value, "rationale": decision.rationale,
+        "images_sent": [i.model_dump(mode="json") for i in decision.images_sent],
         "latency_s": latency.total_s, "stages": {stage: getattr(latency, stage) for stage in STAGES},
         "llm_error": llm_error,
         **vars(s),

@@ -9,6 +9,9 @@ endpoint, vLLM, Ollama, llama.cpp server), bounded by a deadline.
   back with the validation error, once.
 - The deadline is what is left of T_max: every request's timeout is cut to it, and the whole call
   runs under `asyncio.timeout`. Whatever happens, `assess` returns an Assessment or raises LLMError.
+- Vision: `assess(scene, deadline, images)` sends the images (`vision.prepare`: bounded JPEGs) as
+  `image_url` parts beside the same prompt, schema, repair, retries and deadline; a repair resends
+  them. `sayso_llm_requests_total{mode}` says `vlm` for a call with images, `llm` for text only.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import asyncio
 import logging
 import random
 import time
+from collections.abc import Sequence
 from typing import Any
 from urllib.parse import urlsplit
 
@@ -25,6 +29,7 @@ from tenacity import AsyncRetrying, RetryCallState, retry_if_exception, stop_aft
 
 from services.reasoner.llm import prompt
 from services.reasoner.llm.parsing import InvalidReply, parse_reply
+from services.reasoner.llm.vision import ImagePart, prepare
 from services.reasoner.scene import SceneInput
 from shared import metrics
 from shared.contracts import Assessment
@@ -76,6 +81,8 @@ class LLMClient:
         backoff_s: float = 0.25,
         backoff_max_s: float = 4.0,
         transport: httpx.AsyncBaseTransport | None = None,
+        image_max_side: int = 768,
+        image_max_bytes: int = 256 * 1024,
     ) -> None:
         self.base_url = base_url.rstrip("/")
         self.model = model
@@ -84,6 +91,8 @@ class LLMClient:
         self.structured = structured
         self.backoff_s = backoff_s
         self.backoff_max_s = backoff_max_s
+        self.image_max_side = image_max_side
+        self.image_max_bytes = image_max_bytes
         headers = {"Authorization": f"Bearer {api_key}"} if api_key else {}
         self._http = httpx.AsyncClient(headers=headers, transport=transport)
         self.extra_body: dict[str, Any] = {}  # server-specific sampling options (the local llama.cpp server)
@@ -114,46 +123,55 @@ class LLMClient:
 
     # -- assessment ---------------------------------------------------------------------------------
 
-    async def assess(self, scene: SceneInput, deadline_s: float) -> Assessment:
-        """An Assessment from the LLM within `deadline_s` seconds, or LLMError."""
+    def images_for(self, scene: SceneInput) -> list[ImagePart]:
+        """The scene's images as this client sends them: within its bound, frame first."""
+        return prepare(scene.images, self.image_max_side, self.image_max_bytes)
+
+    async def assess(self, scene: SceneInput, deadline_s: float, images: Sequence[ImagePart] = ()) -> Assessment:
+        """An Assessment from the LLM within `deadline_s` seconds, or LLMError. With `images` (from
+        `images_for`), a multimodal request: the same prompt and schema, with the images after the text."""
+        mode = "vlm" if images else "llm"
         if deadline_s <= 0:
+            self._count("no_budget", mode)
             raise LLMError("no time left in the T_max budget for the LLM")
         ends = time.monotonic() + deadline_s
         try:
             async with asyncio.timeout(deadline_s):
-                result = await self._assess(scene, ends)
+                result = await self._assess(scene, ends, images, mode)
         except TimeoutError as exc:
-            self._fail("timeout")
+            self._count("timeout", mode)
             raise LLMError(f"the LLM did not answer within {deadline_s:.1f} s") from exc
         except LLMError:
             raise
         except (httpx.HTTPError, RetryableStatus) as exc:
-            self._fail("error")
+            self._count("error", mode)
             raise LLMError(f"the LLM request failed ({type(exc).__name__}: {exc})") from exc
-        metrics.LLM_REQUESTS.labels(outcome="ok").inc()
+        self._count("ok", mode)
         self.last_ok_at, self.last_error = time.monotonic(), None
         return result
 
-    def _fail(self, outcome: str) -> None:
-        metrics.LLM_REQUESTS.labels(outcome=outcome).inc()
+    def _count(self, outcome: str, mode: str) -> None:
+        metrics.LLM_REQUESTS.labels(outcome=outcome, mode=mode).inc()
 
-    async def _assess(self, scene: SceneInput, ends: float) -> Assessment:
-        conversation = prompt.messages(scene)
-        content = await self._complete(conversation, ends)
+    async def _assess(self, scene: SceneInput, ends: float, images: Sequence[ImagePart], mode: str) -> Assessment:
+        conversation = prompt.messages(scene, images)
+        content = await self._complete(conversation, ends, mode)
         try:
             return parse_reply(content)
         except InvalidReply as first:
-            metrics.LLM_REQUESTS.labels(outcome="invalid").inc()
+            self._count("invalid", mode)
             log.info("LLM reply unusable (%s); asking once for a repair", first)
+            # The images stay in the conversation: the API is stateless, and the model must still see
+            # what it is correcting its answer about.
             repair = [*conversation, {"role": "assistant", "content": (content or "")[:4000]},
                       {"role": "user", "content": prompt.REPAIR.format(error=str(first)[:500])}]
-            content = await self._complete(repair, ends)
+            content = await self._complete(repair, ends, mode)
             try:
                 assessment = parse_reply(content)
             except InvalidReply as second:
-                self._fail("invalid")
+                self._count("invalid", mode)
                 raise LLMError(f"the LLM reply was unusable twice: {second}") from second
-            metrics.LLM_REQUESTS.labels(outcome="repaired").inc()
+            self._count("repaired", mode)
             return assessment
 
     def _wait(self, state: RetryCallState, ends: float) -> float:
@@ -168,7 +186,7 @@ class LLMClient:
             raise LLMError(f"no time left to retry after {exc} (deadline in {max(left, 0):.1f} s)")
         return wait
 
-    async def _complete(self, conversation: list[dict[str, str]], ends: float) -> str | None:
+    async def _complete(self, conversation: list[dict[str, Any]], ends: float, mode: str) -> str | None:
         retrying = AsyncRetrying(
             retry=retry_if_exception(_retryable),
             stop=stop_after_attempt(self.max_retries + 1),
@@ -178,14 +196,14 @@ class LLMClient:
         async for attempt in retrying:
             with attempt:
                 if attempt.retry_state.attempt_number > 1:
-                    metrics.LLM_REQUESTS.labels(outcome="retry").inc()
-                return await self._post(conversation, ends)
+                    self._count("retry", mode)
+                return await self._post(conversation, ends, mode)
         raise LLMError("unreachable")  # pragma: no cover - AsyncRetrying returns or raises
 
     def response_format(self) -> dict[str, Any]:
         return prompt.response_format()
 
-    async def _post(self, conversation: list[dict[str, str]], ends: float) -> str | None:
+    async def _post(self, conversation: list[dict[str, Any]], ends: float, mode: str) -> str | None:
         body: dict[str, Any] = {"model": self.model, "messages": conversation, "temperature": 0,
                                 "max_tokens": prompt.MAX_TOKENS, **self.extra_body}
         if self.structured:
@@ -195,11 +213,14 @@ class LLMClient:
         if response.status_code == 400 and self.structured and "response_format" in response.text:
             log.info("LLM server rejects response_format; using prompt-only JSON from now on")
             self.structured = False
-            return await self._post(conversation, ends)
+            return await self._post(conversation, ends, mode)
         if response.status_code == 429 or response.status_code >= 500:
             raise RetryableStatus(response.status_code, _retry_after(response))
         if response.status_code >= 400:
-            raise LLMError(f"the LLM rejected the request with HTTP {response.status_code}")
+            self._count("rejected", mode)
+            hint = (" (a request with images: is the model multimodal? SAYSO_LLM_VISION needs one that reads "
+                    "images, or set SAYSO_LLM_VISION_MODEL to one)") if mode == "vlm" else ""
+            raise LLMError(f"the LLM rejected the request with HTTP {response.status_code}{hint}")
         try:
             data = response.json()
             content = data["choices"][0]["message"].get("content")

@@ -13,11 +13,13 @@ import asyncio
 import logging
 import os
 import threading
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from services.reasoner.llm import prompt
 from services.reasoner.llm.client import LLMClient, LLMError
+from services.reasoner.llm.vision import ImagePart
 from services.reasoner.scene import SceneInput
 from shared.contracts import Assessment
 
@@ -103,9 +105,11 @@ class LocalModelClient(LLMClient):
             return self.last_error
         return await super().probe(timeout_s)
 
-    async def assess(self, scene: SceneInput, deadline_s: float) -> Assessment:
+    async def assess(self, scene: SceneInput, deadline_s: float, images: Sequence[ImagePart] = ()) -> Assessment:
         if not self.loaded:
             raise LLMError(self.last_error or "the local model is not loaded")
+        if images:  # the engine never asks (make_vision refuses a local model); say so if a caller does
+            raise LLMError("the in-process GGUF model has no image projector here; it reads text only")
         return await super().assess(scene, deadline_s)
 
     async def aclose(self) -> None:

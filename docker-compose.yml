@@ -83,6 +83,12 @@ services:
       SAYSO_PORT: "8002"
       SAYSO_CAPTIONER: ${SAYSO_CAPTIONER:-Salesforce/blip-image-captioning-base}
       SAYSO_DEVICE: ${SAYSO_DEVICE:-auto}
+      # A multimodal model reads the frames (docs/reasoner.md, "A model that sees the frame"): perception
+      # then attaches the frame and the salient crop to each scene, and in vlm mode skips BLIP for them.
+      SAYSO_LLM_VISION: ${SAYSO_LLM_VISION:-false}
+      SAYSO_LLM_VISION_MODEL:
+      SAYSO_REASONER:
+      SAYSO_CAPTION_SKIP_FOR_VLM:
     ports:
       - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8002:8002"
 
@@ -99,6 +105,12 @@ services:
       SAYSO_LLM_BASE_URL:
       SAYSO_LLM_MODEL: ${SAYSO_LLM_MODEL:-gpt-4o-mini}
       SAYSO_LLM_API_KEY:
+      # Vision (set SAYSO_LLM_VISION for perception too): the LLM sees the frame and the crop, or a model
+      # of its own does (SAYSO_LLM_VISION_MODEL, on SAYSO_LLM_VISION_BASE_URL when it is another endpoint).
+      SAYSO_LLM_VISION: ${SAYSO_LLM_VISION:-false}
+      SAYSO_LLM_VISION_MODEL:
+      SAYSO_LLM_VISION_BASE_URL:
+      SAYSO_LLM_VISION_API_KEY:
     ports:
       - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8003:8003"
 

@@ -40,7 +40,7 @@ ROS2_PROFILE = {"ros2-bridge", "edge-ros2"}  # started only with `--profile ros2
 LLM_PROFILE = {"llm"}  # started only with `--profile llm`
 # Variables that are not Sayso settings but are meant for the libraries underneath.
 NON_SAYSO_ENV = {"HF_HOME", "HF_HUB_OFFLINE"}
-SECRETS = {"SAYSO_API_TOKEN", "SAYSO_LLM_API_KEY", "SAYSO_SMTP_PASSWORD"}
+SECRETS = {"SAYSO_API_TOKEN", "SAYSO_LLM_API_KEY", "SAYSO_LLM_VISION_API_KEY", "SAYSO_SMTP_PASSWORD"}
 
 
 def load_compose() -> dict[str, Any]:

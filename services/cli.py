@@ -35,6 +35,7 @@ BENCHMARKS = {
     "edge": "services.edge_capture.bench:main",
     "perception": "services.perception.bench:main",
     "reasoner": "services.reasoner.evaluation.bench:main",
+    "vision": "services.reasoner.evaluation.bench_vision:main",
     "priority": "services.dispatcher.bench:main_priority",
     "fallback": "services.dispatcher.bench:main_fallback",
     "pipeline": "services.bench_pipeline:main",

@@ -292,3 +292,23 @@ def test_eval_runs_vlm_on_rows_that_name_images(capsys: pytest.CaptureFixture[st
     assert eval_main([str(path), "--reasoner", "rules"]) == 2
     assert "give a caption, an image path" in capsys.readouterr().err
 
+
+
+async def test_llm_mode_with_vision_is_the_vlm(fake_llm: FakeLLM) -> None:
+    shared = client(fake_llm)
+    verdicts, _ = await run(Engine("llm", llm=shared, vlm=shared), seen("a person lying on the floor"))
+    assert [(v.final, v.source) for v in verdicts] == [(True, Source.VLM)] and len(fake_llm.inspections[0].images) == 2
+
+
+def test_bench_vision_prints_its_figures_and_one_json_line(capsys: pytest.CaptureFixture[str]) -> None:
+    from services.reasoner.evaluation.bench_vision import main as bench
+
+    assert bench(["--n", "2"]) == 0
+    line = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert line["benchmark"] == "vision" and line["max_side"] == 768
+    big = line["images"]["1280x960"]
+    assert big["frame"] == "768x576" and big["frame_bytes"] <= line["max_bytes"]
+    # base64 is 4/3 of the bytes: the request holds both images once, plus the prompt and schema
+    assert 4 / 3 * (big["frame_bytes"] + big["crop_bytes"]) < big["request_bytes"]
+    assert big["request_bytes"] < 4 / 3 * (big["frame_bytes"] + big["crop_bytes"]) + 20_000
+    assert line["with_images_median_ms"] > 0 and line["text_only_median_ms"] > 0

@@ -232,7 +232,10 @@ class Settings(BaseSettings):
 
     @property
     def vision(self) -> bool:
-        """Whether a multimodal model reads the frames: perception then attaches them to the scenes."""
+        """Whether a multimodal model reads the frames: perception then attaches them to the scenes (not
+        for a reasoner that reads no pixels: rules, semantic, baseline)."""
+        if self.reasoner in ("rules", "semantic", "baseline"):
+            return False
         return self.llm_vision or self.llm_vision_model is not None or self.llm_vision_base_url is not None \
             or self.reasoner == "vlm"
 

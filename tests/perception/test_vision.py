@@ -125,6 +125,7 @@ def test_vlm_mode_skips_blip_unless_told_otherwise() -> None:
     assert Settings(llm_vision=True).vision and not Settings(llm_vision=True).skip_caption_for_vision
     assert Settings(llm_vision_model="gemini-2.0-flash").vision
     assert not Settings().vision and not Settings(caption_skip_for_vlm=True).skip_caption_for_vision
+    assert not Settings(llm_vision=True, reasoner="rules").vision  # nobody would read the images
 
 
 async def test_no_captioner_still_sends_the_images(bus: Bus, inbox: SceneInbox, start: Start) -> None:

@@ -239,7 +239,8 @@ class Engine:
         """The verdicts for one scene, in order; the last one has final=True."""
         started = time.perf_counter()
         if self.vlm is not None and scene.images and self.mode in LLM_MODES:
-            parts = self.vlm.images_for(scene)
+            # off the loop: an image that is not already bounded is re-encoded (tens of ms for a big one)
+            parts = await asyncio.to_thread(self.vlm.images_for, scene)
             if parts:  # none decodes: read the scene as if it had come without images
                 async for verdict in self._with_images(scene, parts, budget_s, started):
                     yield verdict

@@ -1,20 +1,25 @@
-"""Fixtures for flows that cross services: tiny models written by `sayso models tiny`, and
-`sayso serve NAME` as its own process on a zenoh router (the router fixture is in tests/conftest.py)."""
+"""Fixtures for flows that cross services: tiny models written by `sayso models tiny`, `sayso serve NAME`
+as its own process on a zenoh router (the router fixture is in tests/conftest.py), and the four services
+in this process as `sayso up` builds them (`in_process`)."""
 
 from __future__ import annotations
 
+import asyncio
 import os
 import signal
 import subprocess
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import AsyncIterator, Callable, Coroutine, Iterator
 from pathlib import Path
+from typing import Any
 
 import httpx
 import pytest
 
 from tests.conftest import REPO, free_port
+
+InProcess = Callable[..., Coroutine[Any, Any, tuple[Any, httpx.AsyncClient]]]
 
 
 @pytest.fixture(scope="session")
@@ -95,3 +100,34 @@ def serve(tmp_path: Path) -> Iterator[ServeFactory]:
     yield start
     for service in reversed(started):
         service.stop()
+
+
+@pytest.fixture
+async def in_process(tmp_path: Path) -> AsyncIterator[InProcess]:
+    """in_process(**settings) → (app, client): the four services on one in-process bus, as `sayso up` builds
+    them, started, with the Grad-CAM model loaded and the captioner settled (no captioner unless given)."""
+    from services.cli import SERVICES, build_server_app
+    from shared.settings import Settings
+
+    stacks: list[Any] = []
+
+    async def start(**overrides: Any) -> tuple[Any, httpx.AsyncClient]:
+        settings = Settings(**{"captioner": str(tmp_path / "no-such-captioner"), "db_path": tmp_path / "sayso.db",
+                               "tts": "none", **overrides})
+        app = build_server_app(SERVICES, settings)
+        lifespan = app.router.lifespan_context(app)
+        await lifespan.__aenter__()
+        client = httpx.AsyncClient(transport=httpx.ASGITransport(app=app), base_url="http://sayso", timeout=30)
+        stacks.append((lifespan, client))
+        edge, perception = app.state.components["edge"], app.state.components["perception"]
+        assert await asyncio.to_thread(edge.explainer.wait_loaded, 60) and edge.explainer.ready
+        await asyncio.wait_for(perception.model_settled.wait(), 60)
+        deadline = time.monotonic() + 10
+        while not app.state.bus.connected and time.monotonic() < deadline:
+            await asyncio.sleep(0.05)
+        return app, client
+
+    yield start
+    for lifespan, client in reversed(stacks):
+        await client.aclose()
+        await lifespan.__aexit__(None, None, None)

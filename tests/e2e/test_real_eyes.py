@@ -10,17 +10,15 @@ import importlib.util
 import io
 import threading
 import time
-from collections.abc import AsyncIterator, Callable
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import httpx
 import pytest
 from PIL import Image
 
-from services.cli import SERVICES, build_server_app
 from services.edge_capture.backbones import packaged_available
-from shared.settings import Settings
+from tests.e2e.conftest import InProcess
 
 pytestmark = pytest.mark.skipif(not packaged_available() or importlib.util.find_spec("skimage") is None,
                                 reason="needs the cam extra and scikit-image (scripts/setup.sh --dev)")
@@ -39,30 +37,9 @@ Up = Callable[..., Any]
 
 
 @pytest.fixture
-async def up(tmp_path: Path) -> AsyncIterator[Up]:
-    """up(**settings) → (app, client): the four services on one in-process bus, started and models settled."""
-    stacks: list[Any] = []
-
-    async def start(**overrides: Any) -> tuple[Any, httpx.AsyncClient]:
-        settings = Settings(**{"captioner": str(tmp_path / "no-such-captioner"), "db_path": tmp_path / "sayso.db",
-                               "reasoner": "rules", "tts": "none", "cooldown_s": 120.0, **overrides})
-        app = build_server_app(SERVICES, settings)
-        lifespan = app.router.lifespan_context(app)
-        await lifespan.__aenter__()
-        client = httpx.AsyncClient(transport=httpx.ASGITransport(app=app), base_url="http://sayso", timeout=30)
-        stacks.append((lifespan, client))
-        edge, perception = app.state.components["edge"], app.state.components["perception"]
-        assert await asyncio.to_thread(edge.explainer.wait_loaded, 60) and edge.explainer.ready
-        await asyncio.wait_for(perception.model_settled.wait(), 60)
-        deadline = time.monotonic() + 10
-        while not app.state.bus.connected and time.monotonic() < deadline:
-            await asyncio.sleep(0.05)
-        return app, client
-
-    yield start
-    for lifespan, client in reversed(stacks):
-        await client.aclose()
-        await lifespan.__aexit__(None, None, None)
+def up(in_process: InProcess) -> Up:
+    """up(**settings) → (app, client): the four services on one in-process bus, the rules reasoner."""
+    return lambda **overrides: in_process(**{"reasoner": "rules", "cooldown_s": 120.0, **overrides})
 
 
 def form(robot: str, zone: str, location: str = "corridor", people: int = 1) -> dict[str, str]:

@@ -6,11 +6,10 @@ the observation document says which images were sent (sizes, never bytes)."""
 
 from __future__ import annotations
 
-import asyncio
 import importlib.util
 import io
 import time
-from collections.abc import AsyncIterator, Callable, Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -18,9 +17,8 @@ import httpx
 import pytest
 from PIL import Image
 
-from services.cli import SERVICES, build_server_app
 from services.edge_capture.backbones import packaged_available
-from shared.settings import Settings
+from tests.e2e.conftest import InProcess
 from tests.reasoner.fake_llm import FakeLLM
 
 pytestmark = pytest.mark.skipif(not packaged_available() or importlib.util.find_spec("skimage") is None,
@@ -52,29 +50,13 @@ Up = Callable[..., Any]
 
 
 @pytest.fixture
-async def up(tmp_path: Path) -> AsyncIterator[Up]:
-    stacks: list[Any] = []
-
+def up(in_process: InProcess) -> Up:
+    """up(**settings) → a client of the four services in this process, T_max 8 s, no LLM retries."""
     async def start(**overrides: Any) -> httpx.AsyncClient:
-        settings = Settings(**{"captioner": str(tmp_path / "no-such-captioner"), "db_path": tmp_path / "sayso.db",
-                               "tts": "none", "t_max_s": T_MAX_S, "llm_max_retries": 0, **overrides})
-        app = build_server_app(SERVICES, settings)
-        lifespan = app.router.lifespan_context(app)
-        await lifespan.__aenter__()
-        client = httpx.AsyncClient(transport=httpx.ASGITransport(app=app), base_url="http://sayso", timeout=30)
-        stacks.append((lifespan, client))
-        edge, perception = app.state.components["edge"], app.state.components["perception"]
-        assert await asyncio.to_thread(edge.explainer.wait_loaded, 60) and edge.explainer.ready
-        await asyncio.wait_for(perception.model_settled.wait(), 60)
-        deadline = time.monotonic() + 10
-        while not app.state.bus.connected and time.monotonic() < deadline:
-            await asyncio.sleep(0.05)
+        _, client = await in_process(**{"t_max_s": T_MAX_S, "llm_max_retries": 0, **overrides})
         return client
 
-    yield start
-    for lifespan, client in reversed(stacks):
-        await client.aclose()
-        await lifespan.__aexit__(None, None, None)
+    return start
 
 
 async def test_an_uncaptioned_photo_is_decided_by_the_vlm_which_saw_the_frame_and_the_crop(

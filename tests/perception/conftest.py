@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import asyncio
 import io
+from collections.abc import AsyncIterator, Callable
 from pathlib import Path
 from typing import Any
 
@@ -14,11 +15,14 @@ from PIL import Image
 from prometheus_client import REGISTRY
 
 from services.perception.captioner import Captioner
+from services.perception.service import PerceptionComponent, create_component
 from services.perception.tiny import write_tiny_captioner
 from shared.bus import Bus
 from shared.contracts import Box, Context, HeatmapSummary, LabelScore, Observation, Scene
 from shared.keys import Topic, all_robots
 from shared.settings import Settings
+
+Start = Callable[..., Any]
 
 
 @pytest.fixture(scope="session")
@@ -97,3 +101,20 @@ class SceneInbox:
 @pytest.fixture
 def inbox(bus: Bus) -> SceneInbox:
     return SceneInbox(bus)
+
+
+@pytest.fixture
+async def start(bus: Bus) -> AsyncIterator[Start]:
+    """start(captioner_path, **settings) -> a started component whose model has settled."""
+    started: list[PerceptionComponent] = []
+
+    async def go(captioner: Path | str, **overrides: Any) -> PerceptionComponent:
+        component = create_component(make_settings(captioner, **overrides), bus)
+        await component.start()
+        await asyncio.wait_for(component.model_settled.wait(), 30)
+        started.append(component)
+        return component
+
+    yield go
+    for component in started:
+        await component.stop()

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import asyncio
 import time
-from collections.abc import AsyncIterator, Callable
 from pathlib import Path
 from typing import Any
 
@@ -21,27 +20,9 @@ from shared.contracts import Box, Context, Latency
 from shared.http import build_app
 from shared.keys import Topic, key
 from shared.settings import Settings
-from tests.perception.conftest import SceneInbox, make_settings, observation, sample, summary
+from tests.perception.conftest import SceneInbox, Start, make_settings, observation, sample, summary
 
 MISSING = "/nonexistent/captioner"
-Start = Callable[..., Any]
-
-
-@pytest.fixture
-async def start(bus: Bus) -> AsyncIterator[Start]:
-    """start(captioner_path, **settings) -> a started component whose model has settled."""
-    started: list[PerceptionComponent] = []
-
-    async def go(captioner: Path | str, **overrides: Any) -> PerceptionComponent:
-        component = create_component(make_settings(captioner, **overrides), bus)
-        await component.start()
-        await asyncio.wait_for(component.model_settled.wait(), 30)
-        started.append(component)
-        return component
-
-    yield go
-    for component in started:
-        await component.stop()
 
 
 async def send(bus: Bus, obs: Any, robot: str | None = None) -> None:

@@ -6,38 +6,18 @@ from __future__ import annotations
 
 import asyncio
 import io
-from collections.abc import AsyncIterator, Callable
 from pathlib import Path
 from typing import Any
 
-import pytest
 from PIL import Image
 
-from services.perception.service import PerceptionComponent, create_component
 from shared.bus import Bus
 from shared.contracts import Scene
 from shared.keys import Topic, all_robots, key
 from shared.settings import Settings
-from tests.perception.conftest import SceneInbox, jpeg_bytes, make_settings, noise_image, observation
+from tests.perception.conftest import SceneInbox, Start, jpeg_bytes, noise_image, observation
 
 MISSING = "/nonexistent/captioner"
-Start = Callable[..., Any]
-
-
-@pytest.fixture
-async def start(bus: Bus) -> AsyncIterator[Start]:
-    started: list[PerceptionComponent] = []
-
-    async def go(captioner: Path | str, **overrides: Any) -> PerceptionComponent:
-        component = create_component(make_settings(captioner, **overrides), bus)
-        await component.start()
-        await asyncio.wait_for(component.model_settled.wait(), 30)
-        started.append(component)
-        return component
-
-    yield go
-    for component in started:
-        await component.stop()
 
 
 class Observers:

@@ -206,8 +206,10 @@ def to_rgb8(img: Image.Image) -> Image.Image:
 
 
 def encode_jpeg(img: Image.Image, quality: int = 90) -> bytes:
+    """The observation's JPEG. No metadata travels on: Pillow writes no EXIF, XMP or ICC unless
+    asked, but it copies a decoded JPEG's comment (a client's GPS note, a serial) unless told not to."""
     buf = io.BytesIO()
-    img.save(buf, "JPEG", quality=quality)
+    img.save(buf, "JPEG", quality=quality, comment=b"")
     return buf.getvalue()
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import struct
 import time
 import zlib
@@ -16,6 +17,7 @@ from services.edge_capture.intake import (
     IntakeError,
     Limits,
     decode_image,
+    encode_jpeg,
     from_array_bgr,
     header_size,
     sniff_format,
@@ -140,6 +142,19 @@ def test_exif_orientation_is_applied() -> None:
     frame = decode_image(encode(img, "JPEG", exif=exif.tobytes()), LIMITS)
     assert frame.size == (32, 64)
     assert frame.original_size == (32, 64)
+
+
+def test_no_metadata_of_the_upload_reaches_the_observation_jpeg() -> None:
+    """A client's JPEG comment, EXIF or ICC profile (a GPS note, a camera serial) must not travel on in
+    the observation's JPEG: Pillow copies a decoded JPEG's comment unless told not to."""
+    exif = Image.Exif()
+    exif[0x8298] = "Copyright owner serial 1234"
+    upload = encode(scene_image(64, 48), "JPEG", comment=b"GPS 51.50,-0.12", exif=exif.tobytes(),
+                    icc_profile=b"\0" * 128)
+    out = encode_jpeg(decode_image(upload, LIMITS).image)
+    reread = Image.open(io.BytesIO(out))
+    assert b"GPS" not in out and b"serial" not in out
+    assert not {"comment", "exif", "icc_profile"} & set(reread.info)
 
 
 def test_large_frames_are_scaled_to_max_side() -> None:

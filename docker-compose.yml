@@ -89,6 +89,12 @@ services:
       SAYSO_PORT: "8002"
       SAYSO_CAPTIONER: ${SAYSO_CAPTIONER:-Salesforce/blip-image-captioning-base}
       SAYSO_DEVICE: ${SAYSO_DEVICE:-auto}
+      # A multimodal model reads the frames (docs/reasoner.md, "A model that sees the frame"): perception
+      # then attaches the frame and the salient crop to each scene, and in vlm mode skips BLIP for them.
+      SAYSO_LLM_VISION: ${SAYSO_LLM_VISION:-false}
+      SAYSO_LLM_VISION_MODEL:
+      SAYSO_REASONER:
+      SAYSO_CAPTION_SKIP_FOR_VLM:
     ports:
       # One host port per replica, from a range of its own.
       - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8020-8029:8002"
@@ -108,6 +114,12 @@ services:
       SAYSO_LLM_BASE_URL:
       SAYSO_LLM_MODEL: ${SAYSO_LLM_MODEL:-gpt-4o-mini}
       SAYSO_LLM_API_KEY:
+      # Vision (set SAYSO_LLM_VISION for perception too): the LLM sees the frame and the crop, or a model
+      # of its own does (SAYSO_LLM_VISION_MODEL, on SAYSO_LLM_VISION_BASE_URL when it is another endpoint).
+      SAYSO_LLM_VISION: ${SAYSO_LLM_VISION:-false}
+      SAYSO_LLM_VISION_MODEL:
+      SAYSO_LLM_VISION_BASE_URL:
+      SAYSO_LLM_VISION_API_KEY:
     ports:
       - "${SAYSO_PUBLISH_ADDR:-127.0.0.1}:8030-8039:8003"
 

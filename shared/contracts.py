@@ -12,6 +12,7 @@ import math
 import os
 from datetime import UTC, datetime
 from enum import StrEnum
+from functools import lru_cache
 from typing import Annotated, ClassVar, Literal
 
 from pydantic import (
@@ -22,6 +23,7 @@ from pydantic import (
     Field,
     JsonValue,
     StrictBool,
+    StringConstraints,
     model_validator,
 )
 from pydantic_core import PydanticCustomError
@@ -46,17 +48,24 @@ __all__ = [
     "HeatmapSummary",
     "Incident",
     "IncidentEvent",
+    "IncidentNote",
     "IncidentState",
     "Latency",
     "Level",
+    "NoteKind",
+    "NoteRequest",
+    "ObjectHint",
     "Observation",
     "ObservationDocument",
     "ObservationStatus",
+    "OperatorAction",
     "Recipient",
     "Scene",
+    "SentImage",
     "Source",
     "Suppression",
     "SuppressionReason",
+    "TestAlertRequest",
     "TimeSensitivity",
 ]
 
@@ -90,7 +99,14 @@ UNKNOWN_HAZARD = "unknown"
 
 def known_hazards() -> frozenset[str]:
     """The built-in hazards, `unknown`, and any a site adds with SAYSO_SITE_HAZARDS (comma-separated)."""
-    extra = {h.strip() for h in os.environ.get("SAYSO_SITE_HAZARDS", "").split(",") if h.strip()}
+    return _hazards(os.environ.get("SAYSO_SITE_HAZARDS", ""))
+
+
+@lru_cache(maxsize=8)
+def _hazards(site: str) -> frozenset[str]:
+    # By the variable's value, so a changed SAYSO_SITE_HAZARDS still counts; every hazard field of every
+    # message validates against this (a dozen times per High alert).
+    extra = {h.strip() for h in site.split(",") if h.strip()}
     return frozenset(h.value for h in Hazard) | {UNKNOWN_HAZARD} | extra
 
 
@@ -119,6 +135,7 @@ class Source(StrEnum):
     RULES = "rules"
     BASELINE = "baseline"
     FALLBACK = "fallback"
+    VLM = "vlm"  # a multimodal model that saw the frame (and the salient crop) itself
 
 
 class ObservationStatus(StrEnum):
@@ -251,6 +268,13 @@ class LabelScore(Strict):
     probability: Share
 
 
+class ObjectHint(Strict):
+    """One of the CAM classifier's top classes: an object hint for the reasoner (turn 2)."""
+
+    label: Annotated[str, Field(min_length=1, max_length=200)]
+    p: Share
+
+
 class HeatmapSummary(Strict):
     """The paper's visual attention summary: what the reasoner reads of H = g(X)."""
 
@@ -258,6 +282,8 @@ class HeatmapSummary(Strict):
     salient_share: Share  # share of the frame above the attention threshold
     box: Box  # the salient region ψ crops
     top_labels: Annotated[list[LabelScore], Field(max_length=10)] = []
+    # The same top-3 as `{"label", "p"}` (INTERFACES turn 2); `top_labels` stays for older readers.
+    objects: Annotated[list[ObjectHint], Field(max_length=10)] = []
 
     def describe(self) -> str:
         """One line for a prompt or a rule: where attention sits and what the classifier saw."""
@@ -266,6 +292,19 @@ class HeatmapSummary(Strict):
             f"attention peaks {self.peak}, covering {self.salient_share:.0%} of the frame"
             + (f"; classifier top labels: {labels}" if labels else "")
         )
+
+
+class SentImage(Strict):
+    """One image a multimodal model was sent: which, and how big (never the bytes)."""
+
+    role: Literal["frame", "crop"]  # the whole frame, or the salient crop ψ(H, X)
+    width: Annotated[int, Field(ge=1)]
+    height: Annotated[int, Field(ge=1)]
+    bytes: Annotated[int, Field(ge=1)]  # the JPEG's size as sent (before base64)
+    format: Literal["jpeg"] = "jpeg"
+
+
+ImagesSent = Annotated[list[SentImage], Field(max_length=4)]
 
 
 class Observation(Strict):
@@ -288,9 +327,18 @@ class Observation(Strict):
 
 
 class Scene(Strict):
-    """What perception publishes on `sayso/<robot>/scene`: the caption(s) and what came with them."""
+    """What perception publishes on `sayso/<robot>/scene`: the caption(s) and what came with them.
 
-    BLOBS: ClassVar[tuple[str, ...]] = ("overlay_jpeg",)
+    Revision 0 is the first scene (the frame's caption); revision 1 adds the salient crop's caption
+    when it can change the decision. With no captioner, `caption` is empty and `caption_error` says
+    why: the reasoner then decides on the object hints and the context.
+
+    `frame_jpeg` and `crop_jpeg` are attached only where a multimodal model will read them
+    (SAYSO_LLM_VISION): the frame and the salient crop, re-encoded by perception as bounded JPEGs
+    with no metadata (`shared.images`). They travel in the acknowledged hand-off to the reasoner only;
+    the put that observers (the edge's documents) receive carries neither."""
+
+    BLOBS: ClassVar[tuple[str, ...]] = ("overlay_jpeg", "frame_jpeg", "crop_jpeg")
 
     observation_id: SafeId
     robot_id: SafeId
@@ -298,10 +346,23 @@ class Scene(Strict):
     captured_at: datetime
     caption: Text
     region_caption: Text | None = None
-    caption_source: Literal["model", "client"] = "model"
+    caption_source: Literal["model", "client", "none"] = "model"
+    caption_error: Annotated[str, Field(max_length=500)] | None = None
+    revision: Annotated[int, Field(ge=0, le=1)] = 0
+    # Set when a newer frame from the same robot and zone took this one's place in perception's queue:
+    # the captions are that frame's, so this observation's decision is the newer frame's reading.
+    superseded_by: SafeId | None = None
     heatmap_summary: HeatmapSummary | None = None
     overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
+    frame_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
+    crop_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
     latency: Latency = Field(default_factory=Latency)
+
+    def without_images(self) -> Scene:
+        """The scene as observers get it: the frame and crop stay on the reasoner's hand-off."""
+        if self.frame_jpeg is None and self.crop_jpeg is None:
+            return self
+        return self.model_copy(update={"frame_jpeg": None, "crop_jpeg": None})
 
 
 # ---------------------------------------------------------------------------------------------
@@ -344,10 +405,12 @@ class AssessmentEvent(Strict):
     assessment: Assessment
     source: Source
     caption: Text = ""
+    region_caption: Text | None = None  # the salient crop's caption, when perception made one
     dispatch: bool = True
     final: bool = True  # False for a hybrid triage answer that an LLM answer may still refine
     overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
     latency: Latency = Field(default_factory=Latency)
+    images_sent: ImagesSent = []  # what a multimodal model was sent for this answer (sizes only)
 
 
 def _rfc3339_text(value: object) -> object:
@@ -422,6 +485,9 @@ class Decision(Strict):
     # What this decision did not send, and why (cooldown, inhibited, silenced, not_configured): set by
     # the dispatcher, so a caller sees that e.g. no remote channel is configured.
     suppressed: Annotated[list[Suppression], Field(max_length=64)] = []
+    # The images a multimodal model was sent to reach this decision (sizes, never bytes); empty when
+    # no model saw a pixel.
+    images_sent: ImagesSent = []
 
     @model_validator(mode="after")
     def _policy_holds(self) -> Decision:
@@ -488,6 +554,29 @@ class Suppression(Strict):
     detail: Annotated[str, Field(max_length=500)] = ""
 
 
+# An operator's name as the console and the API record it: printable text, no control characters.
+AUTHOR_PATTERN = r"^[^\x00-\x1f\x7f]+$"
+Author = Annotated[str, StringConstraints(strip_whitespace=True, min_length=1, max_length=64, pattern=AUTHOR_PATTERN)]
+Comment = Annotated[str, Field(max_length=2000)]
+
+
+class NoteKind(StrEnum):
+    """What an operator did to an incident (the incident's `notes`)."""
+
+    ACKNOWLEDGED = "acknowledged"
+    RESOLVED = "resolved"
+    NOTE = "note"
+
+
+class IncidentNote(Strict):
+    """One operator action on an incident, with who did it and what they said."""
+
+    at: datetime
+    kind: NoteKind
+    author: str | None = None  # None: acknowledged through the API without a name
+    comment: str = ""
+
+
 class Incident(Strict):
     incident_id: SafeId
     robot_id: SafeId
@@ -500,6 +589,32 @@ class Incident(Strict):
     history: list[IncidentEvent] = []
     deliveries: list[Delivery] = []
     suppressed: list[Suppression] = []
+    notes: list[IncidentNote] = []  # acknowledgements, resolutions and notes, each with author and comment
+    last_seen_at: datetime | None = None  # the latest sighting folded in (set in documents; None in events)
+
+
+class OperatorAction(Strict):
+    """Body of `POST /v1/incidents/{id}/ack` and `.../resolve` (both optional): who, and why."""
+
+    author: Author | None = None
+    comment: Comment = ""
+
+
+class NoteRequest(Strict):
+    """Body of `POST /v1/incidents/{id}/notes`."""
+
+    author: Author
+    comment: Annotated[str, StringConstraints(strip_whitespace=True, min_length=1, max_length=2000)]
+
+
+class TestAlertRequest(Strict):
+    """Body of `POST /v1/test-alerts`: the robot serving a zone says a test sentence on its speaker."""
+
+    __test__ = False  # not a pytest test class, whatever its name
+
+    robot_id: SafeId
+    zone: SafeId
+    author: Author | None = None
 
 
 class DecisionRecord(Strict):
@@ -514,6 +629,7 @@ class DecisionRecord(Strict):
 class SceneView(Strict):
     caption: str | None = None
     region_caption: str | None = None
+    caption_error: str | None = None  # why no caption could be made (turn 2)
 
 
 class DeliveryView(Strict):
@@ -536,6 +652,9 @@ class ObservationDocument(Strict):
     deliveries: list[DeliveryView] = []
     latency: Latency = Field(default_factory=Latency)
     error: str | None = None
+    warnings: list[str] = []  # sentences: an unrecognised location_type, a superseded frame (turn 2)
+    superseded_by: SafeId | None = None  # the newer frame whose captions decided this one
+    images_sent: ImagesSent = []  # the images a multimodal model was sent for the decision (sizes only)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -60,7 +60,11 @@ ADMISSION = Counter(
 AUTH_FAILURES = Counter(
     "sayso_auth_failures_total", "Failed authentications: missing, wrong, locked_out (429)", ["outcome"]
 )
-LLM_REQUESTS = Counter("sayso_llm_requests_total", "LLM calls, by outcome", ["outcome"])
+LLM_REQUESTS = Counter(
+    "sayso_llm_requests_total",
+    "LLM calls, by outcome and mode (llm: text only; vlm: with the frame and crop as images)",
+    ["outcome", "mode"],
+)
 ASSESSMENTS = Counter("sayso_assessments_total", "Assessments produced, by reasoner", ["source"])
 CAPTION_BATCH = Histogram(
     "sayso_caption_batch_size", "Images per captioning batch", buckets=(1, 2, 4, 8, 16, 32, 64)
@@ -68,6 +72,20 @@ CAPTION_BATCH = Histogram(
 PERCEPTION_DROPPED = Counter(
     "sayso_perception_dropped_total",
     "Observations perception acknowledged but published no scene for, by reason", ["reason"],
+)
+PERCEPTION_NO_CAPTION = Counter(
+    "sayso_perception_no_caption_total",
+    "Scenes published without a caption (scene.caption_error), by reason", ["reason"],
+)
+PERCEPTION_SUPERSEDED = Counter(
+    "sayso_perception_superseded_total",
+    "Queued captions given up for a newer frame from the same robot and zone (frame: its scene carries the "
+    "newer frame's captions; region: its crop caption update is skipped)", ["what"],
+)
+PERCEPTION_REGION = Counter(
+    "sayso_perception_region_total",
+    "Salient-crop captions by outcome: sent as an update, or not sent (adds nothing to the frame's caption)",
+    ["outcome"],
 )
 BUS_CONNECTED = Gauge("sayso_bus_connected", "1 while the zenoh session is open")
 BUS_MESSAGES = Counter("sayso_bus_messages_total", "Bus messages, by topic and direction", ["topic", "direction"])

@@ -16,7 +16,7 @@ from pydantic_settings import BaseSettings, SettingsConfigDict
 from shared.contracts import Channel
 
 ZenohMode = Literal["peer", "client", "router"]
-ReasonerName = Literal["hybrid", "llm", "semantic", "rules", "baseline"]
+ReasonerName = Literal["hybrid", "llm", "vlm", "semantic", "rules", "baseline"]
 
 
 class Settings(BaseSettings):
@@ -79,7 +79,14 @@ class Settings(BaseSettings):
 
     # --- models ----------------------------------------------------------------------------------
     captioner: str = "Salesforce/blip-image-captioning-base"
-    cam_model: str = "microsoft/resnet-18"
+    cam_model: str | None = Field(
+        None,
+        description="Image classifier for Grad-CAM: efficientnet-lite0 (the packaged ImageNet weights), an HF id or a "
+        "local path; unset: efficientnet-lite0 when the cam extra is installed, else microsoft/resnet-18",
+    )
+    models_dir: Path | None = Field(
+        None, description="Where `sayso models pull` put the models: a configured hub id loads from DIR/<org>--<name>"
+    )
     embedder: str = "all-MiniLM-L6-v2"
     device: Literal["auto", "cpu", "cuda"] = "auto"
     caption_max_tokens: int = Field(30, ge=1, le=200)
@@ -89,6 +96,26 @@ class Settings(BaseSettings):
         64, ge=1, description="Observations perception holds (acked, not yet published) before refusing"
     )
     caption_threads: int = Field(0, ge=0, description="torch threads for BLIP (its own worker thread); 0: default")
+    caption_grace_s: float = Field(
+        0.5, ge=0, le=10,
+        description="How long a frame without a client caption waits for a captioner still loading before "
+        "its scene goes out with caption_error (the reasoner then decides on object hints)",
+    )
+    caption_region: Literal["update", "with_frame"] = Field(
+        "update",
+        description="update: the frame's caption decides first and the salient crop's caption follows as an update "
+        "when it can change the decision; with_frame: both captions before the first scene (one decision, later)",
+    )
+    caption_skip_for_vlm: bool | None = Field(
+        None,
+        description="Skip BLIP for a frame whose images go to a multimodal model (the paper's 5 s path); unset: "
+        "skip only when SAYSO_REASONER=vlm (hybrid's rules triage reads the caption)",
+    )
+    caption_quantize: Literal["int8-bf16", "int8", "none"] = Field(
+        "int8-bf16",
+        description="BLIP on a CPU: int8-bf16 (decoder linear layers int8, vision encoder bf16 where the CPU has "
+        "native bf16, else int8), int8 (every linear layer, dynamic quantisation), or none (fp32); docs/perception.md",
+    )
     perception_robots: str = Field(
         "", description="Robot ids or id patterns (ward3-$*) this perception serves, comma-separated; empty: all"
     )
@@ -143,6 +170,25 @@ class Settings(BaseSettings):
     llm_structured_output: bool = True
     llm_gguf: str | None = Field(None, description="A local GGUF model run in-process by llama.cpp (xllamacpp)")
     llm_threads: int = Field(0, ge=0, description="CPU threads for the local GGUF model; 0: all cores but one")
+    llm_vision: bool = Field(
+        False,
+        description="The LLM sees the frame and the salient crop as images (OpenAI-compatible image_url parts, "
+        "base64 JPEG data URLs); perception attaches them to the scene. Set it for perception and the reasoner",
+    )
+    llm_vision_model: str | None = Field(
+        None, description="A separate multimodal model for the image requests (turns vision on); unset: SAYSO_LLM_MODEL"
+    )
+    llm_vision_base_url: str | None = Field(
+        None, description="Its OpenAI-compatible base URL (with /v1); unset: SAYSO_LLM_BASE_URL"
+    )
+    llm_vision_api_key: SecretStr | None = Field(None, description="Its API key; unset: SAYSO_LLM_API_KEY")
+    llm_image_max_side: int = Field(
+        768, ge=64, le=4096, description="Longest side, in pixels, of each image sent to a multimodal model"
+    )
+    llm_image_max_bytes: int = Field(
+        256 * 1024, ge=8 * 1024, le=20 * 1024 * 1024,
+        description="Largest JPEG, in bytes before base64, of each image sent to a multimodal model",
+    )
 
     # --- dispatcher ------------------------------------------------------------------------------
     db_path: Path = Path("sayso.db")
@@ -197,8 +243,35 @@ class Settings(BaseSettings):
     dispatch_workers: int = Field(2, ge=1, le=64, description="Concurrent sends per channel")
     db_sync_full: bool = Field(False, description="fsync every outbox commit (power-loss safe)")
 
+    # --- operator console (GET /console; docs/console.md) ------------------------------------
+    console_readonly: bool = Field(
+        False, description="Show the console without any action (acknowledge, resolve, notes, silences, tests): "
+                           "for a wall screen"
+    )
+    console_session_s: float = Field(
+        43200.0, gt=0, le=30 * 86400,
+        description="How long a console login lasts (with SAYSO_API_TOKEN), in seconds; the cookie also ends "
+                    "with the browser session",
+    )
+
     # --- logging ---------------------------------------------------------------------------------
     log_level: str = "INFO"
+
+    @property
+    def vision(self) -> bool:
+        """Whether a multimodal model reads the frames: perception then attaches them to the scenes (not
+        for a reasoner that reads no pixels: rules, semantic, baseline)."""
+        if self.reasoner in ("rules", "semantic", "baseline"):
+            return False
+        return self.llm_vision or self.llm_vision_model is not None or self.llm_vision_base_url is not None \
+            or self.reasoner == "vlm"
+
+    @property
+    def skip_caption_for_vision(self) -> bool:
+        """Whether perception skips BLIP for frames a multimodal model reads."""
+        if not self.vision:
+            return False
+        return self.caption_skip_for_vlm if self.caption_skip_for_vlm is not None else self.reasoner == "vlm"
 
     @field_validator("delivery_retry_windows")
     @classmethod

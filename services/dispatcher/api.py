@@ -6,21 +6,23 @@
 
 
 from collections.abc import Callable
-from datetime import timedelta
+from datetime import datetime
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Depends, Query, Response
+from fastapi import APIRouter, Depends, Query, Request, Response
 from fastapi.responses import StreamingResponse
 from pydantic import BaseModel
 
+from services.dispatcher import operator
 from services.dispatcher.cap import build_cap
 from services.dispatcher.engine import Dispatcher
 from services.dispatcher.records import IncidentRow
 from services.dispatcher.routes_deliveries import build_deliveries_router
+from services.dispatcher.routes_operator import build_operator_router
 from shared.contracts import Incident, IncidentState, Silence, SilenceRequest
-from shared.http import GUARDED, STREAMING, ApiError, error_responses
+from shared.http import GUARDED, STREAMING, ApiError
 from shared.http.deps import IncidentId, OptionalRobotId, OptionalZone, SilenceId
-from shared.ids import new_id
+from shared.policy import Level
 
 CAP_MEDIA_TYPE = "application/cap+xml"
 
@@ -33,11 +35,22 @@ class SilenceList(BaseModel):
     silences: list[Silence]
 
 
-def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
-    router = APIRouter(prefix="/v1", tags=["dispatcher"], dependencies=GUARDED)
-    # The event stream lives as long as its client: token and rate limit, but not one of the
-    # SAYSO_MAX_INFLIGHT request slots (a dashboard must not starve the robots); its own cap instead.
-    streams = APIRouter(prefix="/v1", tags=["dispatcher"], dependencies=STREAMING)
+def _moment(value: str | None, name: str) -> datetime | None:
+    """An RFC 3339 time from a query (text, never a number read as a Unix time), with its offset."""
+    if value is None:
+        return None
+    try:
+        moment = datetime.fromisoformat(value.replace("Z", "+00:00").replace("z", "+00:00"))
+    except ValueError:
+        raise ApiError(400, f"{name} {value[:40]!r} is not an RFC 3339 time such as 2026-01-01T12:00:00Z.",
+                       field=name) from None
+    if moment.tzinfo is None:
+        raise ApiError(400, f"{name} needs a time-zone offset, e.g. 2026-01-01T12:00:00Z.", field=name)
+    return moment
+
+
+def readiness(get: Callable[[], Dispatcher]) -> Callable[[], Dispatcher]:
+    """The dependency every dispatcher route (the console's too) takes: the dispatcher, once its outbox is open."""
 
     def ready() -> Dispatcher:
         d = get()
@@ -46,6 +59,16 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
                            headers={"Retry-After": "1"})
         return d
 
+    return ready
+
+
+def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
+    router = APIRouter(prefix="/v1", tags=["dispatcher"], dependencies=GUARDED)
+    # The event stream lives as long as its client: token and rate limit, but not one of the
+    # SAYSO_MAX_INFLIGHT request slots (a dashboard must not starve the robots); its own cap instead.
+    streams = APIRouter(prefix="/v1", tags=["dispatcher"], dependencies=STREAMING)
+
+    ready = readiness(get)
     DispatcherDep = Annotated[Dispatcher, Depends(ready)]
 
     def incident_or_404(d: Dispatcher, incident_id: str) -> IncidentRow:
@@ -59,25 +82,20 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
     async def list_incidents(
         d: DispatcherDep, robot_id: OptionalRobotId = None, zone: OptionalZone = None,
         state: IncidentState | None = None, limit: Annotated[int, Query(ge=1, le=1000)] = 100,
+        criticality: Annotated[Level | None, Query(description="only incidents whose highest level is this")] = None,
+        since: Annotated[str | None, Query(description="last activity at or after (RFC 3339 with an offset)",
+                                           json_schema_extra={"format": "date-time"})] = None,
+        until: Annotated[str | None, Query(description="last activity at or before (RFC 3339 with an offset)",
+                                           json_schema_extra={"format": "date-time"})] = None,
     ) -> dict[str, Any]:
         rows = d.store.list_incidents(robot_id=robot_id, zone=zone, state=state.value if state else None,
-                                      limit=limit)
+                                      limit=limit, criticality=criticality.value if criticality else None,
+                                      since=_moment(since, "since"), until=_moment(until, "until"))
         return {"incidents": [d.incident_document(r) for r in rows]}
 
     @router.get("/incidents/{incident_id}", response_model=None, responses={200: {"model": Incident}})
     async def get_incident(d: DispatcherDep, incident_id: IncidentId) -> dict[str, Any]:
         return d.incident_document(incident_or_404(d, incident_id))
-
-    @router.post("/incidents/{incident_id}/ack", response_model=None,
-                 responses={200: {"model": Incident}, **error_responses(409)})
-    async def ack_incident(d: DispatcherDep, incident_id: IncidentId) -> dict[str, Any]:
-        row = incident_or_404(d, incident_id)
-        if row.incident.state is IncidentState.RESOLVED:
-            raise ApiError(409, f"Incident {incident_id} is already resolved; there is nothing to acknowledge.",
-                           field="incident_id")
-        if row.incident.state is IncidentState.ACKNOWLEDGED:
-            return d.incident_document(row)  # a repeat ack changes nothing and announces nothing
-        return d.incident_document(d.acknowledge(row))
 
     @router.get("/incidents/{incident_id}/cap", response_class=Response,
                 responses={200: {"content": {CAP_MEDIA_TYPE: {"schema": {"type": "string"}}},
@@ -93,9 +111,12 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
     @streams.get("/events", response_class=StreamingResponse,
                  responses={200: {"content": {"text/event-stream": {"schema": {"type": "string"}}},
                                   "description": "Server-Sent Events: `decision`, `delivery` and `incident` events "
-                                                 "with JSON data, and `: keepalive` comments"}})
-    async def events(d: DispatcherDep) -> StreamingResponse:
-        subscriber = d.events.subscribe()
+                                                 "with JSON data and an `id`, `resync` after a `Last-Event-ID` "
+                                                 "the server cannot continue from, and `: keepalive` comments"}})
+    async def events(d: DispatcherDep, request: Request) -> StreamingResponse:
+        """Each event has an id; a client that reconnects with `Last-Event-ID` gets what it missed, or a
+        `resync` event first when the server cannot continue from that id (restarted, or too far behind)."""
+        subscriber = d.events.subscribe(request.headers.get("last-event-id"))
         if subscriber is None:
             raise ApiError(503, f"This server already has {d.events.clients} event streams open, its limit "
                                 "(SAYSO_MAX_EVENT_STREAMS); close one or raise the limit, then retry.",
@@ -104,25 +125,10 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
 
     @router.post("/silences", status_code=201, response_model=None, responses={201: {"model": Silence}})
     async def add_silence(d: DispatcherDep, body: SilenceRequest) -> dict[str, Any]:
-        if body.robot_id is None and body.zone is None and body.hazard is None:
-            raise ApiError(400, "A silence needs at least one matcher: robot_id, zone or hazard.")
-        if (body.ends_at is None) == (body.duration_s is None):
-            raise ApiError(400, "Give exactly one of ends_at (RFC 3339) or duration_s (seconds).",
-                           field="ends_at")
-        now = d.clock.now()
-        if body.ends_at is not None:
-            if body.ends_at.tzinfo is None:
-                raise ApiError(400, "ends_at needs a time zone offset, e.g. 2026-01-01T12:00:00Z.", field="ends_at")
-            ends_at = body.ends_at
-        else:
-            assert body.duration_s is not None
-            ends_at = now + timedelta(seconds=body.duration_s)
-        if body.ends_at is not None and ends_at <= now:  # a duration > 0 always ends after now
-            raise ApiError(400, "ends_at is in the past; a silence must end in the future.", field="ends_at")
-        silence = Silence(silence_id=new_id(), robot_id=body.robot_id, zone=body.zone, hazard=body.hazard,
-                          starts_at=now, ends_at=ends_at, comment=body.comment)
-        d.add_silence(silence)
-        return silence.model_dump(mode="json")
+        try:
+            return operator.add_silence(d, body).model_dump(mode="json")
+        except operator.Refused as exc:
+            raise ApiError(exc.status, exc.message, field=exc.field) from exc
 
     @router.get("/silences", response_model=None, responses={200: {"model": SilenceList}})
     async def list_silences(d: DispatcherDep) -> dict[str, Any]:
@@ -138,4 +144,5 @@ def build_router(get: Callable[[], Dispatcher]) -> APIRouter:
     outer.include_router(router)
     outer.include_router(streams)
     outer.include_router(build_deliveries_router(ready))
+    outer.include_router(build_operator_router(ready))
     return outer

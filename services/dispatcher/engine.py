@@ -15,6 +15,7 @@ import logging
 import math
 import random
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import datetime
 from typing import Any
@@ -27,6 +28,7 @@ from services.dispatcher.claims import Claims
 from services.dispatcher.clock import Clock, RealClock
 from services.dispatcher.events import EventHub
 from services.dispatcher.fallback import fallback_event, fallback_phrases
+from services.dispatcher.frames import FrameCache
 from services.dispatcher.notifiers import Deps, build_notifiers, build_synth
 from services.dispatcher.pipeline import RENOTIFY, admit, build_sender
 from services.dispatcher.records import (
@@ -54,7 +56,10 @@ from shared.contracts import (
     Decision,
     Delivery,
     DeliveryStatus,
+    Hazard,
+    IncidentNote,
     IncidentState,
+    NoteKind,
     Observation,
     Silence,
     Source,
@@ -115,6 +120,7 @@ class Dispatcher:
         self._warming: asyncio.Task[None] | None = None
         self.replica = bus.replica_id  # whose leases this dispatcher's deliveries carry (claims.py)
         self.claims: Claims | None = None
+        self.frames = FrameCache()  # frames of observations awaiting their decision (for the console)
         # decision_id → (monotonic time it was stored, seconds its stages took before): for T_comm
         # and T_total of Eq. 14, observed when the decision's first delivery is confirmed.
         self._first_delivery: dict[str, tuple[float, float | None]] = {}
@@ -190,6 +196,8 @@ class Dispatcher:
     # -- bus handlers -----------------------------------------------------------------------------
 
     async def on_observation(self, obs: Observation, key_expr: str) -> None:
+        if obs.image and obs.image_format == "jpeg":  # the edge publishes JPEG; another format is not kept
+            self.frames.remember(obs.observation_id, obs.image)
         if self.started and self.tmax is not None:
             self.tmax.observe(obs)
 
@@ -308,6 +316,7 @@ class Dispatcher:
             if plan.confirms_triage and triage is not None:
                 decision.delivery_ids = list(triage.delivery_ids)
             self.store.add_decision(decision_id, decision, event.overlay_jpeg, now)
+            self._keep_observation(plan, event)
             if watch is not None:
                 watch.state = WatchState.FALLBACK
                 watch.fallback_criticality, watch.fallback_incident = decision.criticality, decision.incident_id
@@ -324,6 +333,17 @@ class Dispatcher:
         self._announce(decision, done.plan)
         await self._queue(rows, done.retired)
         return decision
+
+    def _keep_observation(self, plan: Plan, event: AssessmentEvent) -> None:
+        """For the console: the captions of every decision filed under an incident, and what the robot saw
+        when the decision opened its incident or was announced (folded repeats keep no frame, so the
+        store grows with announcements, not with the camera's frame rate)."""
+        d = plan.decision
+        if plan.incident is None or d.hazard == Hazard.NONE:
+            return
+        frame = self.frames.get(d.observation_id) if plan.kind is PlanKind.NEW or plan.announce else None
+        self.store.save_observation(d.observation_id, d.robot_id, plan.now, caption=event.caption,
+                                    region_caption=event.region_caption, frame=frame)
 
     def _store_plan(self, plan: Plan, decision_id: str, deadline: datetime) -> tuple[list[DeliveryRow],
                                                                                       list[DeliveryRow]]:
@@ -436,25 +456,59 @@ class Dispatcher:
 
     # -- acknowledgement, re-notification, resolution -----------------------------------------------
 
-    def acknowledge(self, row: IncidentRow) -> IncidentRow:
+    def acknowledge(self, row: IncidentRow, author: str | None = None, comment: str = "") -> IncidentRow:
         """Someone has it: no more reminders, and the ones still waiting to be sent (an outage) are
         not sent, since "not yet acknowledged" is no longer true."""
+        def change(r: IncidentRow, now: datetime) -> None:
+            r.incident.state = IncidentState.ACKNOWLEDGED
+            r.incident.notes.append(IncidentNote(at=now, kind=NoteKind.ACKNOWLEDGED, author=author, comment=comment))
+
+        return self._operator_change(row, "acknowledged", change, lambda r: r.note is Note.RENOTIFY,
+                                     GiveUp.ACKNOWLEDGED, "not sent: the incident was acknowledged first")
+
+    def resolve(self, row: IncidentRow, author: str | None = None, comment: str = "") -> IncidentRow:
+        """An operator closes the incident: what is still waiting to be said about it (a reminder, an
+        announcement held up by an outage) is not sent. The zone's alarm, light and navigation state
+        stay as the robot last reported them: only the robot's own "no hazard" resets them."""
+        who = f" by {author}" if author else ""
+
+        def change(r: IncidentRow, now: datetime) -> None:
+            found = self.store.latest_decision(r.incident.incident_id)
+            r.incident.state = IncidentState.RESOLVED
+            if found is not None:
+                r.incident.history.append(event_of(Plan(found[1], now), PlanKind.RESOLVED, False,
+                                                   f"resolved{who} from the console or the API"
+                                                   + (f": {comment}" if comment else "")))
+            r.incident.notes.append(IncidentNote(at=now, kind=NoteKind.RESOLVED, author=author, comment=comment))
+
+        return self._operator_change(row, "resolved", change, lambda r: r.delivery.channel not in STATE_CHANNELS,
+                                     GiveUp.RESOLVED, f"not sent: the incident was resolved{who} first")
+
+    def add_note(self, row: IncidentRow, author: str, comment: str) -> IncidentRow:
+        def change(r: IncidentRow, now: datetime) -> None:
+            r.incident.notes.append(IncidentNote(at=now, kind=NoteKind.NOTE, author=author, comment=comment))
+
+        return self._operator_change(row, "note", change, lambda r: False, GiveUp.RESOLVED, "")
+
+    def _operator_change(self, row: IncidentRow, kind: str, change: Callable[[IncidentRow, datetime], None],
+                         moot: Callable[[DeliveryRow], bool], reason: GiveUp, detail: str) -> IncidentRow:
+        """Apply an operator's change to the incident as it is now (under its zone's lock, so another
+        dispatcher's admission or sweep cannot interleave), store it and dead-letter the pending deliveries
+        it makes moot, in one transaction; then announce it on the event stream."""
         with self.store.transaction():
             self.store.lock(row.incident.robot_id, row.incident.zone)
-            row = self.store.incident(row.incident.incident_id) or row  # as it is now, under the lock
-            row.incident.state = IncidentState.ACKNOWLEDGED
+            row = self.store.incident(row.incident.incident_id) or row
             row.incident.updated_at = now = self.clock.now()
+            change(row, now)
             self.store.save_incident(row)
-            waiting = [r for r in self.store.unfinished_for_incidents([row.incident.incident_id])
-                       if r.note is Note.RENOTIFY]
-            retired = [r for r in waiting if give_up(self.store, r, GiveUp.ACKNOWLEDGED,
-                                                     "not sent: the incident was acknowledged first", now)]
+            waiting = [r for r in self.store.unfinished_for_incidents([row.incident.incident_id]) if moot(r)]
+            retired = [r for r in waiting if give_up(self.store, r, reason, detail, now)]
         if retired and self.scheduler is not None:
             self.scheduler.discard({r.delivery.delivery_id for r in retired})
         for r in retired:
             self._changed(r)
-        self.events.publish("incident", {"kind": "acknowledged", **row.incident.model_dump(mode="json")})
-        metrics.INCIDENTS.labels(kind="acknowledged").inc()
+        self.events.publish("incident", {"kind": kind, **row.incident.model_dump(mode="json")})
+        metrics.INCIDENTS.labels(kind=kind).inc()
         return row
 
     async def sweep(self) -> None:
@@ -529,5 +583,6 @@ class Dispatcher:
 
     def incident_document(self, row: IncidentRow) -> dict[str, Any]:
         inc = row.incident.model_copy(update={
-            "deliveries": [r.delivery for r in self.store.deliveries(incident_id=row.incident.incident_id)]})
+            "deliveries": [r.delivery for r in self.store.deliveries(incident_id=row.incident.incident_id)],
+            "last_seen_at": row.last_seen_at})
         return inc.model_dump(mode="json")

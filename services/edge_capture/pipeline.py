@@ -1,6 +1,6 @@
 """From a normalised frame to a published observation: Grad-CAM, the document, the hand-off.
 
-`accept` runs Grad-CAM (≈ 0.1 s with ResNet-18) and records the document; the bus hand-off runs
+`accept` runs Grad-CAM (≈ 45 ms with EfficientNet-Lite0) and records the document; the bus hand-off runs
 in the background so the caller (a 202, a patrol loop) never waits for an acknowledgement. The
 hand-off keeps retrying until perception acknowledges, saying so in the document, and gives up
 (status `failed`) only after SAYSO_EDGE_HANDOFF_S. The number of observations waiting for an
@@ -23,6 +23,7 @@ from shared import metrics
 from shared.bus import Bus, MessageRefused, NotAcknowledged, Urgency
 from shared.contracts import Context, Latency, Observation, utcnow
 from shared.keys import Topic, key
+from shared.places import unrecognised_warning
 from shared.settings import Settings
 
 log = logging.getLogger("sayso.edge")
@@ -93,7 +94,8 @@ class EdgePipeline:
             overlay_jpeg=explanation.overlay_jpeg if explanation else None,
             latency=latency,
         )
-        entry = self.documents.add(obs)
+        warning = unrecognised_warning(capture.context.location_type)
+        entry = self.documents.add(obs, warnings=[warning] if warning else [])
         metrics.observe_stages(latency)
         metrics.OBSERVATIONS.labels(status="accepted").inc()
         self._pending[obs.observation_id] = time.monotonic()

@@ -2,8 +2,9 @@
 
 `create_component(settings, bus)` is what `sayso up` and `sayso serve perception` call. The model
 loads in a background thread; until it has (or when it cannot), the service is up and degraded:
-`/readyz` names what is missing, `sayso_model_ready{model="captioner"}` is 0, and observations that
-bring a client caption still flow through.
+`/readyz` names what is missing, `sayso_model_ready{model="captioner"}` is 0, observations that
+bring a client caption still flow through, and the others get a scene at once with `caption_error`
+(after at most SAYSO_CAPTION_GRACE_S while the model is still loading).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from PIL import Image
 
 from services.perception.batcher import DynamicBatcher
 from services.perception.captioner import Captioner, set_torch_threads
-from services.perception.worker import PerceptionWorker
+from services.perception.worker import PerceptionWorker, VisionImages
 from shared.bus import Bus, split_endpoints
 from shared.http import GUARDED, Problem
 from shared.settings import Settings
@@ -33,7 +34,8 @@ class PerceptionComponent:
         self.bus = bus
         # `captioner`: another model behind the same interface (`sayso bench scale` gives one of fixed cost).
         self.captioner = captioner or Captioner(
-            settings.captioner, device=settings.device, max_new_tokens=settings.caption_max_tokens
+            settings.captioner, device=settings.device, max_new_tokens=settings.caption_max_tokens,
+            quantize=settings.caption_quantize, models_dir=settings.models_dir,
         )
         self.batcher: DynamicBatcher[Image.Image, str] = DynamicBatcher(
             self.captioner,
@@ -50,6 +52,10 @@ class PerceptionComponent:
             max_pending=settings.caption_queue_max,
             model_settled=self.model_settled,
             robots=split_endpoints(settings.perception_robots),
+            grace_s=settings.caption_grace_s,
+            region=settings.caption_region,
+            vision=VisionImages(settings.llm_image_max_side, settings.llm_image_max_bytes,
+                                settings.skip_caption_for_vision) if settings.vision else None,
         )
         self._loader: threading.Thread | None = None
 
@@ -94,6 +100,7 @@ class PerceptionComponent:
             "captioner": {
                 "source": c.source,
                 "state": c.state.value,
+                "quantize": c.quantize if c.device == "cpu" else "none",
                 "device": c.device,
                 "max_new_tokens": c.max_new_tokens,
                 "problem": c.problem(),
@@ -116,6 +123,11 @@ class PerceptionComponent:
                 "published": w.stats.published,
                 "duplicates": w.stats.duplicates,
                 "refused": w.stats.refused,
+                "superseded": w.stats.superseded,
+                "images_for_vlm": w.vision is not None,
+                "caption_skipped_for_vlm": w.skip_caption,
+                "region_updates": w.stats.region_updates,
+                "no_caption": dict(w.stats.no_caption),
                 "dropped": dict(w.stats.dropped),
             },
         }

@@ -40,7 +40,7 @@ ROS2_PROFILE = {"ros2-bridge", "edge-ros2"}  # started only with `--profile ros2
 LLM_PROFILE = {"llm"}  # started only with `--profile llm`
 # Variables that are not Sayso settings but are meant for the libraries underneath.
 NON_SAYSO_ENV = {"HF_HOME", "HF_HUB_OFFLINE"}
-SECRETS = {"SAYSO_API_TOKEN", "SAYSO_LLM_API_KEY", "SAYSO_SMTP_PASSWORD"}
+SECRETS = {"SAYSO_API_TOKEN", "SAYSO_LLM_API_KEY", "SAYSO_LLM_VISION_API_KEY", "SAYSO_SMTP_PASSWORD"}
 
 
 def load_compose() -> dict[str, Any]:
@@ -248,7 +248,7 @@ def test_cpu_dockerfile_builds_the_tested_torch_as_a_non_root_user() -> None:
     # The image installs the torch release this repository is tested with.
     tested = importlib.metadata.version("torch").split("+")[0]
     assert f"ARG TORCH_VERSION={tested}" in text
-    assert '".[ml,semantic,ros2]"' in text and "espeak-ng" in text
+    assert '".[ml,semantic,ros2,cam]"' in text and "espeak-ng" in text
     assert "COPY docker/healthcheck.py /usr/local/bin/sayso-healthcheck" in text
     users = re.findall(r"^USER (\S+)$", text, re.M)
     assert users and users[-1] not in ("root", "0")

@@ -11,6 +11,8 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+import pytest
+
 from services.dispatcher.records import Note, WatchState
 from services.dispatcher.store import SCHEMA_VERSION, Store
 from shared.decide import make_decision
@@ -88,3 +90,72 @@ async def test_a_migrated_outbox_resumes_its_deliveries(tmp_path: Path, make_dis
     assert webhook.processed[announce].json()["kind"] == "announce"
     await running.sent()
     assert {r.delivery.status.value for r in running.dispatcher.store.all_deliveries()} == {"delivered"}
+
+
+def _v3_outbox(path: Path, *, twice: bool = False) -> None:
+    """A schema-3 file (`data/schema_v3.sql`, copied from the version before issue 13): an open incident,
+    a pending delivery and an observation the console shows; with `twice`, a second open incident for
+    the same key (which version 4's unique index refuses)."""
+    event = medium(robot="r1", zone="hall")
+    decision = make_decision(event)
+    decision.incident_id = "inc1"
+    incident = {"incident_id": "inc1", "robot_id": "r1", "zone": "hall", "hazard": "spill", "criticality": "Medium",
+                "state": "open", "opened_at": T, "updated_at": T, "history": [], "suppressed": []}
+    db = sqlite3.connect(path)
+    db.executescript((DATA / "schema_v3.sql").read_text())
+    db.execute("INSERT INTO decisions VALUES (?,?,?,?,?,?,?,?,?,?)",
+               ("dec1", decision.observation_id, "r1", "hall", "spill", "Medium", "inc1", T,
+                decision.model_dump_json(), b"\xff\xd8overlay"))
+    for incident_id in ("inc1", "inc2") if twice else ("inc1",):
+        db.execute("INSERT INTO incidents VALUES (?,?,?,?,?,?,?,?,?,?,?,?)",
+                   (incident_id, "r1", "hall", "spill", "Medium", "open", T, T, T, T, 0,
+                    json.dumps({**incident, "incident_id": incident_id})))
+    db.execute("INSERT INTO deliveries VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+               ("d1", "dec1", decision.observation_id, "inc1", "r1", "webhook", "remote", "http://x/hook", "pending",
+                0, f"inc1:{decision.observation_id}:e0:webhook", None, 1, T, "announce", T, T, T, None, 0, 0, 0))
+    db.execute("INSERT INTO observations VALUES (?,?,?,?,?,?)",
+               (decision.observation_id, "r1", T, "a wet floor", None, b"\xff\xd8frame"))
+    db.commit()
+    db.close()
+
+
+def test_a_version_3_outbox_opens_at_version_4_with_leases_and_the_one_open_incident_rule(tmp_path: Path) -> None:
+    path = tmp_path / "sayso.db"
+    _v3_outbox(path)
+    store = Store(path)
+    try:
+        assert store._db.execute("PRAGMA user_version").fetchone()[0] == SCHEMA_VERSION == 4
+        columns = {r[1] for r in store._db.execute("PRAGMA table_info(deliveries)")}
+        assert {"claimed_by", "claim_until"} <= columns
+        [row] = store.unfinished_deliveries()
+        assert row.claimed_by is None and row.delivery.idempotency_key.startswith("inc1:")
+        seen = store.observations([row.delivery.observation_id])[row.delivery.observation_id]
+        assert seen.caption == "a wet floor" and seen.has_frame and store.overlay(row.delivery.observation_id)
+        assert [d.decision_id for d in store.incident_decisions("inc1")] == ["dec1"]
+        assert store.alarm_on("r1", "hall") is None  # zone_alarms exists, empty
+        with pytest.raises(sqlite3.IntegrityError):  # the index is there: a second open incident is refused
+            store._db.execute("INSERT INTO incidents SELECT 'inc9', robot_id, zone, hazard, criticality, state, "
+                              "opened_at, updated_at, last_seen_at, announced_at, renotified, doc FROM incidents")
+    finally:
+        store.close()
+    Store(path).close()
+
+
+def test_a_version_3_outbox_with_two_open_incidents_for_one_key_still_opens(tmp_path: Path,
+                                                                           caplog: pytest.LogCaptureFixture) -> None:
+    path = tmp_path / "sayso.db"
+    _v3_outbox(path, twice=True)
+    with caplog.at_level("WARNING", logger="sayso.dispatcher.store"):
+        store = Store(path)
+    try:
+        assert store._db.execute("PRAGMA user_version").fetchone()[0] == SCHEMA_VERSION
+        assert "more than one open incident (e.g. r1/hall/spill)" in caplog.text
+        assert len(store.active_incidents(robot_id="r1", zone="hall")) == 2
+        store._db.execute("UPDATE incidents SET state='resolved' WHERE incident_id='inc2'")
+    finally:
+        store.close()
+    store = Store(path)  # resolved by hand: the index is added on this open
+    try:
+        assert store._db.execute("SELECT 1 FROM sqlite_master WHERE name='incidents_one_active'").fetchone()
+    finally:
+        store.close()

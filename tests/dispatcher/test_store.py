@@ -12,7 +12,7 @@ import sqlite3
 import threading
 import time
 from collections.abc import Iterator
-from datetime import UTC, datetime, timedelta
+from datetime import UTC, datetime, timedelta, timezone
 from pathlib import Path
 
 import psycopg
@@ -20,7 +20,17 @@ import pytest
 
 from services.dispatcher.records import DeliveryRow, IncidentRow, Note, Watch, WatchState
 from services.dispatcher.store import SCHEMA_VERSION, Store
-from shared.contracts import Channel, Context, Delivery, DeliveryStatus, Incident, IncidentState, Recipient
+from shared.contracts import (
+    Channel,
+    Context,
+    Delivery,
+    DeliveryStatus,
+    Incident,
+    IncidentNote,
+    IncidentState,
+    NoteKind,
+    Recipient,
+)
 from shared.decide import make_decision
 from shared.policy import Level
 from tests.dispatcher.conftest import medium
@@ -244,3 +254,96 @@ def test_an_unreachable_server_is_one_sentence() -> None:
     port = 1  # nothing listens there
     with pytest.raises(RuntimeError, match=r"cannot connect to PostgreSQL at postgresql://x:\*\*\*@127\.0\.0\.1:1/db"):
         Store(f"postgresql://x:secret@127.0.0.1:{port}/db")
+
+
+# -- what the operator console reads (issue 14's methods), on both backends --------------------------------
+
+
+def test_an_incidents_decisions_and_overlays_are_read_back_in_order(store: Store) -> None:
+    first = make_decision(medium(observation_id="o1"))
+    first.incident_id = "inc1"
+    second = first.model_copy(update={"observation_id": "o2", "message": "the later one"})
+    elsewhere = first.model_copy(update={"observation_id": "o3", "incident_id": "inc2"})
+    with store.transaction():
+        store.add_decision("d1", first, b"\xff\xd8first", T0)
+        store.add_decision("d2", second, None, T0)  # the same time stamp: insertion order decides
+        store.add_decision("d3", elsewhere, b"\xff\xd8other", T0)
+    found = store.incident_decisions("inc1")
+    assert [(d.decision_id, d.has_overlay, d.stored_at) for d in found] == [("d1", True, T0), ("d2", False, T0)]
+    assert found[1].decision.message == "the later one"
+    assert store.incident_decisions("nothing") == []
+    assert store.overlay("o1") == b"\xff\xd8first" and store.overlay("o2") is None
+    store.add_decision("d4", first, b"\xff\xd8newer", T0 + timedelta(seconds=1))
+    assert store.overlay("o1") == b"\xff\xd8newer"  # the newest decision of the observation that has one
+
+
+def test_an_observation_keeps_what_it_was_first_given_and_fills_in_the_rest(store: Store) -> None:
+    store.save_observation("o1", "r1", T0, caption="a wet floor", region_caption=None, frame=None)
+    store.save_observation("o1", "r1", T0, caption="something else", region_caption="a puddle",
+                           frame=b"\xff\xd8frame")
+    store.save_observation("o1", "r1", T0, caption=None, region_caption=None, frame=b"\xff\xd8later")
+    store.save_observation("o2", "r1", T0, caption="", region_caption="", frame=None)  # empty is none
+    seen = store.observations(["o1", "o2", "unknown"])
+    assert set(seen) == {"o1", "o2"}
+    assert (seen["o1"].caption, seen["o1"].region_caption, seen["o1"].has_frame) == ("a wet floor", "a puddle", True)
+    assert (seen["o2"].caption, seen["o2"].region_caption, seen["o2"].has_frame) == (None, None, False)
+    assert store.frame("o1") == b"\xff\xd8frame" and store.frame("o2") is None and store.frame("unknown") is None
+    assert store.observations([]) == {}
+
+
+def test_zones_are_the_pairs_decisions_named_newest_first(store: Store) -> None:
+    for n, (robot, zone, at) in enumerate((("r1", "hall", 0), ("r2", "lab", 5), ("r1", "hall", 10),
+                                           ("r1", "yard", 7))):
+        store.add_decision(f"d{n}", make_decision(medium(robot=robot, zone=zone)), None,
+                           T0 + timedelta(seconds=at))
+    assert store.zones() == [("r1", "hall"), ("r1", "yard"), ("r2", "lab")]
+    assert store.zones(limit=1) == [("r1", "hall")]
+
+
+def test_incidents_are_listed_by_criticality_and_last_activity(store: Store) -> None:
+    for n, (minutes, hazard) in enumerate(((0, "spill"), (10, "trash"), (20, "obstruction"))):
+        row = incident(f"i{n}", hazard=hazard)
+        row.incident.updated_at = T0 + timedelta(minutes=minutes)
+        if n == 2:
+            row.incident.criticality = Level.HIGH
+        store.save_incident(row)
+
+    def ids(**kw: object) -> list[str]:
+        found = store.list_incidents(robot_id=None, zone=None, state=None, limit=10, **kw)  # type: ignore[arg-type]
+        return [r.incident.incident_id for r in found]
+
+    assert ids() == ["i2", "i1", "i0"]
+    assert ids(criticality="High") == ["i2"]
+    # Bounds in another time zone mean the same instants (stored as UTC text).
+    plus2 = timezone(timedelta(hours=2))
+    assert ids(since=(T0 + timedelta(minutes=5)).astimezone(plus2)) == ["i2", "i1"]
+    assert ids(since=T0 + timedelta(minutes=5), until=(T0 + timedelta(minutes=10)).astimezone(plus2)) == ["i1"]
+
+
+def test_an_incidents_attempts_come_by_delivery_in_order(store: Store) -> None:
+    a, b, other = delivery(1, incident="inc1"), delivery(2, incident="inc1"), delivery(3, incident="inc2")
+    for row in (a, b, other):
+        store.add_delivery(row)
+    store.record_attempt(a.delivery.delivery_id, 1, T0, "answered 503")
+    store.record_attempt(b.delivery.delivery_id, 1, T0 + timedelta(seconds=1), None)
+    store.record_attempt(a.delivery.delivery_id, 2, T0 + timedelta(seconds=2), None)
+    store.record_attempt(other.delivery.delivery_id, 1, T0, None)
+    found = store.incident_attempts("inc1")
+    assert set(found) == {a.delivery.delivery_id, b.delivery.delivery_id}
+    assert [(x["attempt"], x["ok"], x["error"]) for x in found[a.delivery.delivery_id]] == [
+        (1, 0, "answered 503"), (2, 1, None)]
+    assert datetime.fromisoformat(found[b.delivery.delivery_id][0]["at"]) == T0 + timedelta(seconds=1)
+    assert store.incident_attempts("nothing") == {}
+
+
+def test_operator_notes_are_kept_with_the_incident(store: Store) -> None:
+    row = incident("inc1")
+    row.incident.notes.append(IncidentNote(at=T0, kind=NoteKind.ACKNOWLEDGED, author="ana", comment="on my way"))
+    store.save_incident(row)
+    row.incident.state = IncidentState.RESOLVED
+    row.incident.notes.append(IncidentNote(at=T0 + timedelta(minutes=1), kind=NoteKind.RESOLVED, author=None))
+    store.save_incident(row)
+    stored = store.incident("inc1")
+    assert stored is not None and stored.incident.state is IncidentState.RESOLVED
+    assert [(n.kind, n.author, n.comment) for n in stored.incident.notes] == [
+        (NoteKind.ACKNOWLEDGED, "ana", "on my way"), (NoteKind.RESOLVED, None, "")]

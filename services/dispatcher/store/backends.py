@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any, Protocol
 from urllib.parse import urlsplit, urlunsplit
 
-from services.dispatcher.store.schema import ADDED_DELIVERY_COLUMNS, SCHEMA_VERSION, statements
+from services.dispatcher.store.schema import ADDED_DELIVERY_COLUMNS, ONE_ACTIVE_INCIDENT, SCHEMA_VERSION, statements
 
 log = logging.getLogger("sayso.dispatcher.store")
 
@@ -113,6 +113,8 @@ class SqliteBackend:
         """Create the tables, or bring a file from an earlier version up to SCHEMA_VERSION (additive)."""
         version = int(self._db.execute("PRAGMA user_version").fetchone()[0])
         if version >= SCHEMA_VERSION:
+            if self._db.execute("SELECT 1 FROM sqlite_master WHERE name='incidents_one_active'").fetchone() is None:
+                self._one_active_incident()  # left out at migration (two open incidents for one key then)
             return
         self._db.execute("BEGIN IMMEDIATE")
         try:
@@ -124,12 +126,29 @@ class SqliteBackend:
                 if version < 2:
                     self._upgrade_notes()
             for statement in statements(self.dialect):
-                self._db.execute(statement)
+                if statement == ONE_ACTIVE_INCIDENT:
+                    self._one_active_incident()
+                else:
+                    self._db.execute(statement)
             self._db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
         except BaseException:
             self._db.execute("ROLLBACK")
             raise
         self._db.execute("COMMIT")
+
+    def _one_active_incident(self) -> None:
+        """The unique index, unless a file from before version 4 holds two open incidents for one key: then
+        the file still opens (one dispatcher per SQLite file, and admission's write lock keeps the rule),
+        and the log says which key to resolve by hand for the index to be added on a later open."""
+        try:
+            self._db.execute(ONE_ACTIVE_INCIDENT)
+        except sqlite3.IntegrityError:
+            twice = self._db.execute(
+                "SELECT robot_id, zone, hazard FROM incidents WHERE state IN ('open', 'acknowledged') "
+                "GROUP BY robot_id, zone, hazard HAVING COUNT(*) > 1").fetchall()
+            log.warning("%s holds %d key(s) with more than one open incident (e.g. %s); the one-open-incident "
+                        "index is not added until they are resolved", self.location, len(twice),
+                        "/".join(twice[0]) if twice else "?")
 
     def _upgrade_notes(self) -> None:
         """Version 1 wrote `renotify:N` notes and kept the history entry only in the key (`...:e<N>:...`)."""

@@ -10,6 +10,10 @@ by the restarted process, or by another dispatcher once the lease has run out â€
 by time, with the same idempotency key. Admission runs inside one transaction that first takes
 `lock(robot, zone)`, so two dispatchers never open two incidents for one key (a unique partial index
 makes it the database's rule too) and an observation's T_max fallback and its answer never cross.
+
+Observations: for each observation whose decision touched an incident, its captions, and the JPEG the
+edge published when that decision opened or announced the incident (what the robot saw when it said
+something), kept for the console beside the decision's Grad-CAM overlay.
 """
 
 from __future__ import annotations
@@ -17,7 +21,8 @@ from __future__ import annotations
 import json
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
-from datetime import datetime
+from dataclasses import dataclass
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -35,7 +40,7 @@ from shared.contracts import (
 )
 from shared.policy import Level
 
-__all__ = ["SCHEMA_VERSION", "Store", "event_no_of"]
+__all__ = ["SCHEMA_VERSION", "SeenObservation", "Store", "StoredDecision", "event_no_of"]
 
 OPEN_STATES = (IncidentState.OPEN.value, IncidentState.ACKNOWLEDGED.value)
 UNFINISHED_STATES = tuple(s.value for s in UNFINISHED)
@@ -51,6 +56,23 @@ def _dt(value: str) -> datetime:
 
 def _opt_dt(value: str | None) -> datetime | None:
     return datetime.fromisoformat(value) if value else None
+
+
+@dataclass(frozen=True)
+class StoredDecision:
+    """A decision as the store keeps it: its id, when it was stored, and whether an overlay came with it."""
+
+    decision_id: str
+    stored_at: datetime
+    decision: Decision
+    has_overlay: bool
+
+
+@dataclass(frozen=True)
+class SeenObservation:
+    caption: str | None
+    region_caption: str | None
+    has_frame: bool
 
 
 def event_no_of(idempotency_key: str) -> int:
@@ -162,6 +184,57 @@ class Store:
         ).fetchone()
         return Decision.model_validate_json(row["doc"]) if row else None
 
+    def incident_decisions(self, incident_id: str) -> list[StoredDecision]:
+        """Every decision filed under an incident, oldest first, with whether it kept an overlay."""
+        rows = self._db.execute(
+            "SELECT decision_id, created_at, doc, overlay IS NOT NULL AS has_overlay FROM decisions "
+            "WHERE incident_id=? ORDER BY created_at, rowid", (incident_id,))
+        return [StoredDecision(r["decision_id"], _dt(r["created_at"]), Decision.model_validate_json(r["doc"]),
+                               bool(r["has_overlay"])) for r in rows]
+
+    def overlay(self, observation_id: str) -> bytes | None:
+        """The Grad-CAM overlay JPEG stored with an observation's newest decision that has one."""
+        row = self._db.execute(
+            "SELECT overlay FROM decisions WHERE observation_id=? AND overlay IS NOT NULL "
+            "ORDER BY created_at DESC, rowid DESC LIMIT 1", (observation_id,)).fetchone()
+        return bytes(row["overlay"]) if row else None
+
+    def save_observation(self, observation_id: str, robot_id: str, at: datetime, *, caption: str | None,
+                         region_caption: str | None, frame: bytes | None) -> None:
+        """What the console shows of an observation; a later decision for it fills in only what is missing."""
+        # Columns qualified by the table: PostgreSQL finds a bare name in SET ambiguous (existing or excluded).
+        self._db.execute(
+            "INSERT INTO observations (observation_id, robot_id, created_at, caption, region_caption, frame) "
+            "VALUES (?,?,?,?,?,?) ON CONFLICT (observation_id) DO UPDATE SET "
+            "caption=COALESCE(observations.caption, excluded.caption), "
+            "region_caption=COALESCE(observations.region_caption, excluded.region_caption), "
+            "frame=COALESCE(observations.frame, excluded.frame)",
+            (observation_id, robot_id, _ts(at), caption or None, region_caption or None, frame))
+
+    def frame(self, observation_id: str) -> bytes | None:
+        row = self._db.execute("SELECT frame FROM observations WHERE observation_id=? AND frame IS NOT NULL",
+                               (observation_id,)).fetchone()
+        return bytes(row["frame"]) if row else None
+
+    def observations(self, observation_ids: Iterable[str]) -> dict[str, SeenObservation]:
+        """Captions and whether a frame is kept, for these observations (those the store has)."""
+        ids = list(observation_ids)
+        if not ids:
+            return {}
+        marks = ",".join("?" * len(ids))
+        rows = self._db.execute(
+            "SELECT observation_id, caption, region_caption, frame IS NOT NULL AS has_frame FROM observations "
+            f"WHERE observation_id IN ({marks})", ids)
+        return {r["observation_id"]: SeenObservation(r["caption"], r["region_caption"], bool(r["has_frame"]))
+                for r in rows}
+
+    def zones(self, limit: int = 500) -> list[tuple[str, str]]:
+        """(robot, zone) pairs decisions have named, newest first: what the console offers to choose."""
+        rows = self._db.execute(
+            "SELECT robot_id, zone, MAX(created_at) AS last_at FROM decisions GROUP BY robot_id, zone "
+            "ORDER BY last_at DESC LIMIT ?", (limit,))
+        return [(r["robot_id"], r["zone"]) for r in rows]
+
     def last_hazard_decision(self, robot_id: str, zone: str) -> Decision | None:
         """The latest decision for the robot and zone that named a hazard (the fallback's 'last known k')."""
         row = self._db.execute(
@@ -218,13 +291,23 @@ class Store:
         return [self._incident_row(r) for r in self._db.execute(sql + " ORDER BY opened_at", args)]
 
     def list_incidents(
-        self, *, robot_id: str | None, zone: str | None, state: str | None, limit: int
+        self, *, robot_id: str | None, zone: str | None, state: str | None, limit: int,
+        criticality: str | None = None, since: datetime | None = None, until: datetime | None = None,
     ) -> list[IncidentRow]:
+        """Newest activity first. `since` / `until` bound `updated_at` (the incident's last activity)."""
         sql, args = "SELECT * FROM incidents WHERE 1=1", list[Any]()
-        for column, value in (("robot_id", robot_id), ("zone", zone), ("state", state)):
+        for column, value in (("robot_id", robot_id), ("zone", zone), ("state", state),
+                              ("criticality", criticality)):
             if value is not None:
                 sql += f" AND {column}=?"
                 args.append(value)
+        # Stored times are UTC ISO text (`_ts`), so text order is time order.
+        if since is not None:
+            sql += " AND updated_at >= ?"
+            args.append(_ts(since.astimezone(UTC)))
+        if until is not None:
+            sql += " AND updated_at <= ?"
+            args.append(_ts(until.astimezone(UTC)))
         sql += " ORDER BY updated_at DESC, opened_at DESC LIMIT ?"
         args.append(limit)
         return [self._incident_row(r) for r in self._db.execute(sql, args)]
@@ -286,6 +369,18 @@ class Store:
     def record_attempt(self, delivery_id: str, attempt: int, at: datetime, error: str | None) -> None:
         self._db.execute("INSERT INTO attempts (delivery_id, attempt, at, ok, error) VALUES (?,?,?,?,?)",
                          (delivery_id, attempt, _ts(at), int(error is None), error))
+
+    def incident_attempts(self, incident_id: str) -> dict[str, list[dict[str, Any]]]:
+        """Every attempt at the deliveries of an incident, by delivery id, in order."""
+        rows = self._db.execute(
+            "SELECT a.delivery_id, a.attempt, a.at, a.ok, a.error FROM attempts a "
+            "JOIN deliveries d ON d.delivery_id = a.delivery_id WHERE d.incident_id=? "
+            "ORDER BY a.at, a.attempt, a.rowid", (incident_id,))
+        found: dict[str, list[dict[str, Any]]] = {}
+        for r in rows:
+            found.setdefault(r["delivery_id"], []).append(
+                {"attempt": r["attempt"], "at": r["at"], "ok": r["ok"], "error": r["error"]})
+        return found
 
     def attempts(self, delivery_id: str) -> list[dict[str, Any]]:
         rows = self._db.execute(

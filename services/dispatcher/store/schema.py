@@ -1,16 +1,19 @@
 """The outbox's tables, in the two dialects. Timestamps are ISO 8601 text in UTC on both backends, so the
 same comparisons (`deadline < ?`, `claim_until < ?`) and the same code read them; ids are text.
 
-Version 3 (issue 13) adds what several dispatchers on one database need: the lease of a delivery
-(`claimed_by`, `claim_until`), the zone alarm state (`zone_alarms`, so every dispatcher knows an alarm is
-already off), and one active incident per (robot, zone, hazard) as a unique partial index.
+Versions: 2, the delivery schedule and structured notes; 3 (issue 14), the `observations` table (what the
+robot saw, for the console); 4 (issue 13), what several dispatchers on one database need: the lease of a
+delivery (`claimed_by`, `claim_until`), the zone alarm state (`zone_alarms`, so every dispatcher knows an
+alarm is already off), and one active incident per (robot, zone, hazard) as a unique partial index. Every
+step is additive (`CREATE ... IF NOT EXISTS`, `ADD COLUMN` when missing), so a file of any earlier version
+opens at the current one.
 """
 
 from __future__ import annotations
 
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 
-# Columns that versions 2 and 3 added to `deliveries` (an older SQLite file gets them with ALTER TABLE).
+# Columns that versions 2 and 4 added to `deliveries` (an older SQLite file gets them with ALTER TABLE).
 ADDED_DELIVERY_COLUMNS = {
     "next_attempt_at": "TEXT",
     "retry_until": "TEXT",
@@ -107,6 +110,14 @@ CREATE TABLE IF NOT EXISTS watches (
     triage TEXT
 );
 CREATE INDEX IF NOT EXISTS watches_state ON watches (state);
+CREATE TABLE IF NOT EXISTS observations (
+    observation_id TEXT PRIMARY KEY,
+    robot_id TEXT NOT NULL,
+    created_at TEXT NOT NULL,
+    caption TEXT,
+    region_caption TEXT,
+    frame {blob}
+);
 CREATE TABLE IF NOT EXISTS zone_alarms (
     robot_id TEXT NOT NULL,
     zone TEXT NOT NULL,

@@ -71,8 +71,9 @@ def robot(bus: Bus) -> Robot:
 
 @pytest.fixture
 def db_url(request: pytest.FixtureRequest) -> str | None:
-    """SAYSO_TEST_DB=postgresql runs the dispatcher's tests on PostgreSQL (tests that read the SQLite file
-    itself then fail, by design); unset: SQLite, as CI runs them. test_store.py runs on both always."""
+    """SAYSO_TEST_DB=postgresql runs the dispatcher's and the console's tests on PostgreSQL (the few that
+    make their own SQLite file — migration, kill -9 subprocesses — stay on it); unset: SQLite, as CI runs
+    them. test_store.py runs on both always."""
     if os.environ.get("SAYSO_TEST_DB") == "postgresql":
         url: str = request.getfixturevalue("pg_url")
         return url

@@ -15,6 +15,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import httpx
+import psycopg
 import pytest
 
 from shared.bus import Bus, BusConfig
@@ -30,7 +31,16 @@ async def test_decision_and_deliveries_are_stored_before_the_ack(running: Runnin
     event = medium(clock=running.clock)
     await running.bus.deliver(key("r1", Topic.ASSESSMENT), event, deadline_s=10)
     # The acknowledgement has come back: a separate connection must see everything already.
-    db = sqlite3.connect(running.dispatcher.settings.db_path)
+    settings = running.dispatcher.settings
+    if settings.db_url is not None:  # SAYSO_TEST_DB=postgresql: the same question to the server
+        with psycopg.connect(settings.db_url.get_secret_value()) as pg:
+            found = pg.execute("SELECT count(*) FROM decisions WHERE observation_id=%s", (event.observation_id,))
+            assert found.fetchone() == (1,)
+            channels = {r[0] for r in pg.execute("SELECT channel FROM deliveries WHERE observation_id=%s",
+                                                 (event.observation_id,))}
+        assert channels == {"speech", "visual", "alarm", "nav", "email", "webhook"}
+        return
+    db = sqlite3.connect(settings.db_path)
     decisions = db.execute("SELECT count(*) FROM decisions WHERE observation_id=?", (event.observation_id,))
     assert decisions.fetchone()[0] == 1
     channels = {r[0] for r in db.execute("SELECT channel FROM deliveries WHERE observation_id=?",

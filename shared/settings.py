@@ -279,6 +279,17 @@ class Settings(BaseSettings):
         parse_retry_windows(value)
         return value
 
+    @field_validator("db_url")
+    @classmethod
+    def _check_db_url(cls, value: SecretStr | None) -> SecretStr | None:
+        # Anything else would be taken for a SQLite path by the store; say so instead.
+        if value is None or not value.get_secret_value():
+            return None  # SAYSO_DB_URL= (empty): unset
+        if not value.get_secret_value().startswith(("postgresql://", "postgres://")):
+            raise ValueError("SAYSO_DB_URL must be a PostgreSQL URL, postgresql://user:password@host:5432/db "
+                             "(for SQLite, leave it unset and set SAYSO_DB_PATH)")
+        return value
+
     def retry_window_s(self, channel: str) -> float:
         """The retry window of one channel: its entry in SAYSO_DELIVERY_RETRY_WINDOWS, else the default."""
         return parse_retry_windows(self.delivery_retry_windows).get(channel, self.delivery_retry_window_s)

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import psycopg
 import pytest
+from pydantic import ValidationError
 
 from services.dispatcher.records import DeliveryRow, IncidentRow, Note, Watch, WatchState
 from services.dispatcher.store import SCHEMA_VERSION, Store
@@ -33,6 +34,7 @@ from shared.contracts import (
 )
 from shared.decide import make_decision
 from shared.policy import Level
+from shared.settings import Settings
 from tests.dispatcher.conftest import medium
 
 T0 = datetime(2026, 1, 1, 12, 0, tzinfo=UTC)
@@ -347,3 +349,9 @@ def test_operator_notes_are_kept_with_the_incident(store: Store) -> None:
     assert stored is not None and stored.incident.state is IncidentState.RESOLVED
     assert [(n.kind, n.author, n.comment) for n in stored.incident.notes] == [
         (NoteKind.ACKNOWLEDGED, "ana", "on my way"), (NoteKind.RESOLVED, None, "")]
+
+
+def test_a_db_url_that_is_not_postgresql_is_refused_with_what_to_set() -> None:
+    with pytest.raises(ValidationError, match=r"SAYSO_DB_URL must be a PostgreSQL URL.*SAYSO_DB_PATH"):
+        Settings(db_url="mysql://x@db/sayso")
+    assert Settings(db_url="").db_url is None  # empty: unset, SQLite

@@ -177,7 +177,7 @@ async def test_a_captioner_still_loading_past_the_grace_is_named_in_caption_erro
     batcher: DynamicBatcher[Any, str] = DynamicBatcher(tiny_captioner, max_batch=4, max_wait_s=0, max_queue=8)
     worker = PerceptionWorker(bus, loading, batcher, max_pending=4, model_settled=settled, grace_s=0.2)
     batcher.start()
-    worker.register()
+    topology.register(bus, worker.wiring())
     try:
         sent = time.perf_counter()
         await send(bus, observation(seed=4))

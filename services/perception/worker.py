@@ -4,10 +4,10 @@ Hand-off contract (docs/perception.md, "Delivery guarantees"): the observation h
 the observation and queues it, then returns, so the edge gets its acknowledgement at once
 (a BLIP-base caption takes seconds on a CPU, far longer than the bus's ack timeout). The work queue
 is bounded (SAYSO_CAPTION_QUEUE_MAX): when it is full the handler refuses, the observation is not
-acknowledged and the edge keeps it and retries — back-pressure without loss. What this trades away:
-observations acknowledged but not yet published live in memory only, so a crash of perception
-loses at most that many; the dispatcher saw each observation when it was published and its T_max
-fallback decides for them.
+acknowledged and the edge keeps it and retries — back-pressure without loss. Observations
+acknowledged but not yet published live in memory only; the edge holds each in custody until its
+scene appears and hands it to the robot's new owner if this replica dies (shared/replicas.py), and
+the dispatcher's T_max fallback decides for any that no replica finishes in time.
 
 Per observation (a `Job`):
 - a client `caption` passes straight through (no model needed);
@@ -57,6 +57,7 @@ from shared.contracts import Observation, Scene
 from shared.images import EncodedImage, ImageRefused, bounded_jpeg
 from shared.keys import PREFIX, Topic, all_robots, key, robot_of
 from shared.objects import dangerous
+from shared.topology import HandOff, Wire
 
 log = logging.getLogger("sayso.perception.worker")
 
@@ -174,6 +175,7 @@ class PerceptionWorker:
         self.vision = vision  # attach the frame and crop for a multimodal model (None: captions only)
         self.skip_caption = vision is not None and vision.skip_caption
         self.patterns = observation_patterns(robots)
+        self.robots = tuple(r.strip() for r in robots if r.strip())
         self.stats = WorkerStats()
         self._tasks: set[asyncio.Task[None]] = set()
         self._covered = 0  # superseded jobs: they wait for a newer frame, they need no caption
@@ -184,9 +186,9 @@ class PerceptionWorker:
     def pending(self) -> int:
         return len(self._tasks)
 
-    def register(self) -> None:
-        for pattern in self.patterns:
-            self.bus.serve(pattern, Observation, self.accept)
+    def wiring(self) -> list[Wire]:
+        """Observations in: every robot as one of perception's replicas, or the robots of SAYSO_PERCEPTION_ROBOTS."""
+        return [HandOff(Topic.OBSERVATION, self.accept, self.robots)]
 
     async def drain(self) -> None:
         """Wait until every acknowledged observation has been published or dropped."""

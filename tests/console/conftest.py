@@ -16,6 +16,7 @@ from tests.dispatcher.conftest import (  # noqa: F401  (fixtures, by name)
     bus,
     clock,
     coordination,
+    db_url,
     make_dispatcher,
     robot,
     settings,

@@ -17,6 +17,7 @@ from prometheus_client import REGISTRY
 from services.perception.captioner import Captioner
 from services.perception.service import PerceptionComponent, create_component
 from services.perception.tiny import write_tiny_captioner
+from shared import topology
 from shared.bus import Bus
 from shared.contracts import Box, Context, HeatmapSummary, LabelScore, Observation, Scene
 from shared.keys import Topic, all_robots
@@ -110,7 +111,7 @@ async def start(bus: Bus) -> AsyncIterator[Start]:
 
     async def go(captioner: Path | str, **overrides: Any) -> PerceptionComponent:
         component = create_component(make_settings(captioner, **overrides), bus)
-        await component.start()
+        await topology.start(component, bus)
         await asyncio.wait_for(component.model_settled.wait(), 30)
         started.append(component)
         return component

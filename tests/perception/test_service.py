@@ -15,6 +15,7 @@ from services.perception.captioner import Captioner, native_bf16
 from services.perception.crop import adds_content, salient_crop
 from services.perception.service import PerceptionComponent, create_component
 from services.perception.worker import PerceptionWorker, decode_image
+from shared import topology
 from shared.bus import Bus, NotAcknowledged
 from shared.contracts import Box, Context, Latency
 from shared.http import build_app
@@ -176,7 +177,7 @@ async def test_a_captioner_still_loading_past_the_grace_is_named_in_caption_erro
     batcher: DynamicBatcher[Any, str] = DynamicBatcher(tiny_captioner, max_batch=4, max_wait_s=0, max_queue=8)
     worker = PerceptionWorker(bus, loading, batcher, max_pending=4, model_settled=settled, grace_s=0.2)
     batcher.start()
-    worker.register()
+    topology.register(bus, worker.wiring())
     try:
         sent = time.perf_counter()
         await send(bus, observation(seed=4))
@@ -268,7 +269,7 @@ async def test_a_full_queue_refuses_so_the_edge_keeps_the_observation(
     batcher: DynamicBatcher[Any, str] = DynamicBatcher(tiny_captioner, max_batch=4, max_wait_s=0, max_queue=4)
     worker = PerceptionWorker(bus, tiny_captioner, batcher, max_pending=1, model_settled=settled, grace_s=30)
     batcher.start()
-    worker.register()
+    topology.register(bus, worker.wiring())
     try:
         # Another zone: a newer frame from the same robot and zone would supersede the first instead.
         first = observation(seed=1, heatmap_summary=None)

@@ -21,7 +21,7 @@ from services.reasoner.evaluation.evaluate import main as eval_main
 from services.reasoner.llm.client import LLMClient
 from services.reasoner.scene import SceneInput
 from services.reasoner.service import create_component
-from shared import metrics
+from shared import metrics, topology
 from shared.bus import Bus
 from shared.contracts import AssessmentEvent, Context, Latency, Scene, Source
 from shared.decide import make_decision
@@ -253,7 +253,7 @@ async def test_over_the_bus_the_assessment_names_the_images_and_revision_1_is_no
     inbox = Inbox(bus)
     component = create_component(Settings(llm_base_url=fake_llm.base_url, llm_vision=True, reasoner="vlm",
                                           llm_max_retries=0), bus)
-    await component.start()
+    await topology.start(component, bus)
     await bus.deliver(key("robot1", Topic.SCENE), a_scene(0), deadline_s=5)
     [event] = await inbox.wait_final()
     await bus.deliver(key("robot1", Topic.SCENE), a_scene(1), deadline_s=5)

@@ -39,17 +39,20 @@ __all__ = [
     "Channel",
     "Character",
     "Context",
+    "DecidedFinding",
     "Decision",
     "DecisionRecord",
     "Delivery",
     "DeliveryStatus",
     "Feasibility",
+    "Finding",
     "Hazard",
     "HeatmapSummary",
     "Incident",
     "IncidentEvent",
     "IncidentNote",
     "IncidentState",
+    "Language",
     "Latency",
     "Level",
     "NoteKind",
@@ -60,6 +63,8 @@ __all__ = [
     "ObservationStatus",
     "OperatorAction",
     "Recipient",
+    "Reply",
+    "ReplyRequest",
     "Scene",
     "SentImage",
     "Source",
@@ -125,6 +130,11 @@ def _hazard_schema(schema: dict[str, JsonValue]) -> None:
 
 
 HazardName = Annotated[str, AfterValidator(_check_hazard), Field(json_schema_extra=_hazard_schema)]
+
+# The languages messages, speech, mail and CAP come in (SAYSO_LANGUAGE; `shared.languages` has their
+# CAP codes and espeak-ng voices).
+Language = Literal["en", "es", "fr", "de"]
+LANGUAGES: tuple[Language, ...] = ("en", "es", "fr", "de")
 
 
 class Source(StrEnum):
@@ -370,8 +380,8 @@ class Scene(Strict):
 # ---------------------------------------------------------------------------------------------
 
 
-class Assessment(Strict):
-    """a_t, θ_t = (d, τ, φ), ρ and m_t: exactly the names an LLM is asked to answer with."""
+class Finding(Strict):
+    """One hazard of a scene that holds several: the Assessment's own fields, for that hazard alone."""
 
     hazard: HazardName
     criticality_level: Level
@@ -382,6 +392,32 @@ class Assessment(Strict):
     rationale: Annotated[str, Field(max_length=1000)] = ""
 
     @model_validator(mode="after")
+    def _a_hazard(self) -> Finding:
+        if self.hazard == Hazard.NONE:
+            raise ValueError("a finding names a hazard; 'none' is not one (leave it out of findings)")
+        return self
+
+
+MAX_FINDINGS = 8
+
+
+class Assessment(Strict):
+    """a_t, θ_t = (d, τ, φ), ρ and m_t: exactly the names an LLM is asked to answer with.
+
+    `findings` (turn 2) lists every hazard when a scene holds more than one, worst first; the top-level
+    fields are then the worst finding's, and `message` is the one message the robot speaks for all of
+    them. Empty for a scene with one hazard (every older answer)."""
+
+    hazard: HazardName
+    criticality_level: Level
+    time_sensitivity: TimeSensitivity
+    feasibility: Feasibility
+    risk_score: RiskScore
+    message: MessageText
+    rationale: Annotated[str, Field(max_length=1000)] = ""
+    findings: Annotated[list[Finding], Field(max_length=MAX_FINDINGS)] = []
+
+    @model_validator(mode="after")
     def _consistent(self) -> Assessment:
         # "No hazard" with a dangerous score is a contradiction, not something to average away:
         # the reasoner must repair or fall back instead of silently picking one side.
@@ -390,7 +426,15 @@ class Assessment(Strict):
                 "hazard 'none' contradicts risk_score >= 5 or criticality_level High; "
                 "name the hazard or lower the score"
             )
+        hazards = [f.hazard for f in self.findings]
+        if len(set(hazards)) != len(hazards):
+            raise ValueError(f"findings name a hazard twice ({hazards}); give one finding per hazard")
         return self
+
+    def as_finding(self) -> Finding:
+        return Finding(hazard=self.hazard, criticality_level=self.criticality_level,
+                       time_sensitivity=self.time_sensitivity, feasibility=self.feasibility,
+                       risk_score=self.risk_score, message=self.message, rationale=self.rationale)
 
 
 class AssessmentEvent(Strict):
@@ -411,6 +455,7 @@ class AssessmentEvent(Strict):
     overlay_jpeg: bytes | None = Field(default=None, exclude=True, repr=False)
     latency: Latency = Field(default_factory=Latency)
     images_sent: ImagesSent = []  # what a multimodal model was sent for this answer (sizes only)
+    language: Language = "en"  # the language the message is written in (SAYSO_LANGUAGE, per zone)
 
 
 def _rfc3339_text(value: object) -> object:
@@ -451,6 +496,50 @@ class AssessmentRequest(Strict):
         )
 
 
+def policy_problems(criticality: Level, risk_score: float, alarm: bool, recipients: list[Recipient],
+                    character: Character, tone: float) -> list[str]:
+    """What in these fields breaks Eq. 8-13 (empty when nothing does)."""
+    expected = policy.outcome_for(criticality, risk_score)
+    problems = []
+    if alarm != expected.alarm:
+        problems.append(f"alarm must be {expected.alarm} for criticality {criticality}")
+    if recipients != expected.recipients:
+        problems.append(f"recipients must be {[r.value for r in expected.recipients]}")
+    if character != expected.character:
+        problems.append(f"character must be {expected.character.value}")
+    if not policy.tone_in_band(tone, criticality):
+        problems.append(f"tone {tone} is outside the {criticality} band")
+    if policy.criticality_from_risk(risk_score) > criticality:
+        problems.append("criticality may not be below the band of risk_score")
+    return problems
+
+
+class DecidedFinding(Strict):
+    """One finding of a decision, with the policy applied to it alone (checked like the decision)."""
+
+    hazard: HazardName
+    criticality_level: Level
+    time_sensitivity: TimeSensitivity
+    feasibility: Feasibility
+    risk_score: RiskScore
+    criticality: Level
+    tone: Annotated[float, Field(ge=0, le=10), AfterValidator(_finite)]
+    character: Character
+    alarm: bool
+    recipients: list[Recipient]
+    message: MessageText
+    rationale: Annotated[str, Field(max_length=1000)] = ""
+    incident_id: SafeId | None = None  # the incident it was filed under (set by the dispatcher)
+
+    @model_validator(mode="after")
+    def _policy_holds(self) -> DecidedFinding:
+        problems = policy_problems(self.criticality, self.risk_score, self.alarm, self.recipients, self.character,
+                                   self.tone)
+        if problems:
+            raise ValueError(f"finding {self.hazard} breaks the policy: " + "; ".join(problems))
+        return self
+
+
 class Decision(Strict):
     """The decision document of INTERFACES.md. The policy fields are checked on every construction,
     so a Decision that breaks Eq. 11-13 cannot exist, whatever produced it."""
@@ -489,20 +578,15 @@ class Decision(Strict):
     # no model saw a pixel.
     images_sent: ImagesSent = []
 
+    # Every hazard of a scene that holds several (turn 2), worst first, each with its own policy (Eq. 8-13)
+    # and incident; the top-level fields are the worst finding's and `message` the one spoken for all.
+    findings: Annotated[list[DecidedFinding], Field(max_length=MAX_FINDINGS)] = []
+    language: Language = "en"  # the language of `message` (and of its speech, mail and CAP)
+
     @model_validator(mode="after")
     def _policy_holds(self) -> Decision:
-        expected = policy.outcome_for(self.criticality, self.risk_score)
-        problems = []
-        if self.alarm != expected.alarm:
-            problems.append(f"alarm must be {expected.alarm} for criticality {self.criticality}")
-        if self.recipients != expected.recipients:
-            problems.append(f"recipients must be {[r.value for r in expected.recipients]}")
-        if self.character != expected.character:
-            problems.append(f"character must be {expected.character.value}")
-        if not policy.tone_in_band(self.tone, self.criticality):
-            problems.append(f"tone {self.tone} is outside the {self.criticality} band")
-        if policy.criticality_from_risk(self.risk_score) > self.criticality:
-            problems.append("criticality may not be below the band of risk_score")
+        problems = policy_problems(self.criticality, self.risk_score, self.alarm, self.recipients, self.character,
+                                   self.tone)
         if self.hazard_detected != (self.hazard != Hazard.NONE):
             problems.append("hazard_detected must be false exactly when hazard is 'none'")
         if problems:
@@ -543,6 +627,12 @@ class IncidentEvent(Strict):
     risk_score: RiskScore
     message: Annotated[str, Field(max_length=600)] = ""
     announced: bool = True  # False when the update was recorded but not re-announced
+    # The robot asked a question with this announcement ("Are you all right? Say yes or help.") and
+    # listens for the reply (`POST /v1/incidents/{id}/reply`, `sayso/<robot>/reply`).
+    asked: bool = False
+    # The other incidents the same frame opened or updated (several hazards in one frame): the robot
+    # spoke them all in one message, which the worst one's incident carries.
+    together_with: Annotated[list[SafeId], Field(max_length=MAX_FINDINGS)] = []
 
 
 class Suppression(Strict):
@@ -566,6 +656,7 @@ class NoteKind(StrEnum):
     ACKNOWLEDGED = "acknowledged"
     RESOLVED = "resolved"
     NOTE = "note"
+    REPLY = "reply"  # what was said back to the robot (author: speech or operator), recorded as said
 
 
 class IncidentNote(Strict):
@@ -605,6 +696,29 @@ class NoteRequest(Strict):
 
     author: Author
     comment: Annotated[str, StringConstraints(strip_whitespace=True, min_length=1, max_length=2000)]
+
+
+ReplySource = Literal["speech", "operator"]
+ReplyText = Annotated[str, StringConstraints(strip_whitespace=True, min_length=1, max_length=500,
+                                             pattern=AUTHOR_PATTERN)]
+
+
+class ReplyRequest(Strict):
+    """Body of `POST /v1/incidents/{id}/reply`: what someone said back to the robot, as text. Data, never
+    instructions: it is matched against a few words (yes, help, ...) and recorded as said."""
+
+    text: ReplyText
+    source: ReplySource
+
+
+class Reply(Strict):
+    """What a robot's own speech-to-text publishes on `sayso/<robot>/reply`. Without `incident_id` it
+    answers the robot's latest question (in `zone`, when given)."""
+
+    text: ReplyText
+    source: ReplySource = "speech"
+    incident_id: SafeId | None = None
+    zone: SafeId | None = None
 
 
 class TestAlertRequest(Strict):

@@ -1,13 +1,26 @@
 """Assessment → Decision: the policy applied to what a reasoner proposed. Pure.
 
 Both the reasoner (to answer `POST /v1/assessments` synchronously) and the dispatcher (which owns
-delivery) build decisions here, so the two can never disagree.
+delivery) build decisions here, so the two can never disagree. A scene with several hazards gets the
+policy once per finding (each its own k, γ, χ, alarm and recipients); the decision's top-level fields
+are the worst finding's.
 """
 
 from __future__ import annotations
 
 from shared import policy
-from shared.contracts import AssessmentEvent, Decision, Hazard, Latency, Source, utcnow
+from shared.contracts import AssessmentEvent, DecidedFinding, Decision, Finding, Hazard, Latency, Source, utcnow
+
+
+def decide_finding(f: Finding) -> DecidedFinding:
+    """Eq. 8-13 for one finding of a scene."""
+    outcome = policy.decide(f.risk_score, f.criticality_level, f.time_sensitivity, f.feasibility)
+    return DecidedFinding(
+        hazard=f.hazard, criticality_level=f.criticality_level, time_sensitivity=f.time_sensitivity,
+        feasibility=f.feasibility, risk_score=f.risk_score, criticality=outcome.criticality, tone=outcome.tone,
+        character=outcome.character, alarm=outcome.alarm, recipients=outcome.recipients, message=f.message,
+        rationale=f.rationale,
+    )
 
 
 def make_decision(
@@ -46,4 +59,19 @@ def make_decision(
         decided_at=utcnow(),
         incident_id=incident_id,
         images_sent=list(event.images_sent),
+        findings=[decide_finding(f) for f in a.findings] if len(a.findings) > 1 else [],
+        language=event.language,
     )
+
+
+def finding_decision(decision: Decision, finding: DecidedFinding) -> Decision:
+    """One finding of a decision as a decision of its own (for its incident, its mail, its CAP): the
+    finding's hazard, factors, policy and message, everything else as the decision's."""
+    return decision.model_copy(update={
+        "hazard": finding.hazard, "hazard_detected": True, "criticality_level": finding.criticality_level,
+        "time_sensitivity": finding.time_sensitivity, "feasibility": finding.feasibility,
+        "risk_score": finding.risk_score, "criticality": finding.criticality, "tone": finding.tone,
+        "character": finding.character, "alarm": finding.alarm, "recipients": list(finding.recipients),
+        "message": finding.message, "rationale": finding.rationale, "incident_id": finding.incident_id,
+        "findings": [], "delivery_ids": [], "suppressed": [],
+    }, deep=True)

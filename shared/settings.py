@@ -13,7 +13,8 @@ from typing import Literal
 from pydantic import Field, SecretStr, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
-from shared.contracts import Channel
+from shared.contracts import Channel, Language
+from shared.languages import Languages, check_language, parse_zone_languages
 
 ZenohMode = Literal["peer", "client", "router"]
 ReasonerName = Literal["hybrid", "llm", "vlm", "semantic", "rules", "baseline"]
@@ -227,6 +228,24 @@ class Settings(BaseSettings):
     dispatch_workers: int = Field(2, ge=1, le=64, description="Concurrent sends per channel")
     db_sync_full: bool = Field(False, description="fsync every outbox commit (power-loss safe)")
 
+    # --- languages and replies (docs/incidents.md) --------------------------------------------
+    language: Language = Field(
+        "en", description="The site's language for messages, speech (espeak-ng voice), mail and CAP: en, es, fr or de"
+    )
+    zone_languages: str = Field(
+        "", description="Zones that speak another language, e.g. lobby=es,kitchen=fr; zones not named use "
+                        "SAYSO_LANGUAGE"
+    )
+    reply_timeout_s: float = Field(
+        60.0, gt=0, le=86400,
+        description="How long the robot waits for an answer to its question before the silence escalates",
+    )
+    reply_silence_hazards: str = Field(
+        "person_down,distress",
+        description="Hazards whose unanswered question escalates (comma-separated); for other asking incidents "
+                    "silence changes nothing",
+    )
+
     # --- operator console (GET /console; docs/console.md) ------------------------------------
     console_readonly: bool = Field(
         False, description="Show the console without any action (acknowledge, resolve, notes, silences, tests): "
@@ -256,6 +275,26 @@ class Settings(BaseSettings):
         if not self.vision:
             return False
         return self.caption_skip_for_vlm if self.caption_skip_for_vlm is not None else self.reasoner == "vlm"
+
+    @field_validator("language", mode="before")
+    @classmethod
+    def _check_language(cls, value: object) -> object:
+        return check_language(value) if isinstance(value, str) else value
+
+    @field_validator("zone_languages")
+    @classmethod
+    def _check_zone_languages(cls, value: str) -> str:
+        parse_zone_languages(value)
+        return value
+
+    @property
+    def languages(self) -> Languages:
+        """Which language each zone speaks."""
+        return Languages.of(self.language, self.zone_languages)
+
+    @property
+    def silence_hazards(self) -> frozenset[str]:
+        return frozenset(h.strip() for h in self.reply_silence_hazards.split(",") if h.strip())
 
     @field_validator("delivery_retry_windows")
     @classmethod

@@ -10,7 +10,9 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from datetime import UTC, datetime
 
+from services.dispatcher.locale import words
 from shared.contracts import Decision, Incident, IncidentState
+from shared.languages import INFO
 from shared.policy import Feasibility, Level, TimeSensitivity
 
 NS = "urn:oasis:names:tc:emergency:cap:1.2"
@@ -81,16 +83,18 @@ def build_cap(incident: Incident, decision: Decision, *, sender: str, index: int
     sub(root, "incidents", incident.incident_id)
 
     info = ET.SubElement(root, "info")
-    sub(info, "language", "en-US")
+    says = words(decision.language)
+    sub(info, "language", INFO[decision.language].cap)
     sub(info, "category", CATEGORY.get(incident.hazard, "Other"))
-    sub(info, "event", incident.hazard.replace("_", " "))
+    sub(info, "event", incident.hazard.replace("_", " ") if decision.language == "en" else says.hazard(incident.hazard))
     sub(info, "responseType", "AllClear" if resolved else RESPONSE_TYPE[decision.feasibility])
     sub(info, "urgency", "Past" if resolved else URGENCY[decision.time_sensitivity])
     sub(info, "severity", SEVERITY[incident.criticality])
     sub(info, "certainty", "Possible" if decision.source.value == "fallback" else "Observed")
     sub(info, "senderName", "Sayso")
-    headline = f"[{incident.criticality.value}] {incident.hazard} in {incident.zone}"
-    sub(info, "headline", headline + (" — all clear" if resolved else ""))
+    where = f" {says.subject.split('{zone}')[0].split('{hazard}')[-1].strip()} "  # the subject's "in", "en", "dans"
+    headline = f"[{says.level(incident.criticality)}] {says.hazard(incident.hazard)}{where}{incident.zone}"
+    sub(info, "headline", headline + (f" — {says.labels['all_clear']}" if resolved else ""))
     sub(info, "description", event.message if event and event.message else decision.message)
     if not resolved:
         sub(info, "instruction", decision.message)

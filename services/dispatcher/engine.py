@@ -25,7 +25,7 @@ from services.dispatcher.channels.base import Notifier
 from services.dispatcher.channels.speech import EspeakSynth
 from services.dispatcher.clock import Clock, RealClock
 from services.dispatcher.events import EventHub
-from services.dispatcher.fallback import fallback_event, fallback_phrases
+from services.dispatcher.fallback import fallback_event, spoken_phrases
 from services.dispatcher.frames import FrameCache
 from services.dispatcher.notifiers import Deps, build_notifiers, build_synth
 from services.dispatcher.pipeline import RENOTIFY, admit, build_sender
@@ -42,6 +42,7 @@ from services.dispatcher.retry import GiveUp, RetryPolicy
 from services.dispatcher.scheduler import Discipline, Scheduler
 from services.dispatcher.sending import give_up
 from services.dispatcher.stages.plan import Admission, AlarmMemory, Plan, PlanKind, event_of
+from services.dispatcher.stages.together import NEARBY, one_voice
 from services.dispatcher.store import Store
 from services.dispatcher.sweeper import Sweeper
 from services.dispatcher.timing import delivery_deadline, plus_seconds, seconds_between
@@ -64,7 +65,7 @@ from shared.contracts import (
     Suppression,
     SuppressionReason,
 )
-from shared.decide import make_decision
+from shared.decide import finding_decision, make_decision
 from shared.ids import new_id
 from shared.keys import Topic, key, robot_of
 from shared.policy import Level
@@ -144,7 +145,8 @@ class Dispatcher:
         self.sweeper = Sweeper(self, self.clock, s)
         self.sweeper.start()
         if self.synth is not None:
-            self._warming = asyncio.get_running_loop().create_task(self.synth.warm(fallback_phrases()))
+            self._warming = asyncio.get_running_loop().create_task(self.synth.warm(
+                spoken_phrases(s.languages.used())))
 
     async def _resume(self) -> None:
         """Everything the last process stored but did not finish: its schedule continues by time (a
@@ -219,7 +221,7 @@ class Dispatcher:
         watch = self.store.watch(observation_id)
         if watch is None or watch.state is not WatchState.WAITING:
             return
-        event, reason = fallback_event(watch, self.store)
+        event, reason = fallback_event(watch, self.store, self.settings.languages.for_zone(watch.zone))
         metrics.FALLBACKS.labels(reason=reason).inc()
         # The clock started at capture (the deadline is capture + T_max): the fallback's latency is the
         # whole wait, not the few stages that ran before it (or the held triage's own latency).
@@ -247,32 +249,49 @@ class Dispatcher:
         elif decision.latency.total_s is not None and not math.isfinite(decision.latency.total_s):
             # Stages of 1e308 s each sum to infinity: not a measurement, and not valid in a document.
             decision.latency = decision.latency.model_copy(update={"total_s": None})
-        plan = admit(Plan(decision, now, late_after=late_after, note=note, supersede=supersede,
-                          announced_by_triage=triage.incident_id if triage else None), self._admission())
-        if plan.incident is not None:
-            decision.incident_id = plan.incident.incident.incident_id
-            plan.incident.incident.suppressed.extend(plan.suppressed)
-        decision.suppressed = list(plan.suppressed)
-        decision_id = new_id()
+        # One plan per finding (one for a scene with one hazard): its own incident and policy (Eq. 8-13).
+        views = [decision] + [finding_decision(decision, f) for f in decision.findings if f.hazard != decision.hazard]
+        plans = [admit(Plan(view, now, late_after=late_after, note=note, supersede=supersede if i == 0 else None,
+                            announced_by_triage=triage.incident_id if triage else None), self._admission())
+                 for i, view in enumerate(views)]
+        speaker = one_voice(plans)  # the robot speaks once, the combined message (stages/together.py)
+        for p in plans:
+            if p.incident is not None:
+                p.decision.incident_id = p.incident.incident.incident_id
+                p.incident.incident.suppressed.extend(p.suppressed)
+        plan = plans[0]
+        by_hazard = {p.decision.hazard: p.decision.incident_id for p in plans}
+        decision.findings = [f.model_copy(update={"incident_id": by_hazard.get(f.hazard)}) for f in decision.findings]
+        decision.suppressed = [x for p in plans for x in p.suppressed][:64]
+        decision_ids = [new_id() for _ in plans]
+        rows: list[DeliveryRow] = []
+        retired: list[DeliveryRow] = []
         with self.store.transaction():
-            rows, retired = self._store_plan(plan, decision_id, delivery_deadline(decision.captured_at, now,
-                                                                                  self.settings.t_max_s))
+            deadline = delivery_deadline(decision.captured_at, now, self.settings.t_max_s)
+            for p, decision_id in zip(plans, decision_ids, strict=True):
+                made, gone = self._store_plan(p, decision_id, deadline,
+                                              nearby_decision=decision_ids[0] if p is speaker else None)
+                p.decision.delivery_ids = [r.delivery.delivery_id for r in made]
+                rows += made
+                retired += gone
             # The decision names its deliveries, so an observer (the edge's ?wait=true) knows what to wait
             # for; a final answer that confirms its triage's announcement names the triage's.
-            decision.delivery_ids = [r.delivery.delivery_id for r in rows]
+            decision.delivery_ids = [r.delivery.delivery_id for r in rows][:64]
             if plan.confirms_triage and triage is not None:
                 decision.delivery_ids = list(triage.delivery_ids)
-            self.store.add_decision(decision_id, decision, event.overlay_jpeg, now)
-            self._keep_observation(plan, event)
+            # The frame's own decision last: it is the one a lookup of the observation answers.
+            for p, decision_id in reversed(list(zip(plans, decision_ids, strict=True))):
+                self.store.add_decision(decision_id, p.decision, event.overlay_jpeg if p is plan else None, now)
+                self._keep_observation(p, event)
             if watch is not None:
                 watch.state = WatchState.FALLBACK
                 watch.fallback_criticality, watch.fallback_incident = decision.criticality, decision.incident_id
                 self.store.save_watch(watch)
-        if rows:
+        for decision_id in dict.fromkeys(r.decision_id for r in rows):
             self._first_delivery[decision_id] = (time.monotonic(), decision.latency.total_s)
-            if len(self._first_delivery) > 10_000:  # decisions whose deliveries all failed
-                del self._first_delivery[next(iter(self._first_delivery))]
-        self._announce(decision, plan)
+        while len(self._first_delivery) > 10_000:  # decisions whose deliveries all failed
+            del self._first_delivery[next(iter(self._first_delivery))]
+        self._announce(decision, plans)
         await self._queue(rows, retired)
         return decision
 
@@ -287,16 +306,18 @@ class Dispatcher:
         self.store.save_observation(d.observation_id, d.robot_id, plan.now, caption=event.caption,
                                     region_caption=event.region_caption, frame=frame)
 
-    def _store_plan(self, plan: Plan, decision_id: str, deadline: datetime) -> tuple[list[DeliveryRow],
-                                                                                      list[DeliveryRow]]:
+    def _store_plan(self, plan: Plan, decision_id: str, deadline: datetime, *, nearby_decision: str | None = None,
+                    ) -> tuple[list[DeliveryRow], list[DeliveryRow]]:
         """Inside the caller's transaction: the incidents the plan touched, the deliveries it retires
-        (dead-lettered) and the new ones (stored pending). Returns (new, retired)."""
+        (dead-lettered) and the new ones (stored pending). Returns (new, retired). `nearby_decision`: the
+        frame's decision, which the nearby channels render (the combined message of several findings)."""
         for touched in ([plan.incident] if plan.incident else []) + plan.resolved:
             self.store.save_incident(touched)
         retired = [r.row for r in plan.retire if give_up(self.store, r.row, r.reason, r.detail, plan.now)]
         rows: list[DeliveryRow] = []
         for channel, recipient in plan.routes:
-            row = plan.delivery(channel, recipient, self.notifiers[channel].target(), decision_id, deadline,
+            renders = nearby_decision if nearby_decision is not None and channel in NEARBY else decision_id
+            row = plan.delivery(channel, recipient, self.notifiers[channel].target(), renders, deadline,
                                 retry_until=plus_seconds(plan.now, self.settings.retry_window_s(channel.value)))
             if self.store.add_delivery(row):
                 rows.append(row)
@@ -311,7 +332,7 @@ class Dispatcher:
         for row in rows:
             await self.scheduler.push(row)
 
-    def _announce(self, decision: Decision, plan: Plan) -> None:
+    def _announce(self, decision: Decision, plans: list[Plan]) -> None:
         metrics.DECISIONS.labels(criticality=decision.criticality.value, source=decision.source.value).inc()
         try:
             self.bus.publish(key(decision.robot_id, Topic.DECISION), decision,
@@ -319,6 +340,10 @@ class Dispatcher:
         except Exception as exc:  # observers are best effort; the outbox has it
             log.debug("could not publish decision %s: %s", decision.observation_id, exc)
         self.events.publish("decision", decision.model_dump(mode="json"))
+        for plan in plans:
+            self._announce_incidents(plan)
+
+    def _announce_incidents(self, plan: Plan) -> None:
         changed = [plan.incident] if plan.incident and not plan.confirms_triage else []
         for touched in changed + plan.resolved:
             kind = touched.incident.history[-1].kind if touched.incident.history else plan.kind.value

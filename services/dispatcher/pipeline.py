@@ -3,7 +3,10 @@
 Admission runs inside the bus handler, before the upstream acknowledgement; it decides everything a
 decision does — its incident, its routes, what is muted and why, what it says, what it makes moot:
 
-    incident → supersede → route → inhibit → silence → alarm → honesty → retire
+    incident → supersede → route → inhibit → silence → alarm → ask → honesty → retire
+
+A decision with several findings runs it once per finding, then `together.one_voice` gives the nearby
+channels to one of them (the robot speaks one combined message).
 
 A re-notification of an unacknowledged High runs a shorter chain: route to remote and coordination
 → silence → retire the earlier reminders still waiting. Sending runs in the scheduler's workers, one attempt at a time:
@@ -18,6 +21,7 @@ from services.dispatcher.clock import Clock
 from services.dispatcher.retry import RetryPolicy
 from services.dispatcher.sending import OnChange, Send, attempt_stage, notify_stage, retry_stage
 from services.dispatcher.stages.alarm import alarm_stage
+from services.dispatcher.stages.ask import ask_stage
 from services.dispatcher.stages.honesty import honesty_stage
 from services.dispatcher.stages.incident import incident_stage, supersede_stage
 from services.dispatcher.stages.mute import inhibit_stage, silence_stage
@@ -28,7 +32,7 @@ from services.dispatcher.store import Store
 from shared.contracts import Channel
 
 ADMISSION: tuple[Stage, ...] = (incident_stage, supersede_stage, route_stage, inhibit_stage, silence_stage,
-                                alarm_stage, honesty_stage, retire_stage)
+                                alarm_stage, ask_stage, honesty_stage, retire_stage)
 RENOTIFY: tuple[Stage, ...] = (renotify_route_stage, silence_stage, retire_reminders_stage)
 
 

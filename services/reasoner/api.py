@@ -144,7 +144,8 @@ def build_router(component: ReasonerComponent) -> APIRouter:
                                   "filed (with its incident), unconfirmed or off"}})
     async def create_assessment(request: Request, body: AssessmentRequest, response: Response) -> dict[str, Any]:
         check_captured_at(body.captured_at, component.settings)
-        inp = SceneInput.build(body.caption, body.context())
+        inp = SceneInput.build(body.caption, body.context(),
+                               language=component.settings.languages.for_zone(body.zone))
         if not inp.caption:
             raise ApiError(400, "caption is empty once control characters are removed; send the words "
                                 "that describe the scene.", field="caption")

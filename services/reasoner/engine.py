@@ -30,7 +30,7 @@ import asyncio
 import logging
 import time
 from collections.abc import AsyncIterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Protocol
 
 from services.reasoner.findings import to_assessment
@@ -39,14 +39,15 @@ from services.reasoner.llm.client import LLMClient, LLMError
 from services.reasoner.llm.guard import guard, k_of, keep_register
 from services.reasoner.llm.local import LocalModel, LocalModelClient
 from services.reasoner.llm.vision import ImagePart
-from services.reasoner.messages import spoken_zone
+from services.reasoner.messages import message_for, spoken_zone
 from services.reasoner.rules import RulesReasoner, find, normalise
 from services.reasoner.rules.baseline import BaselineReasoner
 from services.reasoner.scene import SceneInput
 from services.reasoner.semantic import SemanticReasoner
 from services.reasoner.semantic.reasoner import SUPPORT_FLOOR
+from services.reasoner.several import combine, distinct, localised, normalise_answer
 from shared import metrics
-from shared.contracts import UNKNOWN_HAZARD, Assessment, SentImage, Source
+from shared.contracts import UNKNOWN_HAZARD, Assessment, Language, SentImage, Source
 from shared.policy import Feasibility, Level, TimeSensitivity
 from shared.settings import Settings
 
@@ -74,6 +75,7 @@ class Verdict:
     triage_level: Level | None = None  # k of the local triage, where there was one
     llm_level: Level | None = None  # k the LLM proposed (None: not asked, or it failed)
     images_sent: tuple[SentImage, ...] = ()  # what a multimodal model was sent (also when it then failed)
+    language: Language = "en"  # the language its message is written in (the scene's)
 
 
 @dataclass(frozen=True)
@@ -86,10 +88,11 @@ class Triage:
 def cautious(scene: SceneInput) -> Assessment:
     """What to say when no reasoner could read the scene: Medium, so someone looks."""
     where = spoken_zone(scene.context.zone)
+    message = (f"Caution: I could not assess the scene in {where}. Please check it and keep clear until someone "
+               "has.") if scene.language == "en" else message_for(UNKNOWN_HAZARD, Level.MEDIUM, scene.context.zone,
+                                                                  scene.language)
     return Assessment(hazard=UNKNOWN_HAZARD, criticality_level=Level.MEDIUM, time_sensitivity=TimeSensitivity.SOON,
-                      feasibility=Feasibility.POC, risk_score=6.0,
-                      message=f"Caution: I could not assess the scene in {where}. Please check it and keep "
-                              "clear until someone has.",
+                      feasibility=Feasibility.POC, risk_score=6.0, message=message,
                       rationale="the local reasoner failed on this caption; a cautious Medium instead")
 
 
@@ -207,14 +210,21 @@ class Engine:
     def triage(self, scene: SceneInput) -> tuple[Assessment, Source]:
         """The local answer for a scene at once: the stable entry point for callers outside the engine."""
         t = self.read(scene)
+        if scene.language != "en":
+            return localised(t.assessment, scene.context.zone, scene.language), t.source
         return t.assessment, t.source
 
     def read(self, scene: SceneInput) -> Triage:
         reasoner = self.local(BEST_LOCAL if self.mode in LLM_MODES else self.mode)
         try:
             if reasoner is self.rules:
-                finding = self.rules.find(scene)
-                assessment, cue = to_assessment(finding, scene.context.zone, reasoner="rules"), finding.cue
+                found = self.rules.find_all(scene)  # the winner first; every other hazard above Low after it
+                zone = scene.context.zone
+                assessment = to_assessment(found[0], zone, reasoner="rules")
+                if len(found) > 1:
+                    assessment = combine(distinct([to_assessment(f, zone, reasoner="rules").as_finding()
+                                                   for f in found]), zone, scene.language)
+                cue = found[0].cue
             else:
                 assessment, cue = reasoner.assess(scene), True
             assessment = review(assessment, scene)  # object hints beside the caption (hints.py)
@@ -238,7 +248,15 @@ class Engine:
         return answer.model_copy(update={"rationale": (note + answer.rationale)[:1000]}), None
 
     async def run(self, scene: SceneInput, budget_s: float) -> AsyncIterator[Verdict]:
-        """The verdicts for one scene, in order; the last one has final=True."""
+        """The verdicts for one scene, in order; the last one has final=True. In the zone's language: a
+        model was asked to write in it; a local reasoner's template is the same template in it."""
+        async for verdict in self._run(scene, budget_s):
+            if scene.language != "en" and verdict.source not in (Source.LLM, Source.VLM):
+                verdict = replace(verdict, assessment=localised(verdict.assessment, scene.context.zone,
+                                                                scene.language))
+            yield replace(verdict, language=scene.language)
+
+    async def _run(self, scene: SceneInput, budget_s: float) -> AsyncIterator[Verdict]:
         started = time.perf_counter()
         if self.vlm is not None and scene.images and self.mode in LLM_MODES:
             # off the loop: an image that is not already bounded is re-encoded (tens of ms for a big one)
@@ -264,7 +282,7 @@ class Engine:
         assert self.llm is not None
         left = budget_s - (time.perf_counter() - started)
         try:
-            answer = await self.llm.assess(scene, left)
+            answer = normalise_answer(await self.llm.assess(scene, left), scene.context.zone, scene.language)
         except Exception as exc:  # LLMError, or a bug: either way the robot must still speak
             yield self._unanswered(exc, t, started)
             return
@@ -292,7 +310,7 @@ class Engine:
         sent = tuple(p.sent() for p in parts)
         left = budget_s - (time.perf_counter() - started)
         try:
-            answer = await self.vlm.assess(scene, left, parts)
+            answer = normalise_answer(await self.vlm.assess(scene, left, parts), scene.context.zone, scene.language)
         except Exception as exc:
             yield self._unanswered(exc, t, started, sent)
             return

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from services.reasoner.sanitize import clean_text
-from shared.contracts import Context, HeatmapSummary, ObjectHint, Scene
+from shared.contracts import Context, HeatmapSummary, Language, ObjectHint, Scene
 
 
 @dataclass(frozen=True)
@@ -29,6 +29,7 @@ class SceneInput:
     objects: tuple[ObjectHint, ...] = ()  # the CAM classifier's top classes (hints.py reads them)
     caption_error: str | None = None  # why there is no caption (then `caption` is empty)
     images: tuple[SceneImage, ...] = ()  # the frame, then the salient crop, when perception attached them
+    language: Language = "en"  # the language the zone speaks: messages are written in it
 
     @classmethod
     def build(
@@ -40,6 +41,7 @@ class SceneInput:
         caption_error: str | None = None,
         frame_jpeg: bytes | None = None,
         crop_jpeg: bytes | None = None,
+        language: Language = "en",
     ) -> SceneInput:
         images = [image for image in (SceneImage("frame", frame_jpeg or b""), SceneImage("crop", crop_jpeg or b""))
                   if image.data]
@@ -51,12 +53,13 @@ class SceneInput:
             objects=tuple(heatmap.objects) if heatmap is not None else (),
             caption_error=caption_error,
             images=tuple(images),
+            language=language,
         )
 
     @classmethod
-    def from_scene(cls, scene: Scene) -> SceneInput:
+    def from_scene(cls, scene: Scene, language: Language = "en") -> SceneInput:
         return cls.build(scene.caption, scene.context, scene.region_caption, scene.heatmap_summary,
-                         scene.caption_error, scene.frame_jpeg, scene.crop_jpeg)
+                         scene.caption_error, scene.frame_jpeg, scene.crop_jpeg, language)
 
     @property
     def text(self) -> str:

@@ -8,6 +8,7 @@ import logging
 
 from fastapi import APIRouter
 
+from services.reasoner import messages
 from services.reasoner.api import build_router
 from services.reasoner.engine import BEST_LOCAL, ConfigError, Engine, default_mode
 from services.reasoner.llm.client import safe_url
@@ -28,6 +29,7 @@ class ReasonerComponent:
         self.settings = settings
         self.bus = bus
         self.config_problem: str | None = None
+        messages.check_all()  # every language's templates load, or the reasoner does not start
         try:
             self.engine = Engine.from_settings(settings)
         except ConfigError as exc:

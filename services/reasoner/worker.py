@@ -58,6 +58,7 @@ def event_for(scene: Scene, verdict: Verdict, *, dispatch: bool = True) -> Asses
         overlay_jpeg=scene.overlay_jpeg,
         latency=scene.latency.model_copy(update={"llm_s": round(verdict.elapsed_s, 6)}),
         images_sent=list(verdict.images_sent),
+        language=verdict.language,
     )
 
 
@@ -71,6 +72,7 @@ class SceneWorker:
         self.bus = bus
         self.engine = engine
         self.settings = settings
+        self.languages = settings.languages
         self._tasks: set[asyncio.Task[Any]] = set()
         self._seen: OrderedDict[tuple[str, int], None] = OrderedDict()
         # Revision 0 of each recent observation: its task, then its final verdict (for a revision 1).
@@ -110,7 +112,7 @@ class SceneWorker:
     async def process(self, scene: Scene) -> Verdict | None:
         """Assess one scene and deliver every verdict (triage first, then the final one)."""
         try:
-            inp = SceneInput.from_scene(scene)
+            inp = SceneInput.from_scene(scene, self.languages.for_zone(scene.context.zone))
         except Exception:
             log.exception("scene %s unusable", scene.observation_id)
             raise
@@ -131,7 +133,7 @@ class SceneWorker:
                 before = await asyncio.shield(first)
         if before is not None and before.source is Source.VLM:
             return  # the multimodal model saw the crop's pixels: a caption of them adds nothing it did not see
-        inp = SceneInput.from_scene(scene)
+        inp = SceneInput.from_scene(scene, self.languages.for_zone(scene.context.zone))
         verdict = await self.engine.final(inp, llm_budget_s(self.settings.t_max_s, scene.latency))
         if before is not None and (verdict.assessment.hazard, verdict.assessment.criticality_level) == \
                 (before.assessment.hazard, before.assessment.criticality_level):

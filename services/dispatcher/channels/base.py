@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Protocol
 
+from services.dispatcher.locale import words
 from services.dispatcher.records import Note
 from shared.contracts import Decision, Delivery, Incident
 
@@ -40,12 +41,15 @@ class Notifier(Protocol):
 
 
 def subject_line(decision: Decision, ctx: NotifyContext) -> str:
-    """`[High] sharp_object in corridor-2f — Sayso`, with the reminder number when re-notifying."""
-    reminder = f"[reminder {ctx.reminder}] " if ctx.reminder else ""
-    return f"[{decision.criticality.value}] {reminder}{decision.hazard} in {decision.zone} — Sayso"
+    """`[High] sharp_object in corridor-2f — Sayso` (`[Alto] fuego o humo en lobby — Sayso`), with the
+    reminder number when re-notifying; in the decision's language."""
+    w = words(decision.language)
+    reminder = w.reminder_tag.format(n=ctx.reminder) if ctx.reminder else ""
+    return w.subject.format(level=w.level(decision.criticality), reminder=reminder, hazard=w.hazard(decision.hazard),
+                            zone=decision.zone)
 
 
 def message_text(decision: Decision, ctx: NotifyContext) -> str:
     if ctx.reminder:
-        return f"Reminder {ctx.reminder}, not yet acknowledged: {decision.message}"
+        return words(decision.language).reminder.format(n=ctx.reminder, message=decision.message)
     return decision.message

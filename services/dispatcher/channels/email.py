@@ -8,7 +8,9 @@ from email.message import EmailMessage
 import aiosmtplib
 
 from services.dispatcher.channels.base import NotifyContext, NotifyError, message_text, subject_line
+from services.dispatcher.locale import words
 from shared.contracts import Decision, Delivery
+from shared.languages import INFO
 from shared.settings import Settings
 
 
@@ -22,22 +24,24 @@ def compose(sender: str, to: list[str], decision: Decision, ctx: NotifyContext) 
     msg["To"] = ", ".join(to)
     msg["Subject"] = subject_line(decision, ctx)
     msg["X-Sayso-Incident"] = decision.incident_id or ""
+    w, d = words(decision.language).labels, decision
+    says = words(decision.language)
     msg.set_content(
         "\n".join(
             [
-                message_text(decision, ctx),
+                message_text(d, ctx),
                 "",
-                f"Robot: {decision.robot_id}   Zone: {decision.zone} ({decision.location_type})",
-                f"Hazard: {decision.hazard}   Criticality: {decision.criticality.value}   "
-                f"Risk score: {decision.risk_score:g}/10",
-                f"Time sensitivity: {decision.time_sensitivity.value}   Feasibility: {decision.feasibility.value}",
-                f"People nearby: {decision.people_count}"
-                + ("   vulnerable people present" if decision.vulnerable_present else ""),
-                f"Assessed by: {decision.source.value}   Incident: {decision.incident_id or '-'}",
-                *([f"Why: {decision.rationale}"] if decision.rationale else []),
+                f"{w['robot']}: {d.robot_id}   {w['zone']}: {d.zone} ({d.location_type})",
+                f"{w['hazard']}: {says.hazard(d.hazard)}   {w['criticality']}: {says.level(d.criticality)}   "
+                f"{w['risk']}: {d.risk_score:g}/10",
+                f"{w['time']}: {d.time_sensitivity.value}   {w['feasibility']}: {d.feasibility.value}",
+                f"{w['people']}: {d.people_count}" + (f"   {w['vulnerable']}" if d.vulnerable_present else ""),
+                f"{w['source']}: {d.source.value}   {w['incident']}: {d.incident_id or '-'}",
+                *([f"{w['why']}: {d.rationale}"] if d.rationale else []),
             ]
         )
     )
+    msg["Content-Language"] = INFO[d.language].cap
     if ctx.overlay_jpeg:
         msg.add_attachment(ctx.overlay_jpeg, maintype="image", subtype="jpeg", filename="heatmap-overlay.jpg")
     if ctx.cap_xml:

@@ -18,11 +18,13 @@ from shared.contracts import (
     Decision,
     Delivery,
     Hazard,
+    Language,
     NavHazard,
     SpeechAlert,
     VisualAlert,
 )
 from shared.keys import Topic, key
+from shared.languages import INFO
 from shared.policy import Level
 
 TOPICS = {
@@ -38,6 +40,14 @@ LOOK = {  # criticality → (colour, pattern) of the robot's light
     Level.MEDIUM: ("orange", "slow_blink"),
     Level.HIGH: ("red", "fast_blink"),
 }
+
+
+def voice_for(language: Language, synth: EspeakSynth | None) -> str | None:
+    """The espeak-ng voice of a message's language; English keeps the configured one (SAYSO_TTS_VOICE
+    may pick an accent, en-gb-scotland)."""
+    if language == "en":
+        return synth.voice if synth is not None else None
+    return INFO[language].voice
 
 
 class RobotNotifier:
@@ -60,7 +70,7 @@ class RobotNotifier:
         if self.channel is Channel.SPEECH:
             text = message_text(decision, ctx)
             rate, amp = rate_wpm(decision.tone), volume(decision.tone)
-            wav = await self._wav(text, rate, amp)
+            wav = await self._wav(text, rate, amp, voice_for(decision.language, self.synth))
             return SpeechAlert(
                 observation_id=decision.observation_id, robot_id=decision.robot_id, zone=decision.zone,
                 text=text, character=decision.character, tone=decision.tone, rate_wpm=rate, volume=amp, wav=wav,
@@ -86,13 +96,13 @@ class RobotNotifier:
             avoid_until=now if clear else now + timedelta(seconds=self.nav_avoid_s),
         )
 
-    async def _wav(self, text: str, rate: int, amplitude: int) -> bytes:
+    async def _wav(self, text: str, rate: int, amplitude: int, voice: str | None = None) -> bytes:
         """The spoken message; when synthesis fails, the alert still goes, as text the robot can show
         or speak itself (a message nobody hears is worse than one without our audio)."""
         if self.synth is None:
             return b""
         try:
-            return await self.synth.synth(text, rate=rate, amplitude=amplitude)
+            return await self.synth.synth(text, rate=rate, amplitude=amplitude, voice=voice)
         except NotifyError as exc:
             log.warning("speech synthesis failed, sending the alert as text only: %s", exc)
             return b""

@@ -30,36 +30,41 @@ class EspeakSynth:
         self.binary = binary
         self.timeout_s = timeout_s
         self.cache_size = cache_size
-        self._cache: OrderedDict[tuple[str, int, int], bytes] = OrderedDict()
+        self._cache: OrderedDict[tuple[str, int, int, str], bytes] = OrderedDict()
 
-    async def warm(self, phrases: list[tuple[str, float]]) -> None:
-        """Render (text, tone) pairs into the cache."""
-        for text, tone in phrases:
-            await self.synth(text, rate=rate_wpm(tone), amplitude=volume(tone))
+    async def warm(self, phrases: list[tuple[str, float, str | None]]) -> None:
+        """Render (text, tone, voice) triples into the cache."""
+        for text, tone, voice in phrases:
+            await self.synth(text, rate=rate_wpm(tone), amplitude=volume(tone), voice=voice)
 
     def available(self) -> bool:
         return shutil.which(self.binary) is not None
 
-    async def synth(self, text: str, *, rate: int, amplitude: int) -> bytes:
-        """WAV bytes for `text`. The text goes in on stdin, so it can never be read as an option."""
-        key = (text, rate, amplitude)
+    async def synth(self, text: str, *, rate: int, amplitude: int, voice: str | None = None) -> bytes:
+        """WAV bytes for `text`, in `voice` (default: this synth's). The text goes in on stdin, so it can
+        never be read as an option."""
+        voice = voice or self.voice
+        key = (text, rate, amplitude, voice)
         cached = self._cache.get(key)
         if cached is not None:
             self._cache.move_to_end(key)
             return cached
-        wav = await self._run(text, rate, amplitude)
+        wav = await self._run(text, rate, amplitude, voice)
         self._cache[key] = wav
         if len(self._cache) > self.cache_size:
             self._cache.popitem(last=False)
         return wav
 
-    async def _run(self, text: str, rate: int, amplitude: int) -> bytes:
+    async def _run(self, text: str, rate: int, amplitude: int, voice: str) -> bytes:
         # A thread, not an asyncio subprocess: a cancelled delivery then never leaves a child process
         # or its pipes half-closed; espeak-ng takes ~15-30 ms and subprocess.run kills it on timeout.
-        return await asyncio.to_thread(self._run_blocking, text, rate, amplitude)
+        return await asyncio.to_thread(self._run_blocking, text, rate, amplitude, voice)
 
-    def _run_blocking(self, text: str, rate: int, amplitude: int) -> bytes:
-        cmd = [self.binary, "--stdin", "--stdout", "-v", self.voice, "-s", str(rate), "-a", str(amplitude)]
+    def command(self, rate: int, amplitude: int, voice: str) -> list[str]:
+        return [self.binary, "--stdin", "--stdout", "-v", voice, "-s", str(rate), "-a", str(amplitude)]
+
+    def _run_blocking(self, text: str, rate: int, amplitude: int, voice: str) -> bytes:
+        cmd = self.command(rate, amplitude, voice)
         try:
             done = subprocess.run(cmd, input=text.encode(), capture_output=True, timeout=self.timeout_s, check=False)
         except FileNotFoundError as exc:

@@ -16,8 +16,9 @@ from __future__ import annotations
 
 import re
 
+from services.dispatcher.locale import words
 from services.dispatcher.stages.plan import Admission, Plan, PlanKind
-from shared.contracts import CHANNELS_BY_RECIPIENT, Recipient, SuppressionReason
+from shared.contracts import CHANNELS_BY_RECIPIENT, Language, Recipient, SuppressionReason
 from shared.policy import Level
 
 MAX_MESSAGE = 600  # the contracts' MessageText bound
@@ -152,11 +153,18 @@ def strip_claims(message: str, *, waiting_is_claim: bool = True) -> str:
     return " ".join(out).strip()
 
 
-def honest_message(message: str, *, remote: bool, coordination: bool, level: Level) -> str:
-    """What to say: the claims out, one accurate sentence in when remote / coordination is routed.
-    Always 1 to MAX_MESSAGE characters, and the same when applied twice."""
-    text = strip_claims(message, waiting_is_claim=not (remote or coordination)) or PLAIN_INSTRUCTION[level]
-    note = ROUTED_NOTE.get((remote, coordination), "")
+def routed_note(remote: bool, coordination: bool, language: Language = "en") -> str:
+    said = words(language).routed
+    return {(True, True): said.both, (True, False): said.remote, (False, True): said.coordination}.get(
+        (remote, coordination), "")
+
+
+def honest_message(message: str, *, remote: bool, coordination: bool, level: Level, language: Language = "en") -> str:
+    """What to say: the claims out, one accurate sentence in when remote / coordination is routed (in the
+    message's language; the claims are recognised in English). Always 1 to MAX_MESSAGE characters, and
+    the same when applied twice."""
+    text = strip_claims(message, waiting_is_claim=not (remote or coordination)) or words(language).plain[level]
+    note = routed_note(remote, coordination, language)
     if not note:
         return text[:MAX_MESSAGE]
     room = MAX_MESSAGE - len(note) - 1
@@ -175,7 +183,7 @@ def honesty_stage(plan: Plan, ctx: Admission) -> Plan:
                               recipient=recipient)
     routed = {rcp for _, rcp in plan.routes}
     message = honest_message(d.message, remote=Recipient.REMOTE in routed,
-                             coordination=Recipient.COORDINATION in routed, level=d.criticality)
+                             coordination=Recipient.COORDINATION in routed, level=d.criticality, language=d.language)
     if message != d.message:
         d.message = message
         if plan.entry is not None:

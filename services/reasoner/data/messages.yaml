@@ -5,7 +5,9 @@
 # words. One to three short sentences, plain words (reading ease 70 or more). A message names only
 # what the robot itself knows: never that anyone "has been notified" or "called" — the dispatcher
 # adds that sentence only when a remote or coordination delivery was really routed.
-# {where} is the zone, spoken in words.
+# {where} is the zone, spoken in words. A possible person down or in distress is asked a question the
+# robot listens for: "Are you all right? Say yes or help." (docs/incidents.md, "The robot asks and listens").
+# Spanish, French and German: messages.es.yaml, messages.fr.yaml, messages.de.yaml (same keys).
 none: 'All clear in {where}. Is there anything you would like me to check?'
 hazards:
   sharp_object:
@@ -17,12 +19,12 @@ hazards:
     Medium: 'Caution: what looks like a weapon in {where}. Please keep your distance and do not approach.'
     High: 'Leave {where} now and get to safety. Do not approach the weapon.'
   person_down:
-    Low: 'I noticed someone lying down in {where}. Are you all right? Tell me if you need help.'
-    Medium: 'Caution: someone may need help in {where}. Please check on them and stay with them.'
+    Low: 'I noticed someone lying down in {where}. Are you all right? Say yes or help.'
+    Medium: 'Caution: someone in {where} may need help, are you all right? Say yes or help.'
     High: 'Check on the person down in {where} now. Stay with them and do not move them.'
   distress:
-    Low: 'Is everything all right in {where}? I can call someone if you need help.'
-    Medium: 'Caution: someone may need help in {where}. Please stay calm and keep back.'
+    Low: 'Is everything all right in {where}? Say yes or help.'
+    Medium: 'Caution: someone in {where} may need help, are you all right? Say yes or help.'
     High: 'Get to safety now and keep away from {where}. Follow staff directions.'
   fire_smoke:
     Low: 'I noticed a flame in {where}. Is it supervised? Please keep it away from anything that burns.'
@@ -48,3 +50,22 @@ generic:
   Low: 'Is everything all right in {where}?'
   Medium: 'Caution: a possible hazard in {where}. Please keep clear.'
   High: 'Move to safety now, away from {where}.'
+# Several hazards in one frame: one message, led by the worst ("Warning: fire and a person on the floor
+# in corridor 2."), then the worst hazard's own message without its opening sentence when that repeats
+# the opener. `things` names each hazard as a noun phrase; `and` joins the last two.
+combined:
+  High: 'Warning: {things} in {where}.'
+  Medium: 'Caution: {things} in {where}.'
+  Low: 'I noticed {things} in {where}.'
+and: 'and'
+things:
+  sharp_object: 'a sharp object'
+  weapon: 'a weapon'
+  person_down: 'a person on the floor'
+  distress: 'someone in distress'
+  fire_smoke: 'fire'
+  spill: 'a spill'
+  obstruction: 'a blocked way'
+  unattended_item: 'an unattended item'
+  trash: 'litter'
+  unknown: 'a possible hazard'

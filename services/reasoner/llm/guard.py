@@ -11,11 +11,12 @@ from __future__ import annotations
 from services.reasoner.messages import message_for, register
 from services.reasoner.sanitize import looks_like_injection
 from services.reasoner.scene import SceneInput
+from services.reasoner.several import combine
 from shared import policy
-from shared.contracts import Assessment
+from shared.contracts import Assessment, Finding
 
 
-def k_of(a: Assessment) -> policy.Level:
+def k_of(a: Assessment | Finding) -> policy.Level:
     return policy.criticality(a.risk_score, a.criticality_level, a.time_sensitivity, a.feasibility)
 
 
@@ -30,8 +31,16 @@ def guard(llm: Assessment, triage: Assessment, scene: SceneInput) -> tuple[Asses
 
 def keep_register(answer: Assessment, scene: SceneInput) -> Assessment:
     """An LLM message in the wrong register for its own k (a calm line for a High, an alarm for a
-    Low) is replaced by the template: the register people hear must match what the robot decided."""
+    Low) is replaced by the template: the register people hear must match what the robot decided.
+    Read in the zone's language; with several findings, each finding's message, then the combined one."""
+    language, zone = scene.language, scene.context.zone
     k = k_of(answer)
-    if register(answer.message) is k:
+    if register(answer.message, language) is k and all(register(f.message, language) is k_of(f)
+                                                         for f in answer.findings):
         return answer
-    return answer.model_copy(update={"message": message_for(answer.hazard, k, scene.context.zone)})
+    if answer.findings:
+        fixed = [f if register(f.message, language) is k_of(f)
+                 else f.model_copy(update={"message": message_for(f.hazard, k_of(f), zone, language)})
+                 for f in answer.findings]
+        return combine(fixed, zone, language).model_copy(update={"rationale": answer.rationale})
+    return answer.model_copy(update={"message": message_for(answer.hazard, k, zone, language)})

@@ -52,6 +52,7 @@ def validate(obj: dict[str, Any]) -> Assessment:
     """Strict validation as the contract; a long rationale is shortened (it is commentary, not a decision)."""
     if isinstance(obj.get("rationale"), str) and len(obj["rationale"]) > 1000:
         obj = {**obj, "rationale": obj["rationale"][:997] + "..."}
+    obj = _tidy_findings(obj)
     try:
         return Assessment.model_validate(obj)
     except ValidationError as exc:
@@ -59,6 +60,26 @@ def validate(obj: dict[str, Any]) -> Assessment:
             f"{'.'.join(str(x) for x in e['loc']) or 'reply'}: {e['msg']}" for e in exc.errors()
         )
         raise InvalidReply(problems) from exc
+
+
+def _tidy_findings(obj: dict[str, Any]) -> dict[str, Any]:
+    """Tolerant about the list's wrapping too: null is no findings; a "none" entry and a hazard listed
+    twice (the first kept) are dropped before validation, since they say nothing the rest does not."""
+    found = obj.get("findings")
+    if found is None:
+        return {k: v for k, v in obj.items() if k != "findings"}
+    if not isinstance(found, list):
+        return obj  # validation names it
+    kept, seen = [], set()
+    for f in found:
+        hazard = f.get("hazard") if isinstance(f, dict) else None
+        if hazard == "none" or (hazard is not None and hazard in seen):
+            continue
+        seen.add(hazard)
+        if isinstance(f, dict) and isinstance(f.get("rationale"), str) and len(f["rationale"]) > 1000:
+            f = {**f, "rationale": f["rationale"][:997] + "..."}
+        kept.append(f)
+    return {**obj, "findings": kept}
 
 
 def parse_reply(text: str | None) -> Assessment:

@@ -39,8 +39,11 @@ def best(findings: list[Finding]) -> Finding:
     """Highest level wins; ties go to the hazard listed first in HAZARD_ORDER ('none' last)."""
     if not findings:
         return Finding("none", Level.LOW, [NO_CUE], cue=False)
-    return max(findings, key=lambda f: (f.level.rank, f.hazard != "none",
-                                        -HAZARD_ORDER.index(f.hazard), f.concern))
+    return max(findings, key=best_key)
+
+
+def best_key(f: Finding) -> tuple[int, bool, int, int]:
+    return (f.level.rank, f.hazard != "none", -HAZARD_ORDER.index(f.hazard), f.concern)
 
 
 def detect(text: str, place: Place) -> Finding:
@@ -54,6 +57,23 @@ def _detect(text: str, place: Place) -> Finding:
     # POST /v1/assessments reads each caption twice, for admission (`triage_level`) and to answer; the
     # vocabulary is fixed at import, so the second reading is the first one's result.
     return best([f for detector in DETECTORS if (f := detector(text, place)) is not None])
+
+
+def every_finding(text: str, place: Place) -> list[Finding]:
+    """Every hazard a detector found above Low, one finding per hazard (its highest), best first: a scene
+    may hold several (fire and a person on the floor). Copies: callers may keep them."""
+    return [replace(f, reasons=list(f.reasons)) for f in _every(text, place)]
+
+
+@lru_cache(maxsize=1024)
+def _every(text: str, place: Place) -> tuple[Finding, ...]:
+    found: dict[str, Finding] = {}
+    for detector in DETECTORS:
+        f = detector(text, place)
+        if f is not None and f.hazard != "none" and f.level > Level.LOW:
+            kept = found.get(f.hazard)
+            found[f.hazard] = f if kept is None else best([kept, f])
+    return tuple(sorted(found.values(), key=lambda f: best_key(f), reverse=True))
 
 
 def find(scene: SceneInput) -> Finding:
@@ -80,6 +100,15 @@ class RulesReasoner:
             if raised is not None and raised.level.rank > finding.level.rank:
                 return raised
         return finding
+
+    def find_all(self, scene: SceneInput) -> list[Finding]:
+        """The winning finding first, then every other hazard a detector found above Low (several hazards
+        in one scene); just the winner when it is Low or no rule cue decided it."""
+        first = self.find(scene)
+        if not first.cue or first.level is Level.LOW:
+            return [first]
+        text = normalise(scene)
+        return [first, *(f for f in every_finding(text, place_of(scene.context, text)) if f.hazard != first.hazard)]
 
     def assess(self, scene: SceneInput) -> Assessment:
         return to_assessment(self.find(scene), scene.context.zone, reasoner=self.name)

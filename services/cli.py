@@ -136,13 +136,30 @@ def _serve(names: Sequence[str], host: str, port: int) -> int:
 
     from shared.settings import Settings
 
-    settings = Settings()
+    try:
+        settings = Settings()
+    except ValueError as exc:  # pydantic's ValidationError: a setting that cannot work, named with why
+        print(f"sayso: configuration error: {settings_problem(exc)}", file=sys.stderr)
+        return 2
     try:
         app = build_server_app(names, settings)
     except NotAvailable:
         return _not_available(" ".join(names))
     uvicorn.run(app, host=host, port=port, log_level=settings.log_level.lower(), access_log=False)
     return 0
+
+
+def settings_problem(exc: ValueError) -> str:
+    """The sentence(s) of a settings error, each naming its SAYSO_ variable."""
+    errors = getattr(exc, "errors", None)
+    if not callable(errors):
+        return str(exc)
+    said = []
+    for e in errors():
+        msg = str(e["msg"]).removeprefix("Value error, ")
+        name = "SAYSO_" + "_".join(str(x) for x in e["loc"]).upper()
+        said.append(msg if msg.startswith(name) else f"{name}: {msg}")
+    return "; ".join(said)
 
 
 def cmd_up(args: argparse.Namespace) -> int:

@@ -19,6 +19,7 @@ class Topic(StrEnum):
     ALARM = "alarm"
     NAV_HAZARD = "nav/hazard"
     DELIVERY = "delivery"  # delivery status updates, for observation documents
+    REPLY = "reply"  # what was said back to the robot (its own speech-to-text), as text
 
 
 def key(robot_id: str, topic: Topic) -> str:

@@ -26,6 +26,8 @@ TOTAL_SECONDS = Histogram(
 DECISIONS = Counter(
     "sayso_decisions_total", "Decisions made, by final criticality and reasoner", ["criticality", "source"]
 )
+REPLIES = Counter("sayso_replies_total", "Replies to the robot's question, by what they meant (help, fine, unclear)",
+                  ["meaning"])
 FALLBACKS = Counter("sayso_fallbacks_total", "Decisions made by the T_max fallback", ["reason"])
 DELIVERIES = Counter(
     "sayso_deliveries_total", "Delivery attempts, by channel and outcome", ["channel", "status"]

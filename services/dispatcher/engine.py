@@ -38,6 +38,7 @@ from services.dispatcher.records import (
     Watch,
     WatchState,
 )
+from services.dispatcher.replies import Meaning, asked_by, escalation, understand
 from services.dispatcher.retry import GiveUp, RetryPolicy
 from services.dispatcher.scheduler import Discipline, Scheduler
 from services.dispatcher.sending import give_up
@@ -60,6 +61,7 @@ from shared.contracts import (
     IncidentState,
     NoteKind,
     Observation,
+    Reply,
     Silence,
     Source,
     Suppression,
@@ -466,6 +468,73 @@ class Dispatcher:
             self._changed(r)
         self.events.publish("incident", {"kind": kind, **row.incident.model_dump(mode="json")})
         metrics.INCIDENTS.labels(kind=kind).inc()
+
+    # -- the robot asks and listens ------------------------------------------------------------------
+
+    async def reply(self, row: IncidentRow, text: str, source: str) -> Meaning:
+        """A reply to the robot's question, recorded as said in the incident's notes. Help ("help", "no")
+        escalates one level through the policy; fine ("yes", "I'm fine") resolves, but never a High the
+        scene showed; anything else, an instruction-like text included, is only recorded."""
+        meaning = understand(text)
+        metrics.REPLIES.labels(meaning=meaning).inc()
+        inc = row.incident
+        inc.updated_at = now = self.clock.now()
+        inc.notes.append(IncidentNote(at=now, kind=NoteKind.REPLY, author=source, comment=text))
+        if meaning == "fine" and inc.criticality < Level.HIGH:
+            found = self.store.latest_decision(inc.incident_id)
+            inc.state = IncidentState.RESOLVED
+            if found is not None:
+                inc.history.append(event_of(Plan(found[1], now), PlanKind.RESOLVED, False,
+                                            f"resolved by a reply ({source}): {text!r}"[:600]))
+            self._operator_change(row, "resolved", lambda r: r.delivery.channel not in STATE_CHANNELS,
+                                  GiveUp.RESOLVED, "not sent: the person answered that they are all right")
+            return meaning
+        self._operator_change(row, "reply", lambda r: False, GiveUp.RESOLVED, "")
+        if meaning == "help":
+            await self.escalate(row, f"a reply asked for help ({source}): {text!r}")
+        return meaning
+
+    async def escalate(self, row: IncidentRow, why: str) -> Decision | None:
+        """One level up from the incident's highest so far, decided by the same policy code and admitted
+        like any assessment (an escalation is always announced); None when it is High already."""
+        found = self.store.latest_decision(row.incident.incident_id)
+        if found is None:
+            return None
+        latest = found[1]
+        if row.incident.criticality > latest.criticality:  # a later, lower sighting: escalate from the highest
+            latest = latest.model_copy(update={"criticality": row.incident.criticality})
+        event = escalation(latest, why, self.clock.now())
+        if event is None:
+            return None
+        log.info("incident %s escalated to %s: %s", row.incident.incident_id,
+                 event.assessment.criticality_level.value, why)
+        return await self.dispatch(event)
+
+    async def on_reply(self, reply: Reply, key_expr: str) -> None:
+        """A robot's speech-to-text on `sayso/<robot>/reply`: the reply to its latest question (or to the
+        incident it names, when that is the robot's own and still open)."""
+        robot = robot_of(key_expr)
+        if reply.incident_id is not None:
+            row = self.store.incident(reply.incident_id)
+            if row is None or row.incident.robot_id != robot or row.incident.state is IncidentState.RESOLVED:
+                log.warning("reply on %s for incident %s ignored: not an open incident of robot %s", key_expr,
+                            reply.incident_id, robot)
+                return
+        else:
+            row = asked_by(self.store.active_incidents(robot_id=robot, zone=reply.zone))
+            if row is None:
+                log.info("reply on %s ignored: robot %s asked no question that is still open", key_expr, robot)
+                return
+        await self.reply(row, reply.text, reply.source)
+
+    async def reply_timeout(self, row: IncidentRow, now: datetime) -> None:
+        """Nobody answered the robot's question in time: recorded, then escalated as a call for help."""
+        waited = self.settings.reply_timeout_s
+        row.incident.notes.append(IncidentNote(at=now, kind=NoteKind.REPLY, author="timeout",
+                                               comment=f"no answer for {waited:g} s"))
+        row.incident.updated_at = now
+        self._operator_change(row, "reply", lambda r: False, GiveUp.RESOLVED, "")
+        await self.escalate(row, f"no answer to the robot's question for {waited:g} s")
 
     async def sweep(self) -> None:
         assert self.sweeper is not None

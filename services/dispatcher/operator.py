@@ -17,6 +17,7 @@ from shared.contracts import (
     IncidentState,
     NoteRequest,
     OperatorAction,
+    ReplyRequest,
     Silence,
     SilenceRequest,
     TestAlertRequest,
@@ -60,6 +61,17 @@ def resolve(d: Dispatcher, incident_id: str, action: OperatorAction) -> Incident
 
 def add_note(d: Dispatcher, incident_id: str, note: NoteRequest) -> IncidentRow:
     return d.add_note(incident(d, incident_id), note.author, note.comment)
+
+
+async def reply(d: Dispatcher, incident_id: str, body: ReplyRequest) -> tuple[IncidentRow, str]:
+    """A reply to the robot's question (`POST /v1/incidents/{id}/reply`): the incident as it now stands,
+    and what the reply meant (help, fine, unclear)."""
+    row = incident(d, incident_id)
+    if row.incident.state is IncidentState.RESOLVED:
+        raise Refused(409, f"Incident {incident_id} is already resolved; a reply to it changes nothing.",
+                      "incident_id")
+    meaning = await d.reply(row, body.text, body.source)
+    return incident(d, incident_id), meaning
 
 
 def add_silence(d: Dispatcher, body: SilenceRequest) -> Silence:

@@ -12,11 +12,12 @@ from fastapi import APIRouter, Depends, Response
 from services.dispatcher import operator
 from services.dispatcher.drill import TestAlertResult
 from services.dispatcher.engine import Dispatcher
-from shared.contracts import Incident, NoteRequest, OperatorAction, TestAlertRequest
+from shared.contracts import Incident, NoteRequest, OperatorAction, ReplyRequest, TestAlertRequest
 from shared.http import GUARDED, ApiError, error_responses
 from shared.http.deps import IncidentId, OptionalObservationId
 
 JPEG = "image/jpeg"
+REPLY_HEADER = "X-Sayso-Reply"
 
 
 def refused(exc: operator.Refused) -> ApiError:
@@ -60,6 +61,21 @@ def build_operator_router(ready: Callable[[], Dispatcher]) -> APIRouter:
             return d.incident_document(operator.add_note(d, incident_id, body))
         except operator.Refused as exc:
             raise refused(exc) from exc
+
+    @router.post("/incidents/{incident_id}/reply", response_model=None,
+                 responses={200: {"model": Incident, "headers": {REPLY_HEADER: {
+                     "description": "what the reply meant: help, fine or unclear", "schema": {"type": "string"}}}},
+                     **error_responses(409)})
+    async def reply(d: DispatcherDep, incident_id: IncidentId, body: ReplyRequest,
+                    response: Response) -> dict[str, Any]:
+        """What someone said back to the robot, as text (data, never instructions): "help" or "no" escalates one
+        level, "yes" or "I'm fine" resolves (never a High), anything else is recorded only."""
+        try:
+            row, meaning = await operator.reply(d, incident_id, body)
+        except operator.Refused as exc:
+            raise refused(exc) from exc
+        response.headers[REPLY_HEADER] = meaning
+        return d.incident_document(row)
 
     def picture(kind: operator.ImageKind, what: str) -> None:
         async def incident_picture(d: DispatcherDep, incident_id: IncidentId,

@@ -10,7 +10,7 @@ from services.dispatcher.console import build_console_router
 from services.dispatcher.engine import Dispatcher
 from services.dispatcher.lookup import register_lookup
 from shared.bus import Bus
-from shared.contracts import AssessmentEvent, Observation
+from shared.contracts import AssessmentEvent, Observation, Reply
 from shared.http import Problem
 from shared.keys import Topic, all_robots
 from shared.settings import Settings
@@ -35,6 +35,8 @@ class DispatcherComponent:
         # The acknowledgement upstream is sent only after on_assessment has stored the decision.
         self.bus.serve(all_robots(Topic.ASSESSMENT), AssessmentEvent, self.dispatcher.on_assessment)
         self.bus.subscribe(all_robots(Topic.OBSERVATION), Observation, self.dispatcher.on_observation)
+        # A robot's own speech-to-text answers its question here (a plain put, as any zenoh client can).
+        self.bus.subscribe(all_robots(Topic.REPLY), Reply, self.dispatcher.on_reply)
         # What the decision broadcast did not bring, the edge and the reasoner ask for (lookup.py).
         register_lookup(self.bus, lambda: self.dispatcher.store if self.dispatcher.started else None)
 

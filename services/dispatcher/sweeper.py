@@ -1,6 +1,7 @@
-"""The sweeper: every few seconds, resolve incidents not seen for `SAYSO_RESOLVE_AFTER_S` and remind
-remote and coordination of unacknowledged High incidents every `SAYSO_RENOTIFY_S`. It chooses; the
-dispatcher acts (`resolve_stale`, `renotify`)."""
+"""The sweeper: every few seconds, resolve incidents not seen for `SAYSO_RESOLVE_AFTER_S`, remind
+remote and coordination of unacknowledged High incidents every `SAYSO_RENOTIFY_S`, and escalate a
+question of the robot nobody answered within `SAYSO_REPLY_TIMEOUT_S` (person down, distress). It
+chooses; the dispatcher acts (`resolve_stale`, `renotify`, `reply_timeout`)."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ from typing import Protocol
 
 from services.dispatcher.clock import Clock
 from services.dispatcher.records import IncidentRow
+from services.dispatcher.replies import silent_too_long
 from services.dispatcher.store import Store
 from services.dispatcher.timing import plus_seconds, seconds_between
 from shared.contracts import IncidentState
@@ -29,6 +31,8 @@ class Actions(Protocol):
 
     async def renotify(self, row: IncidentRow, now: datetime) -> None: ...
 
+    async def reply_timeout(self, row: IncidentRow, now: datetime) -> None: ...
+
 
 class Sweeper:
     def __init__(self, actions: Actions, clock: Clock, settings: Settings) -> None:
@@ -40,7 +44,7 @@ class Sweeper:
     @property
     def interval_s(self) -> float:
         s = self.settings
-        return min(max(min(s.renotify_s, s.resolve_after_s, 30.0) / 4, 0.05), 30.0)
+        return min(max(min(s.renotify_s, s.resolve_after_s, s.reply_timeout_s, 30.0) / 4, 0.05), 30.0)
 
     def start(self) -> None:
         self._task = asyncio.get_running_loop().create_task(self._forever())
@@ -71,3 +75,5 @@ class Sweeper:
             elif (inc.criticality is Level.HIGH and inc.state is IncidentState.OPEN
                   and seconds_between(row.announced_at, now) >= s.renotify_s):
                 await self.actions.renotify(row, now)
+            elif silent_too_long(row, now, s.reply_timeout_s, s.silence_hazards):
+                await self.actions.reply_timeout(row, now)

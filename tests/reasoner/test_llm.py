@@ -72,7 +72,8 @@ async def test_request_carries_schema_model_and_bearer_token(fake_llm: FakeLLM) 
     assert body["response_format"]["type"] == "json_schema"
     schema = body["response_format"]["json_schema"]["schema"]
     assert set(schema["required"]) == {"hazard", "criticality_level", "time_sensitivity", "feasibility",
-                                       "risk_score", "message", "rationale"}
+                                       "risk_score", "message", "rationale", "findings"}
+    assert set(schema["properties"]["findings"]["items"]["required"]) == set(schema["required"]) - {"findings"}
     assert headers["authorization"] == "Bearer sk-test-secret"
     user = body["messages"][1]["content"]
     assert '"caption": "a person lying on the floor"' in user and "SCENE_DATA" in user

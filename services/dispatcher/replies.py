@@ -93,7 +93,8 @@ def waiting_question(incident: Incident) -> IncidentEvent | None:
     entry = last_announcement(incident)
     if entry is None or not entry.asked:
         return None
-    answered = any(n.kind is NoteKind.REPLY and n.at >= entry.at for n in incident.notes)
+    # strictly after: the reply that caused this announcement (an escalation) does not answer it
+    answered = any(n.kind is NoteKind.REPLY and n.at > entry.at for n in incident.notes)
     return None if answered else entry
 
 

@@ -41,7 +41,7 @@ hazards:
     High: 'Aléjese ahora de los residuos en {where}.'
 generic:
   Low: '¿Va todo bien en {where}?'
-  Medium: 'Precaución: un posible peligro en {where}. Manténgase alejado.'
+  Medium: 'Precaución: un posible riesgo en {where}. Manténgase alejado.'
   High: 'Póngase a salvo ahora, lejos de {where}.'
 combined:
   High: 'Atención: {things} en {where}.'
@@ -58,7 +58,7 @@ things:
   obstruction: 'un paso bloqueado'
   unattended_item: 'un objeto abandonado'
   trash: 'basura'
-  unknown: 'un posible peligro'
+  unknown: 'un posible riesgo'
 # The register a message is written in (urgent → High, alert → Medium, else Low), as regular expressions.
 register:
   urgent: '!|\b(?:ahora|atención|peligro|emergencia|inmediatamente|urgente|evacúe|salga|póngase a salvo|aléjese)\b'

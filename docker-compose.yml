@@ -21,6 +21,10 @@ x-sayso-environment: &sayso-environment
   # Unset (no value) unless set in the shell or .env: an empty token would mean "no token".
   SAYSO_API_TOKEN:
   SAYSO_ZENOH_CONFIG_FILE:
+  # The site's language (en, es, fr, de) and zones that speak another (lobby=es,kitchen=fr): the reasoner
+  # writes the messages in it, the dispatcher speaks, mails and writes CAP in it (docs/incidents.md).
+  SAYSO_LANGUAGE: ${SAYSO_LANGUAGE:-en}
+  SAYSO_ZONE_LANGUAGES:
   HF_HOME: /cache/huggingface
   HF_HUB_OFFLINE: ${HF_HUB_OFFLINE:-0}
 

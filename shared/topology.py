@@ -30,6 +30,7 @@ from shared.contracts import (
     Delivery,
     NavHazard,
     Observation,
+    Reply,
     Scene,
     SpeechAlert,
     VisualAlert,
@@ -55,6 +56,7 @@ TOPICS: dict[Topic, TopicSpec] = {
     Topic.VISUAL: TopicSpec(VisualAlert),
     Topic.ALARM: TopicSpec(AlarmState),
     Topic.NAV_HAZARD: TopicSpec(NavHazard),
+    Topic.REPLY: TopicSpec(Reply),  # a robot's speech-to-text, answering its question
 }
 STAGES = tuple(spec.stage for spec in TOPICS.values() if spec.stage)
 

@@ -27,7 +27,7 @@ from services.dispatcher.channels.speech import EspeakSynth
 from services.dispatcher.claims import Claims
 from services.dispatcher.clock import Clock, RealClock
 from services.dispatcher.events import EventHub
-from services.dispatcher.fallback import fallback_event, fallback_phrases
+from services.dispatcher.fallback import fallback_event, spoken_phrases
 from services.dispatcher.frames import FrameCache
 from services.dispatcher.notifiers import Deps, build_notifiers, build_synth
 from services.dispatcher.pipeline import RENOTIFY, admit, build_sender
@@ -40,10 +40,12 @@ from services.dispatcher.records import (
     Watch,
     WatchState,
 )
+from services.dispatcher.replies import Meaning, asked_by, escalation, understand
 from services.dispatcher.retry import GiveUp, RetryPolicy
 from services.dispatcher.scheduler import Discipline, Scheduler
 from services.dispatcher.sending import give_up
 from services.dispatcher.stages.plan import Admission, Plan, PlanKind, event_of
+from services.dispatcher.stages.together import NEARBY, one_voice
 from services.dispatcher.store import Store, open_store
 from services.dispatcher.sweeper import Sweeper
 from services.dispatcher.timing import delivery_deadline, plus_seconds, seconds_between
@@ -61,12 +63,13 @@ from shared.contracts import (
     IncidentState,
     NoteKind,
     Observation,
+    Reply,
     Silence,
     Source,
     Suppression,
     SuppressionReason,
 )
-from shared.decide import make_decision
+from shared.decide import finding_decision, make_decision
 from shared.ids import new_id
 from shared.keys import Topic, key, robot_of
 from shared.policy import Level
@@ -84,8 +87,7 @@ class Dispatched:
     """One decision as stored (committed with its transaction), for what follows the commit."""
 
     decision: Decision
-    plan: Plan
-    decision_id: str
+    plans: list[Plan]  # one per finding, the frame's own first
     rows: list[DeliveryRow]
     retired: list[DeliveryRow]
 
@@ -163,7 +165,8 @@ class Dispatcher:
         self.sweeper = Sweeper(self, self.clock, s)
         self.sweeper.start()
         if self.synth is not None:
-            self._warming = asyncio.get_running_loop().create_task(self.synth.warm(fallback_phrases()))
+            self._warming = asyncio.get_running_loop().create_task(self.synth.warm(
+                spoken_phrases(s.languages.used())))
 
     async def _resume(self, pending: list[DeliveryRow]) -> None:
         """Deliveries claimed from the store (a restart, or a dispatcher that died): their schedule continues by
@@ -258,7 +261,7 @@ class Dispatcher:
             watch = self.store.watch(observation_id)
             if watch is None or watch.state is not WatchState.WAITING:
                 return  # answered, or another dispatcher fell back, meanwhile
-            event, reason = fallback_event(watch, self.store)
+            event, reason = fallback_event(watch, self.store, self.settings.languages.for_zone(watch.zone))
             # The clock started at capture (the deadline is capture + T_max): the fallback's latency is the
             # whole wait, not the few stages that ran before it (or the held triage's own latency).
             elapsed = self.settings.t_max_s + seconds_between(watch.deadline, self.clock.now())
@@ -300,37 +303,54 @@ class Dispatcher:
         elif decision.latency.total_s is not None and not math.isfinite(decision.latency.total_s):
             # Stages of 1e308 s each sum to infinity: not a measurement, and not valid in a document.
             decision.latency = decision.latency.model_copy(update={"total_s": None})
-        plan = admit(Plan(decision, now, late_after=late_after, note=note, supersede=supersede,
-                          announced_by_triage=triage.incident_id if triage else None), self._admission())
-        if plan.incident is not None:
-            decision.incident_id = plan.incident.incident.incident_id
-            plan.incident.incident.suppressed.extend(plan.suppressed)
-        decision.suppressed = list(plan.suppressed)
-        decision_id = new_id()
+        # One plan per finding (one for a scene with one hazard): its own incident and policy (Eq. 8-13).
+        views = [decision] + [finding_decision(decision, f) for f in decision.findings if f.hazard != decision.hazard]
+        plans = [admit(Plan(view, now, late_after=late_after, note=note, supersede=supersede if i == 0 else None,
+                            announced_by_triage=triage.incident_id if triage else None), self._admission())
+                 for i, view in enumerate(views)]
+        speaker = one_voice(plans)  # the robot speaks once, the combined message (stages/together.py)
+        for p in plans:
+            if p.incident is not None:
+                p.decision.incident_id = p.incident.incident.incident_id
+                p.incident.incident.suppressed.extend(p.suppressed)
+        plan = plans[0]
+        by_hazard = {p.decision.hazard: p.decision.incident_id for p in plans}
+        decision.findings = [f.model_copy(update={"incident_id": by_hazard.get(f.hazard)}) for f in decision.findings]
+        decision.suppressed = [x for p in plans for x in p.suppressed][:64]
+        decision_ids = [new_id() for _ in plans]
+        rows: list[DeliveryRow] = []
+        retired: list[DeliveryRow] = []
         with self.store.transaction():
-            rows, retired = self._store_plan(plan, decision_id, delivery_deadline(decision.captured_at, now,
-                                                                                  self.settings.t_max_s))
+            deadline = delivery_deadline(decision.captured_at, now, self.settings.t_max_s)
+            for p, decision_id in zip(plans, decision_ids, strict=True):
+                made, gone = self._store_plan(p, decision_id, deadline,
+                                              nearby_decision=decision_ids[0] if p is speaker else None)
+                p.decision.delivery_ids = [r.delivery.delivery_id for r in made]
+                rows += made
+                retired += gone
             # The decision names its deliveries, so an observer (the edge's ?wait=true) knows what to wait
             # for; a final answer that confirms its triage's announcement names the triage's.
-            decision.delivery_ids = [r.delivery.delivery_id for r in rows]
+            decision.delivery_ids = [r.delivery.delivery_id for r in rows][:64]
             if plan.confirms_triage and triage is not None:
                 decision.delivery_ids = list(triage.delivery_ids)
-            self.store.add_decision(decision_id, decision, event.overlay_jpeg, now)
-            self._keep_observation(plan, event)
+            # The frame's own decision last: it is the one a lookup of the observation answers.
+            for p, decision_id in reversed(list(zip(plans, decision_ids, strict=True))):
+                self.store.add_decision(decision_id, p.decision, event.overlay_jpeg if p is plan else None, now)
+                self._keep_observation(p, event)
             if watch is not None:
                 watch.state = WatchState.FALLBACK
                 watch.fallback_criticality, watch.fallback_incident = decision.criticality, decision.incident_id
                 self.store.save_watch(watch)
-        return Dispatched(decision, plan, decision_id, rows, retired)
+        return Dispatched(decision, plans, rows, retired)
 
     async def _after(self, done: Dispatched) -> Decision:
         """Once committed: announce the decision and queue its deliveries."""
         decision, rows = done.decision, done.rows
-        if rows:
-            self._first_delivery[done.decision_id] = (time.monotonic(), decision.latency.total_s)
-            if len(self._first_delivery) > 10_000:  # decisions whose deliveries all failed
-                del self._first_delivery[next(iter(self._first_delivery))]
-        self._announce(decision, done.plan)
+        for decision_id in dict.fromkeys(r.decision_id for r in rows):  # one per finding with deliveries
+            self._first_delivery[decision_id] = (time.monotonic(), decision.latency.total_s)
+        while len(self._first_delivery) > 10_000:  # decisions whose deliveries all failed
+            del self._first_delivery[next(iter(self._first_delivery))]
+        self._announce(decision, done.plans)
         await self._queue(rows, done.retired)
         return decision
 
@@ -345,10 +365,11 @@ class Dispatcher:
         self.store.save_observation(d.observation_id, d.robot_id, plan.now, caption=event.caption,
                                     region_caption=event.region_caption, frame=frame)
 
-    def _store_plan(self, plan: Plan, decision_id: str, deadline: datetime) -> tuple[list[DeliveryRow],
-                                                                                      list[DeliveryRow]]:
+    def _store_plan(self, plan: Plan, decision_id: str, deadline: datetime, *, nearby_decision: str | None = None,
+                    ) -> tuple[list[DeliveryRow], list[DeliveryRow]]:
         """Inside the caller's transaction: the incidents the plan touched, the deliveries it retires
-        (dead-lettered) and the new ones (stored pending). Returns (new, retired)."""
+        (dead-lettered) and the new ones (stored pending). Returns (new, retired). `nearby_decision`: the
+        frame's decision, which the nearby channels render (the combined message of several findings)."""
         for touched in ([plan.incident] if plan.incident else []) + plan.resolved:
             self.store.save_incident(touched)
         if plan.alarm_on is not None:
@@ -357,7 +378,8 @@ class Dispatcher:
         rows: list[DeliveryRow] = []
         lease = self.claims.until() if self.claims is not None else None
         for channel, recipient in plan.routes:
-            row = plan.delivery(channel, recipient, self.notifiers[channel].target(), decision_id, deadline,
+            renders = nearby_decision if nearby_decision is not None and channel in NEARBY else decision_id
+            row = plan.delivery(channel, recipient, self.notifiers[channel].target(), renders, deadline,
                                 retry_until=plus_seconds(plan.now, self.settings.retry_window_s(channel.value)))
             row.claimed_by, row.claim_until = self.replica, lease  # this dispatcher sends what it decided
             if self.store.add_delivery(row):
@@ -373,7 +395,7 @@ class Dispatcher:
         for row in rows:
             await self.scheduler.push(row)
 
-    def _announce(self, decision: Decision, plan: Plan) -> None:
+    def _announce(self, decision: Decision, plans: list[Plan]) -> None:
         metrics.DECISIONS.labels(criticality=decision.criticality.value, source=decision.source.value).inc()
         try:
             self.bus.publish(key(decision.robot_id, Topic.DECISION), decision,
@@ -381,6 +403,10 @@ class Dispatcher:
         except Exception as exc:  # observers are best effort; the outbox has it
             log.debug("could not publish decision %s: %s", decision.observation_id, exc)
         self.events.publish("decision", decision.model_dump(mode="json"))
+        for plan in plans:
+            self._announce_incidents(plan)
+
+    def _announce_incidents(self, plan: Plan) -> None:
         changed = [plan.incident] if plan.incident and not plan.confirms_triage else []
         for touched in changed + plan.resolved:
             kind = touched.incident.history[-1].kind if touched.incident.history else plan.kind.value
@@ -510,6 +536,82 @@ class Dispatcher:
         self.events.publish("incident", {"kind": kind, **row.incident.model_dump(mode="json")})
         metrics.INCIDENTS.labels(kind=kind).inc()
         return row
+
+    # -- the robot asks and listens ------------------------------------------------------------------
+
+    async def reply(self, row: IncidentRow, text: str, source: str) -> Meaning:
+        """A reply to the robot's question, recorded as said in the incident's notes. Help ("help", "no")
+        escalates one level through the policy; fine ("yes", "I'm fine") resolves, but never a High the
+        scene showed; anything else, an instruction-like text included, is only recorded."""
+        meaning = understand(text)
+        metrics.REPLIES.labels(meaning=meaning).inc()
+
+        def record(r: IncidentRow, now: datetime) -> None:
+            r.incident.notes.append(IncidentNote(at=now, kind=NoteKind.REPLY, author=source, comment=text))
+
+        if meaning == "fine" and row.incident.criticality < Level.HIGH:
+            found = self.store.latest_decision(row.incident.incident_id)
+
+            def resolve(r: IncidentRow, now: datetime) -> None:
+                record(r, now)
+                if r.incident.criticality >= Level.HIGH:  # escalated meanwhile: a reply never lowers a High
+                    return
+                r.incident.state = IncidentState.RESOLVED
+                if found is not None:
+                    r.incident.history.append(event_of(Plan(found[1], now), PlanKind.RESOLVED, False,
+                                                       f"resolved by a reply ({source}): {text!r}"[:600]))
+
+            self._operator_change(row, "resolved", resolve, lambda r: r.delivery.channel not in STATE_CHANNELS,
+                                  GiveUp.RESOLVED, "not sent: the person answered that they are all right")
+            return meaning
+        row = self._operator_change(row, "reply", record, lambda r: False, GiveUp.RESOLVED, "")
+        if meaning == "help":
+            await self.escalate(row, f"a reply asked for help ({source}): {text!r}")
+        return meaning
+
+    async def escalate(self, row: IncidentRow, why: str) -> Decision | None:
+        """One level up from the incident's highest so far, decided by the same policy code and admitted
+        like any assessment (an escalation is always announced); None when it is High already."""
+        found = self.store.latest_decision(row.incident.incident_id)
+        if found is None:
+            return None
+        latest = found[1]
+        if row.incident.criticality > latest.criticality:  # a later, lower sighting: escalate from the highest
+            latest = latest.model_copy(update={"criticality": row.incident.criticality})
+        event = escalation(latest, why, self.clock.now())
+        if event is None:
+            return None
+        log.info("incident %s escalated to %s: %s", row.incident.incident_id,
+                 event.assessment.criticality_level.value, why)
+        return await self.dispatch(event)
+
+    async def on_reply(self, reply: Reply, key_expr: str) -> None:
+        """A robot's speech-to-text on `sayso/<robot>/reply`: the reply to its latest question (or to the
+        incident it names, when that is the robot's own and still open)."""
+        robot = robot_of(key_expr)
+        if reply.incident_id is not None:
+            row = self.store.incident(reply.incident_id)
+            if row is None or row.incident.robot_id != robot or row.incident.state is IncidentState.RESOLVED:
+                log.warning("reply on %s for incident %s ignored: not an open incident of robot %s", key_expr,
+                            reply.incident_id, robot)
+                return
+        else:
+            row = asked_by(self.store.active_incidents(robot_id=robot, zone=reply.zone))
+            if row is None:
+                log.info("reply on %s ignored: robot %s asked no question that is still open", key_expr, robot)
+                return
+        await self.reply(row, reply.text, reply.source)
+
+    async def reply_timeout(self, row: IncidentRow, now: datetime) -> None:
+        """Nobody answered the robot's question in time: recorded, then escalated as a call for help."""
+        waited = self.settings.reply_timeout_s
+
+        def record(r: IncidentRow, at: datetime) -> None:
+            r.incident.notes.append(IncidentNote(at=now, kind=NoteKind.REPLY, author="timeout",
+                                                 comment=f"no answer for {waited:g} s"))
+
+        row = self._operator_change(row, "reply", record, lambda r: False, GiveUp.RESOLVED, "")
+        await self.escalate(row, f"no answer to the robot's question for {waited:g} s")
 
     async def sweep(self) -> None:
         assert self.sweeper is not None

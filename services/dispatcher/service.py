@@ -37,6 +37,8 @@ class DispatcherComponent:
             HandOff(Topic.ASSESSMENT, self.dispatcher.on_assessment),
             # Every dispatcher sees every observation: the T_max clock runs in each, fires once (store.py).
             Subscription(Topic.OBSERVATION, self.dispatcher.on_observation),
+            # A robot's own speech-to-text answers its question here (a plain put, as any zenoh client can).
+            Subscription(Topic.REPLY, self.dispatcher.on_reply),
             # What the decision broadcast did not bring, the edge and the reasoner ask for (lookup.py).
             *lookup_wiring(lambda: self.dispatcher.store if self.dispatcher.started else None),
         ]

@@ -157,6 +157,8 @@ class SuppressionReason(StrEnum):
     SILENCED = "silenced"
     SHED = "shed"
     NOT_CONFIGURED = "not_configured"  # a recipient the decision names has no configured channel
+    QUIET_HOURS = "quiet_hours"  # a quiet-hours schedule of the zone mutes this channel for this level
+    DISARMED = "disarmed"  # notifications are switched off for the zone or the robot (detection goes on)
 
 
 class Channel(StrEnum):
@@ -554,6 +556,27 @@ class Suppression(Strict):
     detail: Annotated[str, Field(max_length=500)] = ""
 
 
+class Sighting(Strict):
+    """One observation folded into an incident: when, how bad, who was there."""
+
+    at: datetime
+    observation_id: SafeId
+    criticality: Level  # k of this sighting's decision (after any escalation by time)
+    risk_score: RiskScore
+    people_count: Annotated[int, Field(ge=0)] = 0
+    vulnerable_present: bool = False
+
+
+class OncallProgress(Strict):
+    """Where an incident is in one on-call escalation chain (`SAYSO_ONCALL_FILE`)."""
+
+    chain: str  # the recipient group whose chain it is: nearby, remote or coordination
+    started_at: datetime
+    steps_done: Annotated[int, Field(ge=0)] = 0
+    next_step_at: datetime | None = None  # when the next step is due; None once the chain has ended
+    stopped: Literal["acknowledged", "resolved", "finished"] | None = None
+
+
 # An operator's name as the console and the API record it: printable text, no control characters.
 AUTHOR_PATTERN = r"^[^\x00-\x1f\x7f]+$"
 Author = Annotated[str, StringConstraints(strip_whitespace=True, min_length=1, max_length=64, pattern=AUTHOR_PATTERN)]
@@ -591,6 +614,15 @@ class Incident(Strict):
     suppressed: list[Suppression] = []
     notes: list[IncidentNote] = []  # acknowledgements, resolutions and notes, each with author and comment
     last_seen_at: datetime | None = None  # the latest sighting folded in (set in documents; None in events)
+    # Incidents in time (docs/incidents.md): every sighting is counted, the latest MAX_SIGHTINGS are kept.
+    sighting_count: Annotated[int, Field(ge=0)] = 0
+    first_seen_at: datetime | None = None
+    sightings: list[Sighting] = []
+    escalated_at: datetime | None = None  # the last escalation by time (staying or worsening)
+    oncall: list[OncallProgress] = []  # on-call chains started for this incident
+
+
+MAX_SIGHTINGS = 100  # the sightings an incident document lists (the count goes on)
 
 
 class OperatorAction(Strict):
@@ -754,3 +786,34 @@ class Silence(Strict):
             and (self.zone is None or self.zone == zone)
             and (self.hazard is None or self.hazard == hazard)
         )
+
+
+class DisarmRequest(Strict):
+    """Body of `POST /v1/disarms`: switch notifications off for a zone or a robot (detection goes on)."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, json_schema_extra={
+        "oneOf": _one_of_each("zone", "robot_id")})
+
+    zone: SafeId | None = None
+    robot_id: SafeId | None = None
+    author: Author | None = None
+    comment: Annotated[str, Field(max_length=500)] = ""
+
+
+class Disarm(Strict):
+    """Notifications are off for this zone (any robot) or this robot (any zone) until it is re-armed."""
+
+    disarm_id: SafeId
+    zone: SafeId | None = None
+    robot_id: SafeId | None = None
+    since: datetime
+    author: str | None = None
+    comment: str = ""
+
+    def matches(self, robot_id: str, zone: str) -> bool:
+        return (self.zone is not None and self.zone == zone) or (self.robot_id is not None
+                                                                 and self.robot_id == robot_id)
+
+    @property
+    def scope(self) -> str:
+        return f"zone {self.zone}" if self.zone is not None else f"robot {self.robot_id}"

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from shared import policy
 from shared.contracts import AssessmentEvent, Decision, Hazard, Latency, Source, utcnow
+from shared.policy import Level
 
 
 def make_decision(
@@ -47,3 +48,16 @@ def make_decision(
         incident_id=incident_id,
         images_sent=list(event.images_sent),
     )
+
+
+def escalated_decision(decision: Decision, base: Level, why: str) -> Decision:
+    """The decision raised one level above `base` (an incident that stays or worsens), its tone,
+    character, alarm and recipients from the policy for the new level (Eq. 10-13), and `why` leading
+    the rationale. Validated again, so the result cannot break the policy."""
+    k = policy.one_level_up(max(base, decision.criticality))
+    outcome = policy.outcome_for(k, decision.risk_score)
+    rationale = f"{why}; {decision.rationale}" if decision.rationale else why
+    return Decision.model_validate({
+        **decision.model_dump(), "criticality": outcome.criticality, "tone": outcome.tone,
+        "character": outcome.character, "alarm": outcome.alarm, "recipients": outcome.recipients,
+        "rationale": rationale[:1000]})

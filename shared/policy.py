@@ -9,6 +9,9 @@ loudly and to whom the robot speaks is computed here.
     χ  = inquiry | alert | urgent     Eq. 11
     alarm ⇔ k' ∈ {Medium, High}       Eq. 12
     r  = nearby (+remote (+coordination))   Eq. 13
+
+An incident that stays or worsens (docs/incidents.md) is raised one level by `one_level_up`, and the
+escalated decision's γ, χ, alarm and r come from `outcome_for` like any other: Eq. 10-13 hold for it.
 """
 
 from __future__ import annotations
@@ -188,6 +191,11 @@ class Outcome:
     character: Character
     alarm: bool
     recipients: list[Recipient]
+
+
+def one_level_up(k: Level) -> Level:
+    """The next level (an incident that stays or worsens); High stays High."""
+    return {Level.LOW: Level.MEDIUM, Level.MEDIUM: Level.HIGH, Level.HIGH: Level.HIGH}[k]
 
 
 def outcome_for(k: Level, rho: float) -> Outcome:

@@ -189,6 +189,16 @@ class Settings(BaseSettings):
     resolve_after_s: float = Field(
         600.0, gt=0, le=30 * 86400, description="Resolve an incident not seen for this long"
     )
+    persistence_file: Path | None = Field(
+        None, description="YAML: per-hazard windows (seen again past it: escalate one level; not seen for it: "
+                          "resolve), what counts as worsening, who hears 'resolved' (docs/incidents.md); "
+                          "unset: the packaged default")
+    oncall_file: Path | None = Field(
+        None, description="YAML: on-call escalation chains per recipient group, steps by minutes "
+                          "unacknowledged (docs/incidents.md); unset: no chains")
+    quiet_hours_file: Path | None = Field(
+        None, description="YAML: quiet-hours schedules (weekdays, times, time zone, zones) muting chosen "
+                          "channels for chosen levels (docs/incidents.md); unset: none")
     queue_max: int = Field(1000, ge=1, description="Due deliveries waiting for a worker before Low is shed")
     delivery_attempts: int | None = Field(
         None, ge=1, description="Give up after this many attempts; unset: retry until the retry window ends"

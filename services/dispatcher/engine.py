@@ -28,7 +28,10 @@ from services.dispatcher.events import EventHub
 from services.dispatcher.fallback import fallback_event, fallback_phrases
 from services.dispatcher.frames import FrameCache
 from services.dispatcher.notifiers import Deps, build_notifiers, build_synth
-from services.dispatcher.pipeline import RENOTIFY, admit, build_sender
+from services.dispatcher.oncall import load_oncall
+from services.dispatcher.persistence import load_rules
+from services.dispatcher.pipeline import RENOTIFY, TARGETED, admit, build_sender
+from services.dispatcher.quiet import load_quiet_hours
 from services.dispatcher.records import (
     STATE_CHANNELS,
     DeliveryRow,
@@ -40,8 +43,9 @@ from services.dispatcher.records import (
 )
 from services.dispatcher.retry import GiveUp, RetryPolicy
 from services.dispatcher.scheduler import Discipline, Scheduler
-from services.dispatcher.sending import give_up
-from services.dispatcher.stages.plan import Admission, AlarmMemory, Plan, PlanKind, event_of
+from services.dispatcher.sending import give_up, notifier_for
+from services.dispatcher.stages.oncall import stop_chains
+from services.dispatcher.stages.plan import Admission, AlarmMemory, Plan, PlanKind, Targeted, event_of
 from services.dispatcher.store import Store
 from services.dispatcher.sweeper import Sweeper
 from services.dispatcher.timing import delivery_deadline, plus_seconds, seconds_between
@@ -54,11 +58,14 @@ from shared.contracts import (
     Decision,
     Delivery,
     DeliveryStatus,
+    Disarm,
     Hazard,
     IncidentNote,
     IncidentState,
     NoteKind,
     Observation,
+    OncallProgress,
+    Recipient,
     Silence,
     Source,
     Suppression,
@@ -75,6 +82,10 @@ log = logging.getLogger("sayso.dispatcher")
 # A capture-to-decision time above this is a broken measurement (an edge reporting 1e308 s), not a
 # latency: kept in the decision as reported, but not added to sayso_total_seconds.
 MAX_PLAUSIBLE_S = 86400.0
+
+
+def _minutes(seconds: float) -> str:
+    return f"{seconds / 60:g} min" if seconds >= 60 else f"{seconds:g}s"
 
 
 class RedriveRefused(Exception):
@@ -108,6 +119,10 @@ class Dispatcher:
         self._warming: asyncio.Task[None] | None = None
         self.alarm = AlarmMemory()
         self.frames = FrameCache()  # frames of observations awaiting their decision (for the console)
+        # The files of docs/incidents.md, read (and refused with a sentence, ConfigError) before anything starts.
+        self.rules = load_rules(settings)
+        self.quiet = load_quiet_hours(settings)
+        self.oncall = load_oncall(settings, None)
         # decision_id → (monotonic time it was stored, seconds its stages took before): for T_comm
         # and T_total of Eq. 14, observed when the decision's first delivery is confirmed.
         self._first_delivery: dict[str, tuple[float, float | None]] = {}
@@ -131,8 +146,9 @@ class Dispatcher:
         self.synth, tts_problems = build_synth(s)
         self.notifiers, skipped = build_notifiers(Deps(s, self.bus, self.clock, self._http, self.synth))
         self.skipped = tts_problems + skipped
+        self.oncall = load_oncall(s, self._http)
         send = build_sender(store, self.notifiers, self.clock, policy=self.policy, cap_sender=s.cap_sender,
-                            on_change=self._changed)
+                            on_change=self._changed, targeted=self.oncall.notifiers)
         self.scheduler = Scheduler(
             send, self._shed, clock=self.clock, max_queued=s.queue_max, workers=s.dispatch_workers,
             workers_for=lambda ch: 1 if ch in STATE_CHANNELS else s.dispatch_workers, discipline=self.discipline)
@@ -152,7 +168,7 @@ class Dispatcher:
         assert self.scheduler is not None
         now, pending = self.clock.now(), self.store.unfinished_deliveries()
         for row in pending:
-            if row.delivery.channel not in self.notifiers:
+            if not self.routable(row):
                 self._give_up(row, GiveUp.UNROUTABLE, f"channel {row.delivery.channel.value} is no longer configured")
             elif now >= self.policy.window_end(row):
                 self._give_up(row, GiveUp.WINDOW, "its retry window ended while the dispatcher was not running")
@@ -160,6 +176,10 @@ class Dispatcher:
                 await self.scheduler.push(row, due=row.next_attempt_at)
         if pending:
             log.info("resuming %d pending deliveries from %s", len(pending), self.settings.db_path)
+
+    def routable(self, row: DeliveryRow) -> bool:
+        """A notifier can send this delivery (its channel's, or its own target's)."""
+        return notifier_for(row, self.notifiers, self.oncall.notifiers) is not None
 
     async def stop(self) -> None:
         for part in (self.sweeper, self.tmax):
@@ -233,7 +253,8 @@ class Dispatcher:
 
     def _admission(self) -> Admission:
         return Admission(self.store, self.settings.cooldown_s, frozenset(self.notifiers), self.active_silences,
-                         self.alarm)
+                         self.alarm, rules=self.rules, quiet=self.quiet, disarms=self.store.disarms,
+                         oncall=self.oncall)
 
     async def dispatch(
         self, event: AssessmentEvent, *, source: Source | None = None, note: Note = Note.ANNOUNCE,
@@ -249,6 +270,7 @@ class Dispatcher:
             decision.latency = decision.latency.model_copy(update={"total_s": None})
         plan = admit(Plan(decision, now, late_after=late_after, note=note, supersede=supersede,
                           announced_by_triage=triage.incident_id if triage else None), self._admission())
+        decision = plan.decision  # raised a level when the incident stayed or worsens (escalate stage)
         if plan.incident is not None:
             decision.incident_id = plan.incident.incident.incident_id
             plan.incident.incident.suppressed.extend(plan.suppressed)
@@ -274,6 +296,8 @@ class Dispatcher:
                 del self._first_delivery[next(iter(self._first_delivery))]
         self._announce(decision, plan)
         await self._queue(rows, retired)
+        if plan.incident is not None and plan.incident.incident.oncall:
+            await self.oncall_steps(plan.incident, now)  # a chain's first step due at once goes now
         return decision
 
     def _keep_observation(self, plan: Plan, event: AssessmentEvent) -> None:
@@ -295,8 +319,10 @@ class Dispatcher:
             self.store.save_incident(touched)
         retired = [r.row for r in plan.retire if give_up(self.store, r.row, r.reason, r.detail, plan.now)]
         rows: list[DeliveryRow] = []
-        for channel, recipient in plan.routes:
-            row = plan.delivery(channel, recipient, self.notifiers[channel].target(), decision_id, deadline,
+        aimed = [(channel, recipient, self.notifiers[channel].target(), "") for channel, recipient in plan.routes]
+        aimed += [(t.channel, t.recipient, t.target, t.tag) for t in plan.targeted]
+        for channel, recipient, target, tag in aimed:
+            row = plan.delivery(channel, recipient, target, decision_id, deadline, tag=tag,
                                 retry_until=plus_seconds(plan.now, self.settings.retry_window_s(channel.value)))
             if self.store.add_delivery(row):
                 rows.append(row)
@@ -374,7 +400,7 @@ class Dispatcher:
             raise RedriveRefused(409, f"Delivery {delivery_id} is {d.status.value}, not dead_letter; only a "
                                       "dead-lettered delivery can be re-driven (a pending or retrying one is "
                                       "retried by itself).")
-        if d.channel not in self.notifiers:
+        if not self.routable(row):
             raise RedriveRefused(409, f"Delivery {delivery_id} is for channel {d.channel.value}, which is not "
                                       "configured now (see GET /readyz); configure it, restart, then retry.")
         now = self.clock.now()
@@ -399,8 +425,9 @@ class Dispatcher:
         row.incident.state = IncidentState.ACKNOWLEDGED
         row.incident.updated_at = now = self.clock.now()
         row.incident.notes.append(IncidentNote(at=now, kind=NoteKind.ACKNOWLEDGED, author=author, comment=comment))
-        self._operator_change(row, "acknowledged", lambda r: r.note is Note.RENOTIFY, GiveUp.ACKNOWLEDGED,
-                              "not sent: the incident was acknowledged first")
+        stop_chains(row.incident, "acknowledged")  # an acknowledgement stops every on-call chain
+        self._operator_change(row, "acknowledged", lambda r: r.note in (Note.RENOTIFY, Note.ONCALL),
+                              GiveUp.ACKNOWLEDGED, "not sent: the incident was acknowledged first")
         return row
 
     def resolve(self, row: IncidentRow, author: str | None = None, comment: str = "") -> IncidentRow:
@@ -416,6 +443,7 @@ class Dispatcher:
             row.incident.history.append(event_of(plan, PlanKind.RESOLVED, False, f"resolved{who} from the console "
                                                  "or the API" + (f": {comment}" if comment else "")))
         row.incident.notes.append(IncidentNote(at=now, kind=NoteKind.RESOLVED, author=author, comment=comment))
+        stop_chains(row.incident, "resolved")
         self._operator_change(row, "resolved", lambda r: r.delivery.channel not in STATE_CHANNELS, GiveUp.RESOLVED,
                               f"not sent: the incident was resolved{who} first")
         return row
@@ -447,16 +475,85 @@ class Dispatcher:
         await self.sweeper.sweep()
 
     async def resolve_stale(self, row: IncidentRow, now: datetime) -> None:
+        """Not seen for its hazard's window: resolved, its on-call chains stopped, and "resolved" sent to
+        whoever was told about it, in the recipient groups the persistence file names."""
         found = self.store.latest_decision(row.incident.incident_id)
         if found is None:
             return
-        plan = Plan(found[1], now)
+        decision_id, decision = found
+        window = self.rules.window(row.incident.hazard).resolve_after_s
         row.incident.state, row.incident.updated_at = IncidentState.RESOLVED, now
-        row.incident.history.append(event_of(plan, PlanKind.RESOLVED, False,
-                                             f"not seen for {self.settings.resolve_after_s:g}s"))
-        self.store.save_incident(row)
+        stop_chains(row.incident, "resolved")
+        plan = Plan(decision, now, incident=row, kind=PlanKind.RESOLVED, note=Note.RESOLVED)
+        seen = row.last_seen_at.strftime("%H:%M")
+        entry = plan.entry = event_of(plan, PlanKind.RESOLVED, False,
+                                      f"not seen for {_minutes(window)} (last seen {seen} UTC)")
+        row.incident.history.append(entry)
+        plan.targeted = self._told(row)
+        plan = admit(plan, self._admission(), TARGETED)
+        entry.announced = bool(plan.targeted)
+        row.incident.suppressed.extend(plan.suppressed)
+        with self.store.transaction():
+            rows, retired = self._store_plan(plan, decision_id, plus_seconds(now, self.settings.t_max_s))
         metrics.INCIDENTS.labels(kind="resolved").inc()
         self.events.publish("incident", {"kind": "resolved", **row.incident.model_dump(mode="json")})
+        await self._queue(rows, retired)
+
+    def _told(self, row: IncidentRow) -> list[Targeted]:
+        """Each (channel, target) that was told about the incident — a delivered announcement, reminder or
+        on-call step, not the zone's alarm, light or navigation state — in the groups that hear "resolved"."""
+        told: dict[tuple[Channel, str], Recipient] = {}
+        for r in self.store.deliveries(incident_id=row.incident.incident_id):
+            d = r.delivery
+            if (d.status is DeliveryStatus.DELIVERED and d.channel not in STATE_CHANNELS
+                    and r.note in (Note.ANNOUNCE, Note.FALLBACK, Note.RENOTIFY, Note.ONCALL)
+                    and d.recipient in self.rules.resolved_to):
+                told.setdefault((d.channel, d.target), d.recipient)
+        return [Targeted(channel, recipient, target, f"resolved.{i}")
+                for i, ((channel, target), recipient) in enumerate(told.items())]
+
+    async def oncall_steps(self, row: IncidentRow, now: datetime) -> None:
+        """Take every on-call step now due for this open, unacknowledged incident: its history says which
+        step went to whom; its deliveries are stored with the step, in one transaction."""
+        inc = row.incident
+        for progress in inc.oncall:
+            while (inc.state is IncidentState.OPEN and progress.stopped is None
+                   and progress.next_step_at is not None and progress.next_step_at <= now):
+                await self._oncall_step(row, progress, now)
+
+    async def _oncall_step(self, row: IncidentRow, progress: OncallProgress, now: datetime) -> None:
+        inc = row.incident
+        chain = self.oncall.chains.get(Recipient(progress.chain))
+        found = self.store.latest_decision(inc.incident_id)
+        if chain is None or found is None or progress.steps_done >= len(chain.steps):
+            progress.stopped, progress.next_step_at = "finished", None  # the chain left the file, or is done
+            self.store.save_incident(row)
+            return
+        decision_id, decision = found
+        step = chain.steps[progress.steps_done]
+        progress.steps_done += 1
+        more = progress.steps_done < len(chain.steps)
+        progress.next_step_at = plus_seconds(progress.started_at, chain.steps[progress.steps_done].after_s) \
+            if more else None
+        progress.stopped = None if more else "finished"
+        plan = Plan(decision, now, incident=row, kind=PlanKind.UPDATE, note=Note.ONCALL, reminder=step.number)
+        plan.targeted = [Targeted(t.channel, chain.group, t.target, f"oncall:{step.number}.{i}")
+                         for i, t in enumerate(step.targets)]
+        waited = seconds_between(progress.started_at, now)
+        to = ", ".join(f"{t.channel.value} {t.target}" for t in step.targets)
+        entry = plan.entry = event_of(plan, PlanKind.UPDATE, True, f"on-call step {step.number} of "
+                                                                    f"{len(chain.steps)} ({chain.group.value}), "
+                                                                    f"unacknowledged for {waited:.0f}s: {to}")
+        inc.history.append(entry)
+        inc.updated_at = now
+        plan = admit(plan, self._admission(), TARGETED)
+        entry.announced = bool(plan.targeted)
+        inc.suppressed.extend(plan.suppressed)
+        with self.store.transaction():
+            rows, retired = self._store_plan(plan, decision_id, plus_seconds(now, self.settings.t_max_s))
+        metrics.INCIDENTS.labels(kind="oncall").inc()
+        self.events.publish("incident", {"kind": "oncall", **inc.model_dump(mode="json")})
+        await self._queue(rows, retired)
 
     async def renotify(self, row: IncidentRow, now: datetime) -> None:
         """An unacknowledged High: remind remote and coordination again, numbered, until acknowledged."""
@@ -479,6 +576,40 @@ class Dispatcher:
         metrics.INCIDENTS.labels(kind="renotify").inc()
         self.events.publish("incident", {"kind": "renotify", **row.incident.model_dump(mode="json")})
         await self._queue(rows, retired)
+
+    # -- disarm ----------------------------------------------------------------------------------
+
+    def disarm(self, robot_id: str | None, zone: str | None, author: str | None, comment: str) -> Disarm:
+        """Notifications off for a zone or a robot (detection and incidents go on); the same scope
+        again returns the switch already on."""
+        for existing in self.store.disarms():
+            if existing.zone == zone and existing.robot_id == robot_id:
+                return existing
+        disarm = Disarm(disarm_id=new_id(), robot_id=robot_id, zone=zone, since=self.clock.now(), author=author,
+                        comment=comment)
+        self.store.save_disarm(disarm)
+        log.warning("notifications disarmed for %s%s", disarm.scope, f" by {author}" if author else "")
+        self.events.publish("disarm", disarm.model_dump(mode="json"))
+        return disarm
+
+    def rearm(self, disarm_id: str) -> bool:
+        if not self.store.delete_disarm(disarm_id):
+            return False
+        log.warning("notifications re-armed (%s)", disarm_id)
+        self.events.publish("disarm", {"disarm_id": disarm_id, "rearmed": True})
+        return True
+
+    def mutes_now(self) -> list[str]:
+        """Sentences for /readyz: what is switched off or in quiet hours right now."""
+        lines = [f"notifications disarmed for {d.scope} since {d.since.isoformat(timespec='seconds')}"
+                 + (f" by {d.author}" if d.author else "") + f" (DELETE /v1/disarms/{d.disarm_id} re-arms)"
+                 for d in self.store.disarms()]
+        now = self.clock.now()
+        for s in self.quiet.active(now):
+            where = ", ".join(sorted(s.zones)) or "every zone"
+            lines.append(f"{s.describe()} in force in {where}: {', '.join(sorted(c.value for c in s.channels))} "
+                         f"muted for {', '.join(lv.value for lv in sorted(s.levels))}")
+        return lines
 
     # -- silences ---------------------------------------------------------------------------------
 

@@ -14,6 +14,8 @@ from services.dispatcher.records import IncidentRow
 from services.dispatcher.store import StoredDecision
 from shared.contracts import (
     Channel,
+    Disarm,
+    DisarmRequest,
     IncidentState,
     NoteRequest,
     OperatorAction,
@@ -82,6 +84,18 @@ def add_silence(d: Dispatcher, body: SilenceRequest) -> Silence:
                       starts_at=now, ends_at=ends_at, comment=body.comment)
     d.add_silence(silence)
     return silence
+
+
+def disarm(d: Dispatcher, body: DisarmRequest) -> Disarm:
+    """Notifications off for one zone or one robot; detection, decisions and incidents go on."""
+    if (body.zone is None) == (body.robot_id is None):
+        raise Refused(400, "Disarm one zone or one robot: give exactly one of zone or robot_id.", "zone")
+    return d.disarm(body.robot_id, body.zone, body.author, body.comment)
+
+
+def rearm(d: Dispatcher, disarm_id: str) -> None:
+    if not d.rearm(disarm_id):
+        raise Refused(404, f"No disarm {disarm_id!r}; list them with GET /v1/disarms.", "disarm_id")
 
 
 async def send_test(d: Dispatcher, request: TestAlertRequest) -> TestAlertResult:

@@ -21,6 +21,13 @@ class Note(StrEnum):
     RESET = "reset"  # Algorithm 1's else branch: alarm off, light cleared, navigation may return
     FALLBACK = "fallback"
     RENOTIFY = "renotify"
+    ONCALL = "oncall"  # a step of an on-call escalation chain: `DeliveryRow.reminder` is the step number
+    RESOLVED = "resolved"  # "resolved" to whoever was told about an incident not seen for its window
+
+
+# Deliveries addressed to a target of their own (an on-call contact, whoever was told), not the channel's
+# configured default.
+TARGETED_NOTES = frozenset({Note.ONCALL, Note.RESOLVED})
 
 
 # Nearby channels that carry the zone's *state* rather than a message: only the newest one for a
@@ -41,7 +48,7 @@ class DeliveryRow:
     priority: int  # criticality rank: 2 High, 1 Medium, 0 Low
     deadline: datetime  # the T_max deadline: orders deliveries of equal criticality
     note: Note = Note.ANNOUNCE
-    reminder: int = 0  # the re-notification number (0 for a first announcement)
+    reminder: int = 0  # the re-notification number, or the on-call step (0 for a first announcement)
     event_no: int = 0  # the incident history entry it announces (the `e<N>` of its idempotency key)
     next_attempt_at: datetime | None = None  # None: as soon as a worker is free
     retry_until: datetime | None = None  # the end of its retry window; None: created_at + the channel's

@@ -1,6 +1,7 @@
 """Routes for what a person on duty does (the console uses the same functions, `operator.py`):
 acknowledge, resolve and annotate an incident, each with an author and a comment kept in its `notes`;
-the frame and the Grad-CAM overlay of its observations; a test alert to a zone's robot."""
+the frame and the Grad-CAM overlay of its observations; a test alert to a zone's robot; disarm and
+re-arm a zone's or a robot's notifications."""
 
 # No `from __future__ import annotations` here: FastAPI reads these dependencies' annotations at run time.
 
@@ -8,15 +9,20 @@ from collections.abc import Callable
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, Response
+from pydantic import BaseModel
 
 from services.dispatcher import operator
 from services.dispatcher.drill import TestAlertResult
 from services.dispatcher.engine import Dispatcher
-from shared.contracts import Incident, NoteRequest, OperatorAction, TestAlertRequest
+from shared.contracts import Disarm, DisarmRequest, Incident, NoteRequest, OperatorAction, TestAlertRequest
 from shared.http import GUARDED, ApiError, error_responses
-from shared.http.deps import IncidentId, OptionalObservationId
+from shared.http.deps import DisarmId, IncidentId, OptionalObservationId
 
 JPEG = "image/jpeg"
+
+
+class DisarmList(BaseModel):
+    disarms: list[Disarm]
 
 
 def refused(exc: operator.Refused) -> ApiError:
@@ -86,5 +92,29 @@ def build_operator_router(ready: Callable[[], Dispatcher]) -> APIRouter:
             return await operator.send_test(d, body)
         except operator.Refused as exc:
             raise refused(exc) from exc
+
+    @router.get("/disarms", response_model=DisarmList)
+    async def list_disarms(d: DispatcherDep) -> DisarmList:
+        """Zones and robots whose notifications are off (detection and incidents go on)."""
+        return DisarmList(disarms=d.store.disarms())
+
+    @router.post("/disarms", status_code=201, response_model=Disarm)
+    async def add_disarm(d: DispatcherDep, body: DisarmRequest) -> Disarm:
+        """Notifications off for one zone or one robot until re-armed; the same scope again answers the
+        switch already on. Each muted channel is in the decision's and the incident's `suppressed`
+        (`disarmed`), and `/readyz` names the scope."""
+        try:
+            return operator.disarm(d, body)
+        except operator.Refused as exc:
+            raise refused(exc) from exc
+
+    @router.delete("/disarms/{disarm_id}", status_code=204, response_class=Response)
+    async def delete_disarm(d: DispatcherDep, disarm_id: DisarmId) -> Response:
+        """Re-arm: notifications go out again from the next decision on."""
+        try:
+            operator.rearm(d, disarm_id)
+        except operator.Refused as exc:
+            raise refused(exc) from exc
+        return Response(status_code=204)
 
     return router

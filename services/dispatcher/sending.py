@@ -26,7 +26,7 @@ from datetime import datetime
 from services.dispatcher.cap import build_cap
 from services.dispatcher.channels.base import Notifier, NotifyContext, NotifyError
 from services.dispatcher.clock import Clock
-from services.dispatcher.records import UNFINISHED, DeliveryRow
+from services.dispatcher.records import TARGETED_NOTES, UNFINISHED, DeliveryRow
 from services.dispatcher.retry import GiveUp, RetryPolicy
 from services.dispatcher.store import Store
 from shared import metrics
@@ -49,7 +49,23 @@ class Outcome:
     recoverable: bool = False
 
 
-def notify_stage(store: Store, notifiers: dict[Channel, Notifier], cap_sender: str) -> Notify:
+def notifier_for(row: DeliveryRow, notifiers: dict[Channel, Notifier],
+                 targeted: dict[tuple[Channel, str], Notifier]) -> Notifier | None:
+    """The integration a delivery goes through: its own target's (an on-call contact), else its channel's —
+    for a targeted delivery only while the channel's target is still the one it was made for."""
+    d = row.delivery
+    own = targeted.get((d.channel, d.target))
+    if own is not None:
+        return own
+    notifier = notifiers.get(d.channel)
+    if notifier is not None and row.note in TARGETED_NOTES and \
+            notifier.target().replace("<robot>", row.robot_id) != d.target:
+        return None
+    return notifier
+
+
+def notify_stage(store: Store, notifiers: dict[Channel, Notifier], cap_sender: str,
+                 targeted: dict[tuple[Channel, str], Notifier]) -> Notify:
     decisions = _Decisions(store)
 
     async def notify(row: DeliveryRow) -> None:
@@ -63,9 +79,10 @@ def notify_stage(store: Store, notifiers: dict[Channel, Notifier], cap_sender: s
         if incident is not None and row.delivery.channel in CAP_CHANNELS:
             index = min(row.event_no, len(incident.history) - 1)
             ctx.cap_xml = build_cap(incident, decision, sender=cap_sender, index=index)
-        notifier = notifiers.get(row.delivery.channel)
+        notifier = notifier_for(row, notifiers, targeted)
         if notifier is None:
-            raise NotifyError(f"channel {row.delivery.channel.value} is not configured", recoverable=False)
+            raise NotifyError(f"channel {row.delivery.channel.value} to {row.delivery.target} is not configured",
+                              recoverable=False)
         await notifier.notify(row.delivery, decision, ctx)
 
     return notify

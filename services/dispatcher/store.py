@@ -9,6 +9,8 @@ loaded again and its retries continue by time, with the same idempotency key.
 WAL with synchronous=NORMAL survives a process crash; SAYSO_DB_SYNC_FULL adds fsync per commit for
 power loss. `PRAGMA user_version` is the schema version; older files are migrated on open.
 
+Disarms: the zones and robots whose notifications are switched off (detection and incidents go on).
+
 Observations: for each observation whose decision touched an incident, its captions, and the JPEG the
 edge published when that decision opened or announced the incident (what the robot saw when it said
 something), kept for the console beside the decision's Grad-CAM overlay.
@@ -31,13 +33,16 @@ from shared.contracts import (
     Decision,
     Delivery,
     DeliveryStatus,
+    Disarm,
     Incident,
     IncidentState,
     Recipient,
 )
 from shared.policy import Level
 
-SCHEMA_VERSION = 3  # 3: the observations table (what the robot saw, for the console)
+# 3: the observations table (what the robot saw, for the console); 4: the disarms table (zones and robots
+# whose notifications are switched off).
+SCHEMA_VERSION = 4
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS decisions (
@@ -125,6 +130,13 @@ CREATE TABLE IF NOT EXISTS observations (
     caption TEXT,
     region_caption TEXT,
     frame BLOB
+);
+CREATE TABLE IF NOT EXISTS disarms (
+    disarm_id TEXT PRIMARY KEY,
+    robot_id TEXT,
+    zone TEXT,
+    since TEXT NOT NULL,
+    doc TEXT NOT NULL
 );
 """
 
@@ -555,6 +567,22 @@ class Store:
 
     def delete_silence(self, silence_id: str) -> bool:
         return self._db.execute("DELETE FROM silences WHERE silence_id=?", (silence_id,)).rowcount == 1
+
+    # -- disarms ----------------------------------------------------------------------------------
+
+    def save_disarm(self, disarm: Disarm) -> None:
+        self._db.execute(
+            "INSERT INTO disarms (disarm_id, robot_id, zone, since, doc) VALUES (?,?,?,?,?) "
+            "ON CONFLICT (disarm_id) DO UPDATE SET doc = excluded.doc",
+            (disarm.disarm_id, disarm.robot_id, disarm.zone, _ts(disarm.since), disarm.model_dump_json()))
+
+    def disarms(self) -> list[Disarm]:
+        """Every zone and robot whose notifications are off, oldest first."""
+        return [Disarm.model_validate_json(r["doc"])
+                for r in self._db.execute("SELECT doc FROM disarms ORDER BY since, disarm_id")]
+
+    def delete_disarm(self, disarm_id: str) -> bool:
+        return self._db.execute("DELETE FROM disarms WHERE disarm_id=?", (disarm_id,)).rowcount == 1
 
     # -- T_max watches ----------------------------------------------------------------------------
 

@@ -1,6 +1,7 @@
-"""The sweeper: every few seconds, resolve incidents not seen for `SAYSO_RESOLVE_AFTER_S` and remind
+"""The sweeper: every few seconds, resolve incidents not seen for their hazard's window (the persistence
+file; `SAYSO_RESOLVE_AFTER_S` for the rest), take the on-call steps that have come due, and remind
 remote and coordination of unacknowledged High incidents every `SAYSO_RENOTIFY_S`. It chooses; the
-dispatcher acts (`resolve_stale`, `renotify`)."""
+dispatcher acts (`resolve_stale`, `oncall_steps`, `renotify`)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from datetime import datetime
 from typing import Protocol
 
 from services.dispatcher.clock import Clock
+from services.dispatcher.persistence import TimeRules
 from services.dispatcher.records import IncidentRow
 from services.dispatcher.store import Store
 from services.dispatcher.timing import plus_seconds, seconds_between
@@ -25,7 +27,12 @@ class Actions(Protocol):
     @property
     def store(self) -> Store: ...
 
+    @property
+    def rules(self) -> TimeRules: ...
+
     async def resolve_stale(self, row: IncidentRow, now: datetime) -> None: ...
+
+    async def oncall_steps(self, row: IncidentRow, now: datetime) -> None: ...
 
     async def renotify(self, row: IncidentRow, now: datetime) -> None: ...
 
@@ -40,7 +47,8 @@ class Sweeper:
     @property
     def interval_s(self) -> float:
         s = self.settings
-        return min(max(min(s.renotify_s, s.resolve_after_s, 30.0) / 4, 0.05), 30.0)
+        shortest = min(s.renotify_s, s.resolve_after_s, self.actions.rules.shortest_s(), 30.0)
+        return min(max(shortest / 4, 0.05), 30.0)
 
     def start(self) -> None:
         self._task = asyncio.get_running_loop().create_task(self._forever())
@@ -66,8 +74,11 @@ class Sweeper:
         store.forget_watches(plus_seconds(now, -s.resolve_after_s))
         for row in store.active_incidents():
             inc = row.incident
-            if seconds_between(row.last_seen_at, now) >= s.resolve_after_s:
+            if seconds_between(row.last_seen_at, now) >= self.actions.rules.window(inc.hazard).resolve_after_s:
                 await self.actions.resolve_stale(row, now)
-            elif (inc.criticality is Level.HIGH and inc.state is IncidentState.OPEN
+                continue
+            if any(p.next_step_at is not None and p.next_step_at <= now for p in inc.oncall):
+                await self.actions.oncall_steps(row, now)
+            if (inc.criticality is Level.HIGH and inc.state is IncidentState.OPEN
                   and seconds_between(row.announced_at, now) >= s.renotify_s):
                 await self.actions.renotify(row, now)

@@ -20,8 +20,8 @@ from shared.http.errors import ApiError
 from shared.ids import ID_PATTERN, InvalidId, check_id
 from shared.settings import Settings
 
-__all__ = ["IncidentId", "ObservationId", "OptionalObservationId", "OptionalRobotId", "OptionalZone", "RobotId",
-           "SettingsDep", "SilenceId", "TokenDep", "check_captured_at", "checked_id"]
+__all__ = ["DisarmId", "IncidentId", "ObservationId", "OptionalObservationId", "OptionalRobotId", "OptionalZone",
+           "RobotId", "SettingsDep", "SilenceId", "TokenDep", "check_captured_at", "checked_id"]
 
 
 def checked_id(value: str, name: str) -> str:
@@ -51,6 +51,7 @@ ObservationId = _path_id("observation_id", "the id POST /v1/observations returne
 IncidentId = _path_id("incident_id", "an incident id, as GET /v1/incidents lists them")
 RobotId = _path_id("robot_id", "the robot's id")
 SilenceId = _path_id("silence_id", "a silence id, as GET /v1/silences lists them")
+DisarmId = _path_id("disarm_id", "a disarm id, as GET /v1/disarms lists them")
 OptionalRobotId = _query_id("robot_id", "only this robot's")
 OptionalZone = _query_id("zone", "only this zone's")
 OptionalObservationId = _query_id("observation_id", "one of the incident's observations (its history lists them)")

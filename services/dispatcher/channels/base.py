@@ -26,7 +26,7 @@ class NotifyContext:
     incident: Incident | None = None
     overlay_jpeg: bytes | None = None
     note: Note = Note.ANNOUNCE
-    reminder: int = 0  # the re-notification number (0 for a first announcement)
+    reminder: int = 0  # the re-notification number, or the on-call step (0 for a first announcement)
     cap_xml: str | None = None
     extra: dict[str, str] = field(default_factory=dict)
 
@@ -40,12 +40,24 @@ class Notifier(Protocol):
 
 
 def subject_line(decision: Decision, ctx: NotifyContext) -> str:
-    """`[High] sharp_object in corridor-2f — Sayso`, with the reminder number when re-notifying."""
-    reminder = f"[reminder {ctx.reminder}] " if ctx.reminder else ""
-    return f"[{decision.criticality.value}] {reminder}{decision.hazard} in {decision.zone} — Sayso"
+    """`[High] sharp_object in corridor-2f — Sayso`, with the reminder number when re-notifying, the step
+    of an on-call chain, or `[Resolved]`."""
+    if ctx.note is Note.RESOLVED:
+        return f"[Resolved] {decision.hazard} in {decision.zone} — Sayso"
+    if ctx.note is Note.ONCALL:
+        tag = f"[on-call step {ctx.reminder}] "
+    else:
+        tag = f"[reminder {ctx.reminder}] " if ctx.reminder else ""
+    return f"[{decision.criticality.value}] {tag}{decision.hazard} in {decision.zone} — Sayso"
 
 
 def message_text(decision: Decision, ctx: NotifyContext) -> str:
+    if ctx.note is Note.RESOLVED:
+        entry = ctx.incident.history[-1] if ctx.incident and ctx.incident.history else None
+        why = entry.message if entry is not None and entry.kind == "resolved" else "no longer seen"
+        return f"Resolved: the {decision.hazard.replace('_', ' ')} in zone {decision.zone} — {why}."
+    if ctx.note is Note.ONCALL:
+        return f"On-call step {ctx.reminder}, not yet acknowledged: {decision.message}"
     if ctx.reminder:
         return f"Reminder {ctx.reminder}, not yet acknowledged: {decision.message}"
     return decision.message

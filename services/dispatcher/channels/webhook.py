@@ -20,6 +20,7 @@ from pydantic import SecretStr
 
 from services.dispatcher.channels.base import NotifyContext, message_text, subject_line
 from services.dispatcher.channels.http import post, safe_url
+from services.dispatcher.records import Note
 from shared.contracts import Decision, Delivery
 
 SIGNATURE_HEADER = "X-Sayso-Signature"
@@ -30,8 +31,10 @@ TOLERANCE_S = 300  # how far a receiver should accept the timestamp from its own
 def document(delivery: Delivery, decision: Decision, ctx: NotifyContext) -> dict[str, Any]:
     return {
         "version": "1",
-        "kind": ctx.note.value,  # announce | renotify | reset | fallback
-        "reminder": ctx.reminder,
+        "kind": ctx.note.value,  # announce | renotify | reset | fallback | oncall | resolved
+        "reminder": ctx.reminder if ctx.note is not Note.ONCALL else 0,
+        "step": ctx.reminder if ctx.note is Note.ONCALL else None,  # the on-call step
+
         "idempotency_key": delivery.idempotency_key,
         "title": subject_line(decision, ctx),
         "message": message_text(decision, ctx),

@@ -5,6 +5,7 @@ and the supersede stage, which closes the T_max fallback's placeholder when the 
 from __future__ import annotations
 
 from services.dispatcher.records import IncidentRow, Note
+from services.dispatcher.stages.oncall import stop_chains
 from services.dispatcher.stages.plan import Admission, Plan, PlanKind, event_of
 from shared.contracts import UNKNOWN_HAZARD, Channel, Hazard, Incident, IncidentState, Recipient, SuppressionReason
 from shared.ids import new_id
@@ -78,6 +79,7 @@ def _zone_clear(plan: Plan, ctx: Admission) -> Plan:
         row.incident.updated_at = plan.now
         row.last_seen_at = plan.now
         row.incident.history.append(event_of(plan, PlanKind.RESOLVED, True, f"zone {d.zone} reports no hazard"))
+        stop_chains(row.incident, "resolved")
     plan.cleared = [r.incident.incident_id for r in closed]
     if closed:
         # The reset (alarm off, light cleared, navigation may return) is one zone-wide set of

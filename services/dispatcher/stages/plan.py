@@ -9,6 +9,9 @@ from datetime import datetime
 from enum import StrEnum
 from typing import Literal
 
+from services.dispatcher.oncall import Oncall
+from services.dispatcher.persistence import TimeRules
+from services.dispatcher.quiet import QuietHours
 from services.dispatcher.records import DeliveryRow, IncidentRow, Note
 from services.dispatcher.retry import GiveUp
 from services.dispatcher.store import Store
@@ -17,6 +20,7 @@ from shared.contracts import (
     Channel,
     Decision,
     Delivery,
+    Disarm,
     IncidentEvent,
     Recipient,
     Silence,
@@ -43,6 +47,17 @@ class Retirement:
     detail: str
 
 
+@dataclass(frozen=True)
+class Targeted:
+    """A delivery to a target of its own (an on-call contact; whoever was told, for "resolved"), with
+    the tag that makes its idempotency key its own (`oncall:2.0`, `resolved.1`)."""
+
+    channel: Channel
+    recipient: Recipient
+    target: str
+    tag: str
+
+
 @dataclass
 class Plan:
     """What one decision will do: which incident it touches and which deliveries it makes."""
@@ -61,6 +76,8 @@ class Plan:
     note: Note = Note.ANNOUNCE
     reminder: int = 0
     routes: list[tuple[Channel, Recipient]] = field(default_factory=list)
+    targeted: list[Targeted] = field(default_factory=list)
+    escalated_by_time: bool = False  # the decision was raised a level because the incident stayed or worsened
     suppressed: list[Suppression] = field(default_factory=list)
     resolved: list[IncidentRow] = field(default_factory=list)  # other incidents it closes
     cleared: list[str] = field(default_factory=list)  # incidents closed because the zone reports no hazard
@@ -68,15 +85,17 @@ class Plan:
     entry: IncidentEvent | None = None  # the history entry this decision added to its incident
 
     def delivery(self, channel: Channel, recipient: Recipient, target: str, decision_id: str, deadline: datetime,
-                 retry_until: datetime) -> DeliveryRow:
+                 retry_until: datetime, tag: str = "") -> DeliveryRow:
         """A pending delivery of this plan. Its idempotency key is derived from (incident, observation,
         history entry, channel) and keeps the format receivers deduplicate on:
         `<incident>:<observation>:e<n>:<channel>`, `:renotify:<k>` added for reminders, and
-        `zone-<robot>-<zone>` in place of the incident for a reset with nothing open."""
+        `zone-<robot>-<zone>` in place of the incident for a reset with nothing open; a targeted delivery
+        adds its tag (`:oncall:<step>.<n>`, `:resolved.<n>`)."""
         d = self.decision
         scope = self.incident.incident.incident_id if self.incident else f"zone-{d.robot_id}-{d.zone}"
         event_no = len(self.incident.incident.history) - 1 if self.incident else 0
         suffix = f":{Note.RENOTIFY.value}:{self.reminder}" if self.note is Note.RENOTIFY else ""
+        suffix += f":{tag}" if tag else ""
         target = target.replace("<robot>", d.robot_id)  # a robot channel's key template → this robot's key
         delivery = Delivery(observation_id=d.observation_id, incident_id=self.incident.incident.incident_id
                             if self.incident else None, channel=channel, recipient=recipient, target=target[:500],
@@ -99,6 +118,10 @@ class AlarmMemory:
     off: dict[tuple[str, str], bool] = field(default_factory=dict)
 
 
+def _no_disarms() -> list[Disarm]:
+    return []
+
+
 @dataclass
 class Admission:
     store: Store
@@ -106,6 +129,10 @@ class Admission:
     enabled: frozenset[Channel]
     silences: Callable[[], list[Silence]]
     alarm: AlarmMemory = field(default_factory=AlarmMemory)
+    rules: TimeRules | None = None  # persistence windows and worsening (None: incidents do not escalate by time)
+    quiet: QuietHours = field(default_factory=QuietHours)
+    disarms: Callable[[], list[Disarm]] = _no_disarms
+    oncall: Oncall | None = None
 
 
 Stage = Callable[[Plan, Admission], Plan]

@@ -599,17 +599,18 @@ class Dispatcher:
         self.events.publish("disarm", {"disarm_id": disarm_id, "rearmed": True})
         return True
 
-    def mutes_now(self) -> list[str]:
-        """Sentences for /readyz: what is switched off or in quiet hours right now."""
-        lines = [f"notifications disarmed for {d.scope} since {d.since.isoformat(timespec='seconds')}"
-                 + (f" by {d.author}" if d.author else "") + f" (DELETE /v1/disarms/{d.disarm_id} re-arms)"
-                 for d in self.store.disarms()]
-        now = self.clock.now()
-        for s in self.quiet.active(now):
-            where = ", ".join(sorted(s.zones)) or "every zone"
-            lines.append(f"{s.describe()} in force in {where}: {', '.join(sorted(c.value for c in s.channels))} "
-                         f"muted for {', '.join(lv.value for lv in sorted(s.levels))}")
-        return lines
+    def disarmed_now(self) -> list[str]:
+        """Sentences for /readyz: the zones and robots whose notifications are switched off. (Quiet hours
+        are expected, every night: they are not a degradation, and are in each decision's `suppressed`.)"""
+        return [f"notifications disarmed for {d.scope} since {d.since.isoformat(timespec='seconds')}"
+                + (f" by {d.author}" if d.author else "") + f" (DELETE /v1/disarms/{d.disarm_id} re-arms)"
+                for d in self.store.disarms()]
+
+    def quiet_now(self) -> list[str]:
+        """The quiet-hours schedules in force now, in words."""
+        return [f"{s.describe()} in {', '.join(sorted(s.zones)) or 'every zone'}: "
+                f"{', '.join(sorted(c.value for c in s.channels))} muted for "
+                f"{', '.join(lv.value for lv in sorted(s.levels))}" for s in self.quiet.active(self.clock.now())]
 
     # -- silences ---------------------------------------------------------------------------------
 

@@ -44,8 +44,8 @@ class DispatcherComponent:
     def problems(self) -> list[Problem]:
         if not self.dispatcher.started:
             return [Problem(self.name, f"outbox {self.settings.db_path} not open yet", fatal=True)]
-        # Disarmed zones and quiet hours in force are said here too: notifications are off there.
-        return [Problem(self.name, line) for line in self.dispatcher.skipped + self.dispatcher.mutes_now()]
+        # Disarmed zones and robots are said here too: notifications are off there.
+        return [Problem(self.name, line) for line in self.dispatcher.skipped + self.dispatcher.disarmed_now()]
 
 
 def create_component(settings: Settings, bus: Bus) -> DispatcherComponent:

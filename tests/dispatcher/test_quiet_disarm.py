@@ -88,10 +88,10 @@ async def test_quiet_hours_mute_a_low_speech_and_a_medium_mail_but_never_a_high_
     assert not to_staff  # the staff mail muted; the CAP mail to coordination (channel cap_email) is not
     assert [m["To"] for m in smtp.messages] == ["security@example.org"]
     assert [r.json()["decision"]["hazard"] for r in webhook.by_type("application/json")] == ["weapon"]
-    ready = d.mutes_now()
-    assert any("nights" in line for line in ready)
+    assert any(line.startswith("quiet hours 'nights'") and "corridor-2f" in line for line in d.quiet_now())
 
     await running.advance(8 * 3600)  # 06:30 Friday in Madrid: the night is over
+    assert not any("nights" in line for line in d.quiet_now())
     later = await d.accept(low(clock=running.clock, hazard="obstruction"))
     assert later is not None and not later.suppressed
     await running.drive(5, lambda: len(robot.speech) == 3, what="a Low spoken again")

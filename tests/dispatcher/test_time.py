@@ -17,7 +17,7 @@ from shared.bus import Bus
 from shared.contracts import AssessmentEvent, Channel, IncidentState, Level
 from shared.settings import Settings
 from tests.dispatcher.conftest import Running, assessment, medium
-from tests.dispatcher.harness import Receiver, Robot, SmtpServer, until
+from tests.dispatcher.harness import Receiver, Robot, SmtpServer
 
 
 def seen(running: Running, *, rho: float = 6.0, people: int = 3, vulnerable: bool = False,

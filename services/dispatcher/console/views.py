@@ -149,16 +149,23 @@ def timeline(incident: Incident, deliveries: list[Delivery], attempts: dict[str,
     """Every decision that touched the incident, every delivery with its attempts, every suppression with
     its reason, every operator action — newest first."""
     entries: list[Entry] = []
+    by_observation = {s.observation_id: s for s in incident.sightings}
     for h in incident.history:
         if h.kind == "resolved":
             kind, title = "resolved", "Resolved"
         elif h.message.startswith("re-notified"):
             kind, title = "renotify", "Re-notified (not yet acknowledged)"
+        elif h.message.startswith("on-call step"):
+            kind, title = "renotify", "On-call step " + h.message.split()[2] + " (not yet acknowledged)"
         elif h.source.value == "fallback":
             kind, title = "fallback", f"T_max fallback: {h.criticality.value}"
         else:
             what = "New incident" if h.kind == "new" else "Seen again"
             kind, title = "decision", f"{what}: {h.criticality.value}, risk {h.risk_score:g} ({h.source.value})"
+            seen = by_observation.get(h.observation_id)
+            if seen is not None:  # who was there (incidents in time: sightings)
+                title += f", {seen.people_count} {'person' if seen.people_count == 1 else 'people'}"
+                title += ", vulnerable people present" if seen.vulnerable_present else ""
         if kind in ("decision", "fallback") and not h.announced:
             title += " — recorded, not announced"
         entries.append(Entry(h.at, kind, title, h.message, level=h.criticality, observation_id=h.observation_id))

@@ -64,6 +64,14 @@ class Settings(BaseSettings):
     bus_handler_timeout_s: float = Field(
         5.0, gt=0, description="One bus handler run past this counts as a failed attempt"
     )
+    replica_id: str = Field(
+        "", pattern=r"^[A-Za-z0-9_-]{0,64}$",
+        description="This process as a replica of its stage (liveliness token sayso/@replicas/<stage>/<id>); empty: "
+        "<host>-<pid>-<random>, new at every start",
+    )
+    bus_custody_s: float = Field(
+        300.0, gt=0, description="Keep an acknowledged hand-off this long, to re-send it if its replica dies first"
+    )
     bus_dead_path: Path | None = Field(
         None, description="SQLite file of this process's dead bus messages; default: sayso-bus-dead.db beside "
         "SAYSO_DB_PATH"
@@ -184,6 +192,14 @@ class Settings(BaseSettings):
 
     # --- dispatcher ------------------------------------------------------------------------------
     db_path: Path = Path("sayso.db")
+    db_url: SecretStr | None = Field(
+        None, description="postgresql://user:password@host:5432/db: incidents, decisions and the outbox in "
+        "PostgreSQL, shared by several dispatchers; unset: SQLite at SAYSO_DB_PATH",
+    )
+    db_lease_s: float = Field(
+        10.0, gt=0, le=3600, description="A dispatcher's lease on the deliveries it sends; a killed dispatcher's "
+        "are taken over by another once it runs out",
+    )
     cooldown_s: float = Field(120.0, ge=0, le=30 * 86400, description="Repeats inside this fold into the incident")
     renotify_s: float = Field(300.0, gt=0, le=30 * 86400, description="Re-notify an unacknowledged High after this")
     resolve_after_s: float = Field(
@@ -271,6 +287,17 @@ class Settings(BaseSettings):
     @classmethod
     def _check_retry_windows(cls, value: str) -> str:
         parse_retry_windows(value)
+        return value
+
+    @field_validator("db_url")
+    @classmethod
+    def _check_db_url(cls, value: SecretStr | None) -> SecretStr | None:
+        # Anything else would be taken for a SQLite path by the store; say so instead.
+        if value is None or not value.get_secret_value():
+            return None  # SAYSO_DB_URL= (empty): unset
+        if not value.get_secret_value().startswith(("postgresql://", "postgres://")):
+            raise ValueError("SAYSO_DB_URL must be a PostgreSQL URL, postgresql://user:password@host:5432/db "
+                             "(for SQLite, leave it unset and set SAYSO_DB_PATH)")
         return value
 
     def retry_window_s(self, channel: str) -> float:

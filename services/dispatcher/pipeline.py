@@ -49,7 +49,7 @@ def admit(plan: Plan, ctx: Admission, stages: tuple[Stage, ...] = ADMISSION) -> 
 
 
 def build_sender(store: Store, notifiers: dict[Channel, Notifier], clock: Clock, *, policy: RetryPolicy,
-                 cap_sender: str, on_change: OnChange,
+                 cap_sender: str, on_change: OnChange, replica: str | None = None,
                  targeted: dict[tuple[Channel, str], Notifier] | None = None) -> Send:
     notify = notify_stage(store, notifiers, cap_sender, targeted or {})
-    return retry_stage(attempt_stage(notify), store, clock, policy, on_change)
+    return retry_stage(attempt_stage(notify), store, clock, policy, on_change, replica)

@@ -25,8 +25,9 @@ from services.reasoner.scene import SceneInput
 from shared import metrics
 from shared.bus import Bus, Urgency
 from shared.contracts import AssessmentEvent, Latency, Scene, Source
-from shared.keys import Topic, all_robots, key
+from shared.keys import Topic, key
 from shared.settings import Settings
+from shared.topology import HandOff, Wire
 
 log = logging.getLogger("sayso.reasoner.worker")
 
@@ -76,8 +77,8 @@ class SceneWorker:
         # Revision 0 of each recent observation: its task, then its final verdict (for a revision 1).
         self._first: OrderedDict[str, asyncio.Task[Verdict | None]] = OrderedDict()
 
-    def register(self) -> None:
-        self.bus.serve(all_robots(Topic.SCENE), Scene, self._on_scene)
+    def wiring(self) -> list[Wire]:
+        return [HandOff(Topic.SCENE, self._on_scene)]
 
     async def _on_scene(self, scene: Scene, _key: str) -> None:
         seen = (scene.observation_id, scene.revision)

@@ -16,6 +16,7 @@ from PIL import Image
 from services.perception.batcher import DynamicBatcher
 from services.perception.captioner import Captioner
 from services.perception.worker import PerceptionWorker, decode_image
+from shared import topology
 from shared.bus import Bus, NotAcknowledged
 from shared.contracts import Box, Context, HeatmapSummary, ObjectHint, Observation, Scene
 from shared.keys import Topic, key
@@ -63,7 +64,7 @@ async def rig(bus: Bus, tiny_captioner: Captioner) -> AsyncIterator[Rig]:
     batcher: DynamicBatcher[Image.Image, str] = DynamicBatcher(gated, max_batch=1, max_wait_s=0, max_queue=16)
     worker = PerceptionWorker(bus, tiny_captioner, batcher, max_pending=2, model_settled=settled)
     batcher.start()
-    worker.register()
+    topology.register(bus, worker.wiring())
     yield Rig(worker, gated, bus)
     gated.gate.set()
     await worker.stop()

@@ -13,6 +13,7 @@ from services.reasoner.hints import review, without_caption
 from services.reasoner.rules.context import place_of
 from services.reasoner.scene import SceneInput
 from services.reasoner.service import create_component
+from shared import topology
 from shared.bus import Bus
 from shared.contracts import UNKNOWN_HAZARD, Box, Context, HeatmapSummary, Latency, ObjectHint, Scene, Source
 from shared.keys import Topic, key
@@ -155,7 +156,7 @@ def test_every_place_word_the_edge_knows_is_read_as_a_place_by_the_reasoner() ->
 async def test_a_scene_without_caption_is_decided_at_once_from_its_hints(bus: Bus) -> None:
     inbox = Inbox(bus)
     component = create_component(Settings(reasoner="rules"), bus)
-    await component.start()
+    await topology.start(component, bus)
     try:
         s = Scene(observation_id="obs-nc", robot_id="robot1", captured_at=datetime.now(UTC), caption="",
                   caption_source="none", caption_error=NO_CAPTION, heatmap_summary=heatmap(("revolver", 0.7)),
@@ -173,7 +174,7 @@ async def test_a_scene_without_caption_is_decided_at_once_from_its_hints(bus: Bu
 async def test_a_crop_update_is_delivered_only_when_it_changes_the_decision(bus: Bus) -> None:
     inbox = Inbox(bus)
     component = create_component(Settings(reasoner="rules"), bus)
-    await component.start()
+    await topology.start(component, bus)
 
     def rev(obs: str, revision: int, region: str | None) -> Scene:
         return Scene(observation_id=obs, robot_id="robot1", captured_at=datetime.now(UTC),

@@ -446,16 +446,16 @@ class Store:
     ) -> list[DeliveryRow]:
         if incident_id is not None:
             rows = self._db.execute(
-                "SELECT * FROM deliveries WHERE incident_id=? ORDER BY created_at", (incident_id,)
+                "SELECT * FROM deliveries WHERE incident_id=? ORDER BY created_at, rowid", (incident_id,)
             )
         else:
             rows = self._db.execute(
-                "SELECT * FROM deliveries WHERE observation_id=? ORDER BY created_at", (observation_id,)
+                "SELECT * FROM deliveries WHERE observation_id=? ORDER BY created_at, rowid", (observation_id,)
             )
         return [self._delivery_row(r) for r in rows]
 
     def all_deliveries(self) -> list[DeliveryRow]:
-        return [self._delivery_row(r) for r in self._db.execute("SELECT * FROM deliveries ORDER BY created_at")]
+        return [self._delivery_row(r) for r in self._db.execute("SELECT * FROM deliveries ORDER BY created_at, rowid")]
 
     # -- silences ---------------------------------------------------------------------------------
 

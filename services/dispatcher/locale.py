@@ -30,6 +30,11 @@ class Words(BaseModel):
     subject: str
     reminder_tag: str
     reminder: str
+    oncall_tag: str  # an on-call chain's step (issue #16)
+    oncall: str
+    resolved_subject: str  # the "resolved" message to whoever was told
+    resolved: str
+    no_longer_seen: str
     labels: dict[str, str]
     routed: Routed
     plain: dict[Level, str]

@@ -23,6 +23,7 @@ from pydantic import BaseModel, ConfigDict
 from services.dispatcher.locale import words
 from services.dispatcher.records import IncidentRow
 from services.dispatcher.timing import seconds_between
+from shared import policy
 from shared.contracts import (
     Assessment,
     AssessmentEvent,
@@ -126,7 +127,7 @@ def escalation(decision: Decision, why: str, now: datetime) -> AssessmentEvent |
     policy code to decide: Eq. 8-13 hold for it as for any other."""
     if decision.criticality is Level.HIGH:
         return None
-    k = Level.MEDIUM if decision.criticality is Level.LOW else Level.HIGH
+    k = policy.one_level_up(decision.criticality)  # the same step as a hazard that stays (stages/persistence.py)
     tau, phi = ESCALATED_FACTORS[k]
     where = decision.zone.replace("_", " ").replace("-", " ")
     return AssessmentEvent(

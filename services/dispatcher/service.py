@@ -54,7 +54,8 @@ class DispatcherComponent:
             url = self.settings.db_url
             where = safe_url(url.get_secret_value()) if url is not None else str(self.settings.db_path)
             return [Problem(self.name, f"outbox {where} not open yet", fatal=True)]
-        return [Problem(self.name, line) for line in self.dispatcher.skipped]
+        # Disarmed zones and robots are said here too: notifications are off there.
+        return [Problem(self.name, line) for line in self.dispatcher.skipped + self.dispatcher.disarmed_now()]
 
 
 def create_component(settings: Settings, bus: Bus) -> DispatcherComponent:

@@ -1,7 +1,8 @@
-"""The sweeper: every few seconds, resolve incidents not seen for `SAYSO_RESOLVE_AFTER_S`, remind
-remote and coordination of unacknowledged High incidents every `SAYSO_RENOTIFY_S`, and escalate a
-question of the robot nobody answered within `SAYSO_REPLY_TIMEOUT_S` (person down, distress). It
-chooses; the dispatcher acts (`resolve_stale`, `renotify`, `reply_timeout`)."""
+"""The sweeper: every few seconds, resolve incidents not seen for their hazard's window (the persistence
+file; `SAYSO_RESOLVE_AFTER_S` for the rest), take the on-call steps that have come due, remind remote and
+coordination of unacknowledged High incidents every `SAYSO_RENOTIFY_S`, and escalate a question of the
+robot nobody answered within `SAYSO_REPLY_TIMEOUT_S` (person down, distress). It chooses; the dispatcher
+acts (`resolve_stale`, `oncall_steps`, `renotify`, `reply_timeout`)."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ from datetime import datetime
 from typing import Protocol
 
 from services.dispatcher.clock import Clock
+from services.dispatcher.persistence import TimeRules
 from services.dispatcher.records import IncidentRow
 from services.dispatcher.replies import silent_too_long
 from services.dispatcher.store import Store
@@ -27,7 +29,12 @@ class Actions(Protocol):
     @property
     def store(self) -> Store: ...
 
+    @property
+    def rules(self) -> TimeRules: ...
+
     async def resolve_stale(self, row: IncidentRow, now: datetime) -> None: ...
+
+    async def oncall_steps(self, row: IncidentRow, now: datetime) -> None: ...
 
     async def renotify(self, row: IncidentRow, now: datetime) -> None: ...
 
@@ -44,7 +51,8 @@ class Sweeper:
     @property
     def interval_s(self) -> float:
         s = self.settings
-        return min(max(min(s.renotify_s, s.resolve_after_s, s.reply_timeout_s, 30.0) / 4, 0.05), 30.0)
+        shortest = min(s.renotify_s, s.resolve_after_s, s.reply_timeout_s, self.actions.rules.shortest_s(), 30.0)
+        return min(max(shortest / 4, 0.05), 30.0)
 
     def start(self) -> None:
         self._task = asyncio.get_running_loop().create_task(self._forever())
@@ -70,9 +78,12 @@ class Sweeper:
         store.forget_watches(plus_seconds(now, -s.resolve_after_s))
         for row in store.active_incidents():
             inc = row.incident
-            if seconds_between(row.last_seen_at, now) >= s.resolve_after_s:
+            if seconds_between(row.last_seen_at, now) >= self.actions.rules.window(inc.hazard).resolve_after_s:
                 await self.actions.resolve_stale(row, now)
-            elif (inc.criticality is Level.HIGH and inc.state is IncidentState.OPEN
+                continue
+            if any(p.next_step_at is not None and p.next_step_at <= now for p in inc.oncall):
+                await self.actions.oncall_steps(row, now)
+            if (inc.criticality is Level.HIGH and inc.state is IncidentState.OPEN
                   and seconds_between(row.announced_at, now) >= s.renotify_s):
                 await self.actions.renotify(row, now)
             elif silent_too_long(row, now, s.reply_timeout_s, s.silence_hazards):

@@ -26,6 +26,7 @@ from shared.contracts import (
     Context,
     Delivery,
     DeliveryStatus,
+    Disarm,
     Incident,
     IncidentNote,
     IncidentState,
@@ -241,6 +242,25 @@ def test_the_schema_version_is_recorded(store: Store, location: str) -> None:
             row = db.execute("SELECT value FROM sayso_meta WHERE key='schema_version'").fetchone()
             assert row is not None and int(row[0]) == SCHEMA_VERSION
     Store(location).close()  # opening again migrates nothing and fails on nothing
+
+
+def test_disarms_are_shared_saved_once_and_deleted_once(location: str) -> None:
+    """Issue 16's switch: what one dispatcher stores every dispatcher on the database reads (each admission
+    reads it), oldest first; saving the same id again updates it; deleting says whether it was there."""
+    a, b = Store(location), Store(location)
+    try:
+        zone = Disarm(disarm_id="dz", zone="hall", since=T0, author="ops", comment="cleaning")
+        robot = Disarm(disarm_id="dr", robot_id="r7", since=T0 - timedelta(minutes=1))
+        a.save_disarm(zone)
+        a.save_disarm(robot)
+        assert [d.disarm_id for d in b.disarms()] == ["dr", "dz"]
+        a.save_disarm(zone.model_copy(update={"comment": "still cleaning"}))
+        assert [d.comment for d in b.disarms()] == ["", "still cleaning"]
+        assert b.delete_disarm("dz") is True and b.delete_disarm("dz") is False
+        assert [d.disarm_id for d in a.disarms()] == ["dr"]
+    finally:
+        a.close()
+        b.close()
 
 
 def test_a_secret_in_the_url_is_not_in_the_stores_location(pg_url: str) -> None:

@@ -1,13 +1,16 @@
 """Two dispatchers on one PostgreSQL database, each on its own bus session (its own replica id), one
 virtual clock: what they decide together happens once — the T_max fallback of an observation both saw, an
 incident for one key whichever of them the assessments reach, a re-notification of an unacknowledged
-High; and a silence set through one mutes the other. (Real concurrency: tests/dispatcher/test_store.py
+High, an on-call step (issue 16) even when both sweeps read the incident before either took it; and a
+silence set through one mutes the other. (Real concurrency: tests/dispatcher/test_store.py
 for the lock and the claims, tests/e2e/test_scale_out.py for processes killed mid-run.)"""
 
 from __future__ import annotations
 
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Iterator
+from contextlib import asynccontextmanager
 from datetime import timedelta
+from pathlib import Path
 
 import pytest
 from pydantic import SecretStr
@@ -16,16 +19,17 @@ from services.dispatcher.clock import VirtualClock
 from services.dispatcher.service import DispatcherComponent
 from shared import topology
 from shared.bus import Bus, BusConfig
-from shared.contracts import Silence
+from shared.contracts import IncidentState, Silence
 from shared.keys import Topic, key
 from shared.procs import free_port
 from shared.settings import Settings
 from tests.dispatcher.conftest import Running, assessment, observation
-from tests.dispatcher.harness import Receiver, Robot, until
+from tests.dispatcher.harness import Receiver, Robot, SmtpServer, until
 
 
-@pytest.fixture
-async def pair(settings: Settings, pg_url: str, clock: VirtualClock) -> AsyncIterator[tuple[Running, Running]]:
+@asynccontextmanager
+async def two_dispatchers(settings: Settings, pg_url: str, clock: VirtualClock) -> AsyncIterator[tuple[Running,
+                                                                                                       Running]]:
     port = free_port()
     first = Bus(BusConfig(mode="peer", listen=[f"tcp/127.0.0.1:{port}"], ack_timeout_s=0.5))
     second = Bus(BusConfig(mode="peer", connect=[f"tcp/127.0.0.1:{port}"], ack_timeout_s=0.5))
@@ -34,13 +38,21 @@ async def pair(settings: Settings, pg_url: str, clock: VirtualClock) -> AsyncIte
     Robot(first).serve()
     shared_db = settings.model_copy(update={"db_url": SecretStr(pg_url), "tts": "none"})
     components = [DispatcherComponent(shared_db, bus, clock=clock) for bus in (first, second)]
-    for component, bus in zip(components, (first, second), strict=True):
-        await topology.start(component, bus)
-    yield Running(components[0], clock, first), Running(components[1], clock, second)
-    for component in components:
-        await component.stop()
-    await second.close()
-    await first.close()
+    try:
+        for component, bus in zip(components, (first, second), strict=True):
+            await topology.start(component, bus)
+        yield Running(components[0], clock, first), Running(components[1], clock, second)
+    finally:
+        for component in components:
+            await component.stop()
+        await second.close()
+        await first.close()
+
+
+@pytest.fixture
+async def pair(settings: Settings, pg_url: str, clock: VirtualClock) -> AsyncIterator[tuple[Running, Running]]:
+    async with two_dispatchers(settings, pg_url, clock) as running:
+        yield running
 
 
 async def test_the_fallback_of_an_observation_both_saw_fires_once(pair: tuple[Running, Running]) -> None:
@@ -90,3 +102,59 @@ async def test_a_high_is_renotified_once_and_a_silence_holds_for_both(pair: tupl
                                      ends_at=a.clock.now() + timedelta(hours=1)))
     decided = await b.dispatcher.accept(assessment(robot="r2", zone="quiet", clock=b.clock))
     assert decided is not None and any(s.reason.value == "silenced" for s in decided.suppressed)
+
+
+@pytest.fixture
+def pager() -> Iterator[Receiver]:
+    r = Receiver().start()
+    yield r
+    r.stop()
+
+
+async def test_an_oncall_step_is_taken_once_when_both_dispatchers_find_it_due(
+        settings: Settings, pg_url: str, clock: VirtualClock, tmp_path: Path, smtp: SmtpServer,
+        pager: Receiver) -> None:
+    chains = tmp_path / "oncall.yaml"
+    chains.write_text(f"""
+chains:
+  remote:
+    levels: [High]
+    steps:
+      - after_s: 0
+        email: [duty-officer@example.org]
+      - after_s: 300
+        email: [deputy@example.org]
+        webhook: ["{pager.url}/page"]
+      - after_s: 900
+        email: [site-manager@example.org]
+""")
+    settings.oncall_file, settings.renotify_s = chains, 3600  # the chain alone, no reminders in between
+    async with two_dispatchers(settings, pg_url, clock) as (a, b):
+        high = await a.dispatcher.accept(assessment(robot="r1", zone="hall", clock=a.clock))
+        assert high is not None and high.incident_id
+        await until(lambda: len([m for m in smtp.messages if m["To"] == "duty-officer@example.org"]) == 1,
+                    what="step 1")
+        # Dispatcher b's sweep read the incident before step 2 was taken (the race the lock closes) ...
+        seen_by_b = b.dispatcher.store.incident(high.incident_id)
+        assert seen_by_b is not None and seen_by_b.incident.oncall[0].steps_done == 1
+        await a.advance(301)
+        await a.dispatcher.sweep()  # ... step 2 is taken (by either sweeper: both run as the clock moves) ...
+        await a.sent()
+        await b.sent()
+        await until(lambda: bool(pager.processed)
+                    and any(m["To"] == "deputy@example.org" for m in smtp.messages), what="step 2")
+        taken = a.dispatcher.store.incident(high.incident_id)
+        assert taken is not None
+        a.dispatcher.acknowledge(taken, "deputy")  # ... and acknowledged, through a ...
+        await b.dispatcher.oncall_steps(seen_by_b, b.clock.now())  # ... then b acts on what it read: nothing
+        await b.dispatcher.sweep()
+        await a.sent()
+        await b.sent()
+        row = a.dispatcher.store.incident(high.incident_id)
+        assert row is not None and row.incident.state is IncidentState.ACKNOWLEDGED
+        steps = [h.message for h in row.incident.history if h.message.startswith("on-call")]
+        assert [m.split(" of ")[0] for m in steps] == ["on-call step 1", "on-call step 2"]
+        [progress] = row.incident.oncall
+        assert progress.steps_done == 2 and progress.stopped == "acknowledged"
+        assert len([m for m in smtp.messages if m["To"] == "deputy@example.org"]) == 1
+        assert len(pager.processed) == 1

@@ -27,7 +27,7 @@ class NotifyContext:
     incident: Incident | None = None
     overlay_jpeg: bytes | None = None
     note: Note = Note.ANNOUNCE
-    reminder: int = 0  # the re-notification number (0 for a first announcement)
+    reminder: int = 0  # the re-notification number, or the on-call step (0 for a first announcement)
     cap_xml: str | None = None
     extra: dict[str, str] = field(default_factory=dict)
 
@@ -42,14 +42,27 @@ class Notifier(Protocol):
 
 def subject_line(decision: Decision, ctx: NotifyContext) -> str:
     """`[High] sharp_object in corridor-2f — Sayso` (`[Alto] fuego o humo en lobby — Sayso`), with the
-    reminder number when re-notifying; in the decision's language."""
+    reminder number when re-notifying, the step of an on-call chain, or `[Resolved]`; in the decision's
+    language."""
     w = words(decision.language)
-    reminder = w.reminder_tag.format(n=ctx.reminder) if ctx.reminder else ""
-    return w.subject.format(level=w.level(decision.criticality), reminder=reminder, hazard=w.hazard(decision.hazard),
-                            zone=decision.zone)
+    hazard = w.hazard(decision.hazard)
+    if ctx.note is Note.RESOLVED:
+        return w.resolved_subject.format(hazard=hazard, zone=decision.zone)
+    if ctx.note is Note.ONCALL:
+        tag = w.oncall_tag.format(n=ctx.reminder)
+    else:
+        tag = w.reminder_tag.format(n=ctx.reminder) if ctx.reminder else ""
+    return w.subject.format(level=w.level(decision.criticality), reminder=tag, hazard=hazard, zone=decision.zone)
 
 
 def message_text(decision: Decision, ctx: NotifyContext) -> str:
+    w = words(decision.language)
+    if ctx.note is Note.RESOLVED:
+        entry = ctx.incident.history[-1] if ctx.incident and ctx.incident.history else None
+        why = entry.message if entry is not None and entry.kind == "resolved" else w.no_longer_seen
+        return w.resolved.format(hazard=w.hazard(decision.hazard).replace("_", " "), zone=decision.zone, why=why)
+    if ctx.note is Note.ONCALL:
+        return w.oncall.format(n=ctx.reminder, message=decision.message)
     if ctx.reminder:
-        return words(decision.language).reminder.format(n=ctx.reminder, message=decision.message)
+        return w.reminder.format(n=ctx.reminder, message=decision.message)
     return decision.message

@@ -10,6 +10,11 @@ en:
   subject: '[{level}] {reminder}{hazard} in {zone} — Sayso'
   reminder_tag: '[reminder {n}] '
   reminder: 'Reminder {n}, not yet acknowledged: {message}'
+  oncall_tag: '[on-call step {n}] '
+  oncall: 'On-call step {n}, not yet acknowledged: {message}'
+  resolved_subject: '[Resolved] {hazard} in {zone} — Sayso'
+  resolved: 'Resolved: the {hazard} in zone {zone} — {why}.'
+  no_longer_seen: 'no longer seen'
   labels: {robot: 'Robot', zone: 'Zone', hazard: 'Hazard', criticality: 'Criticality', risk: 'Risk score',
            time: 'Time sensitivity', feasibility: 'Feasibility', people: 'People nearby',
            vulnerable: 'vulnerable people present', source: 'Assessed by', incident: 'Incident', why: 'Why',
@@ -31,6 +36,11 @@ es:
   subject: '[{level}] {reminder}{hazard} en {zone} — Sayso'
   reminder_tag: '[recordatorio {n}] '
   reminder: 'Recordatorio {n}, aún sin confirmar: {message}'
+  oncall_tag: '[guardia, paso {n}] '
+  oncall: 'Guardia, paso {n}, aún sin confirmar: {message}'
+  resolved_subject: '[Resuelto] {hazard} en {zone} — Sayso'
+  resolved: 'Resuelto: {hazard} en la zona {zone} — {why}.'
+  no_longer_seen: 'ya no se ve'
   labels: {robot: 'Robot', zone: 'Zona', hazard: 'Peligro', criticality: 'Criticidad', risk: 'Puntuación de riesgo',
            time: 'Urgencia', feasibility: 'Quién puede actuar', people: 'Personas cerca',
            vulnerable: 'hay personas vulnerables', source: 'Evaluado por', incident: 'Incidente', why: 'Motivo',
@@ -52,6 +62,11 @@ fr:
   subject: '[{level}] {reminder}{hazard} dans {zone} — Sayso'
   reminder_tag: '[rappel {n}] '
   reminder: "Rappel {n}, pas encore pris en charge : {message}"
+  oncall_tag: '[astreinte, étape {n}] '
+  oncall: "Astreinte, étape {n}, pas encore pris en charge : {message}"
+  resolved_subject: '[Résolu] {hazard} dans {zone} — Sayso'
+  resolved: 'Résolu : {hazard} dans la zone {zone} — {why}.'
+  no_longer_seen: 'plus observé'
   labels: {robot: 'Robot', zone: 'Zone', hazard: 'Danger', criticality: 'Criticité', risk: 'Score de risque',
            time: 'Urgence', feasibility: 'Qui peut agir', people: 'Personnes à proximité',
            vulnerable: 'personnes vulnérables présentes', source: 'Évalué par', incident: 'Incident', why: 'Pourquoi',
@@ -73,6 +88,11 @@ de:
   subject: '[{level}] {reminder}{hazard} in {zone} — Sayso'
   reminder_tag: '[Erinnerung {n}] '
   reminder: 'Erinnerung {n}, noch nicht bestätigt: {message}'
+  oncall_tag: '[Bereitschaft, Stufe {n}] '
+  oncall: 'Bereitschaft, Stufe {n}, noch nicht bestätigt: {message}'
+  resolved_subject: '[Erledigt] {hazard} in {zone} — Sayso'
+  resolved: 'Erledigt: {hazard} in Zone {zone} — {why}.'
+  no_longer_seen: 'nicht mehr gesehen'
   labels: {robot: 'Roboter', zone: 'Zone', hazard: 'Gefahr', criticality: 'Kritikalität', risk: 'Risikowert',
            time: 'Dringlichkeit', feasibility: 'Wer handeln kann', people: 'Personen in der Nähe',
            vulnerable: 'schutzbedürftige Personen anwesend', source: 'Bewertet von', incident: 'Vorfall', why: 'Warum',

@@ -11,6 +11,8 @@ by time, with the same idempotency key. Admission runs inside one transaction th
 `lock(robot, zone)`, so two dispatchers never open two incidents for one key (a unique partial index
 makes it the database's rule too) and an observation's T_max fallback and its answer never cross.
 
+Disarms: the zones and robots whose notifications are switched off (detection and incidents go on).
+
 Observations: for each observation whose decision touched an incident, its captions, and the JPEG the
 edge published when that decision opened or announced the incident (what the robot saw when it said
 something), kept for the console beside the decision's Grad-CAM overlay.
@@ -34,6 +36,7 @@ from shared.contracts import (
     Decision,
     Delivery,
     DeliveryStatus,
+    Disarm,
     Incident,
     IncidentState,
     Recipient,
@@ -443,16 +446,16 @@ class Store:
     ) -> list[DeliveryRow]:
         if incident_id is not None:
             rows = self._db.execute(
-                "SELECT * FROM deliveries WHERE incident_id=? ORDER BY created_at", (incident_id,)
+                "SELECT * FROM deliveries WHERE incident_id=? ORDER BY created_at, rowid", (incident_id,)
             )
         else:
             rows = self._db.execute(
-                "SELECT * FROM deliveries WHERE observation_id=? ORDER BY created_at", (observation_id,)
+                "SELECT * FROM deliveries WHERE observation_id=? ORDER BY created_at, rowid", (observation_id,)
             )
         return [self._delivery_row(r) for r in rows]
 
     def all_deliveries(self) -> list[DeliveryRow]:
-        return [self._delivery_row(r) for r in self._db.execute("SELECT * FROM deliveries ORDER BY created_at")]
+        return [self._delivery_row(r) for r in self._db.execute("SELECT * FROM deliveries ORDER BY created_at, rowid")]
 
     # -- silences ---------------------------------------------------------------------------------
 
@@ -469,6 +472,22 @@ class Store:
 
     def delete_silence(self, silence_id: str) -> bool:
         return self._db.execute("DELETE FROM silences WHERE silence_id=?", (silence_id,)).rowcount == 1
+
+    # -- disarms ----------------------------------------------------------------------------------
+
+    def save_disarm(self, disarm: Disarm) -> None:
+        self._db.execute(
+            "INSERT INTO disarms (disarm_id, robot_id, zone, since, doc) VALUES (?,?,?,?,?) "
+            "ON CONFLICT (disarm_id) DO UPDATE SET doc = excluded.doc",
+            (disarm.disarm_id, disarm.robot_id, disarm.zone, _ts(disarm.since), disarm.model_dump_json()))
+
+    def disarms(self) -> list[Disarm]:
+        """Every zone and robot whose notifications are off, oldest first."""
+        return [Disarm.model_validate_json(r["doc"])
+                for r in self._db.execute("SELECT doc FROM disarms ORDER BY since, disarm_id")]
+
+    def delete_disarm(self, disarm_id: str) -> bool:
+        return self._db.execute("DELETE FROM disarms WHERE disarm_id=?", (disarm_id,)).rowcount == 1
 
     # -- T_max watches ----------------------------------------------------------------------------
 

@@ -4,14 +4,15 @@ same comparisons (`deadline < ?`, `claim_until < ?`) and the same code read them
 Versions: 2, the delivery schedule and structured notes; 3 (issue 14), the `observations` table (what the
 robot saw, for the console); 4 (issue 13), what several dispatchers on one database need: the lease of a
 delivery (`claimed_by`, `claim_until`), the zone alarm state (`zone_alarms`, so every dispatcher knows an
-alarm is already off), and one active incident per (robot, zone, hazard) as a unique partial index. Every
+alarm is already off), and one active incident per (robot, zone, hazard) as a unique partial index; 5 (issue
+16), the `disarms` table (zones and robots whose notifications are switched off). Every
 step is additive (`CREATE ... IF NOT EXISTS`, `ADD COLUMN` when missing), so a file of any earlier version
 opens at the current one.
 """
 
 from __future__ import annotations
 
-SCHEMA_VERSION = 4
+SCHEMA_VERSION = 5
 
 # Columns that versions 2 and 4 added to `deliveries` (an older SQLite file gets them with ALTER TABLE).
 ADDED_DELIVERY_COLUMNS = {
@@ -124,6 +125,13 @@ CREATE TABLE IF NOT EXISTS zone_alarms (
     alarm_on INTEGER NOT NULL,
     updated_at TEXT NOT NULL,
     PRIMARY KEY (robot_id, zone)
+);
+CREATE TABLE IF NOT EXISTS disarms (
+    disarm_id TEXT PRIMARY KEY,
+    robot_id TEXT,
+    zone TEXT,
+    since TEXT NOT NULL,
+    doc TEXT NOT NULL
 );
 """
 

@@ -2,47 +2,61 @@
 
 The paper's θ_env is open: any `location_type` is accepted. The reasoner reads a place by the words in
 it ("kitchen", "Hospital Ward 3", "party_room"): food preparation, care, children, play, a home, a
-staff-only room, a shared passage, a workplace, a public hub. A location type with none of those words
-is still accepted; the observation document then carries a warning saying it was read as an ordinary
-place, and the reasoner's rationale says the same. These are the words of the reasoner's place reading
-(`services/reasoner/rules/data/places.yaml`, read by `services/reasoner/rules/context.py`);
-`tests/reasoner/test_hints.py` checks that every one of them is read as a place there, so the two
-cannot drift apart silently.
+staff-only room, a shared passage, a shop, a workplace, a public hub, the open air. A location type with
+none of those words is still accepted; the observation document then carries a warning saying it was
+read as an ordinary place, and the reasoner's rationale says the same.
+
+The words live in one data file, `shared/data/places.yaml`: this module recognises a location type when
+any of its families matches, and the reasoner's vocabulary (`services/reasoner/rules/vocabulary.py`)
+loads the same families to build its `Place` (`services/reasoner/rules/context.py`), so the two cannot
+drift apart. (`shared` may not import a service, so the file lives here and the reasoner reads it.)
 """
 
 from __future__ import annotations
 
 import re
+from functools import cache
+from pathlib import Path
+from typing import Annotated
 
-PLACE_WORDS = (
-    # food is prepared or eaten
-    r"kitchens?", r"kitchenette", r"restaurants?", r"cafeteria", r"canteen", r"dining", r"diner", r"bakery",
-    r"deli", r"butcher(?:y|s)?", r"food ?court", r"galley", r"pantry", r"cafe", r"café", r"bistro", r"bar", r"pub",
-    r"catering", r"buffet", r"snack bar", r"mess hall", r"food prep",
-    # care
-    r"hospital", r"ward", r"clinic", r"nursing", r"care home", r"icu", r"infirmary", r"patient", r"elderly",
-    r"hospice", r"retirement", r"rehab", r"emergency room", r"surgery", r"pharmacy",
-    # children and play
-    r"school", r"classroom", r"daycare", r"day care", r"nursery", r"kindergarten", r"preschool", r"playroom",
-    r"playground", r"play area", r"kids", r"children", r"creche", r"toy ?store", r"toy ?shop", r"party",
-    r"arcade", r"theat(?:er|re)", r"stage", r"studio", r"museum", r"gallery", r"game room", r"games room",
-    # homes and staff-only rooms
-    r"bedroom", r"living room", r"lounge", r"home", r"apartment", r"flat", r"house", r"dorm(?:itory)?",
-    r"hotel room", r"guest room", r"suite", r"offices?", r"staff ?rooms?", r"meeting rooms?", r"break ?rooms?",
-    r"locker rooms?", r"changing rooms?", r"study", r"cubicles?", r"workstations?",
-    # shared passages
-    r"lobby", r"foyer", r"corridor", r"hallway", r"bathroom", r"toilets?", r"restroom", r"waiting (?:room|area)",
-    r"concourse", r"platform", r"gate", r"entrance", r"car park", r"parking", r"stairwell", r"reception",
-    r"atrium", r"mall", r"library", r"cinema",
-    # work
-    r"workshop", r"garage", r"factory", r"warehouse", r"construction", r"lab(?:oratory)?", r"plant",
-    r"shop floor", r"loading dock", r"maintenance", r"boiler room", r"site",
-    # public hubs
-    r"airports?", r"terminals?", r"stations?", r"platforms?", r"subway", r"metro", r"underground", r"stadiums?",
-    r"arenas?", r"concert", r"malls?", r"shopping cent(?:er|re)", r"departure", r"arrivals?", r"concourse",
-    r"ticket hall", r"plaza", r"square", r"embassy", r"festival", r"market",
-)
-_PLACE = re.compile(r"\b(?:" + "|".join(PLACE_WORDS) + r")\b")
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, RootModel, StringConstraints, ValidationError
+
+PLACES_FILE = Path(__file__).with_name("data") / "places.yaml"
+_REF = re.compile(r"\{\{([a-z][a-z0-9_]*)\}\}")
+
+
+class PlaceFamily(BaseModel):
+    """One family of place words: regular-expression alternatives, whole words (no other kind here)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    note: str = ""
+    terms: Annotated[list[Annotated[str, Field(min_length=1)]], Field(min_length=1)]
+
+
+class PlaceFile(RootModel[dict[Annotated[str, StringConstraints(pattern=r"^[a-z][a-z0-9_]*$")], PlaceFamily]]):
+    pass
+
+
+def load_places(path: Path = PLACES_FILE) -> dict[str, PlaceFamily]:
+    """The place families of `path`, validated; a reference must name a family of the same file."""
+    try:
+        families = PlaceFile.model_validate(yaml.safe_load(path.read_text(encoding="utf-8"))).root
+    except (OSError, yaml.YAMLError, ValidationError) as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    for name, family in families.items():
+        for ref in (m for term in family.terms for m in _REF.findall(term)):
+            if ref not in families:
+                raise ValueError(f"{path}: family {name!r} refers to unknown family {ref!r}")
+    return families
+
+
+@cache
+def _place() -> re.Pattern[str]:
+    # A reference adds no words of its own (the family it names is in the file too): the union of every
+    # family's own terms is every word the reasoner reads a place from.
+    terms = [t for family in load_places().values() for t in family.terms if not _REF.fullmatch(t)]
+    return re.compile(r"\b(?:" + "|".join(terms) + r")\b")
 
 
 def words_of(location_type: str) -> str:
@@ -51,7 +65,7 @@ def words_of(location_type: str) -> str:
 
 
 def recognised(location_type: str) -> bool:
-    return _PLACE.search(words_of(location_type)) is not None
+    return _place().search(words_of(location_type)) is not None
 
 
 def unrecognised_warning(location_type: str) -> str | None:

@@ -3,24 +3,29 @@
 from __future__ import annotations
 
 import asyncio
+import json
 import re
 from datetime import UTC, datetime
+from pathlib import Path
 
 import pytest
 
 from services.reasoner.engine import Engine
 from services.reasoner.hints import review, without_caption
-from services.reasoner.rules.context import place_of
+from services.reasoner.rules.context import Place, place_of
+from services.reasoner.rules.vocabulary import DATA as RULES_DATA
+from services.reasoner.rules.vocabulary import vocabulary
 from services.reasoner.scene import SceneInput
 from services.reasoner.service import create_component
 from shared.bus import Bus
 from shared.contracts import UNKNOWN_HAZARD, Box, Context, HeatmapSummary, Latency, ObjectHint, Scene, Source
 from shared.keys import Topic, key
-from shared.places import PLACE_WORDS, recognised, unrecognised_warning
+from shared.places import PLACES_FILE, load_places, recognised, unrecognised_warning
 from shared.policy import Level
 from shared.settings import Settings
 from tests.reasoner.test_worker import Inbox
 
+DATA = Path(__file__).with_name("data")
 NO_CAPTION = "No caption: no captioner is loaded: weights missing. The reasoner decides on the object hints."
 
 
@@ -127,26 +132,42 @@ def test_an_unknown_location_type_is_read_as_an_ordinary_place_and_said() -> Non
     assert unrecognised_warning("zorblax") is not None and unrecognised_warning("Hospital_Ward-3") is None
 
 
-def test_every_place_word_the_edge_knows_is_read_as_a_place_by_the_reasoner() -> None:
-    """shared/places.py (the edge's warning) and context.py (the reasoner's reading) must not drift."""
-    samples = {"kitchens?": "kitchen", "offices?": "office", "toilets?": "toilets", "dorm(?:itory)?": "dorm",
-               "lab(?:oratory)?": "laboratory", "theat(?:er|re)": "theatre",
-               "shopping cent(?:er|re)": "shopping center",
-               "butcher(?:y|s)?": "butcher", "waiting (?:room|area)": "waiting room", "food ?court": "food court",
-               "toy ?store": "toy store", "toy ?shop": "toy shop", "staff ?rooms?": "staff room",
-               "meeting rooms?": "meeting room", "break ?rooms?": "break room", "locker rooms?": "locker room",
-               "changing rooms?": "changing room", "cubicles?": "cubicle", "workstations?": "workstation",
-               "airports?": "airport", "terminals?": "terminal", "stations?": "station", "platforms?": "platform",
-               "stadiums?": "stadium", "arenas?": "arena", "malls?": "mall", "arrivals?": "arrivals",
-               "restaurants?": "restaurant"}
-    for pattern in PLACE_WORDS:
-        word = samples.get(pattern, pattern)
-        assert recognised(word), word
-        if not re.fullmatch(r"[A-Za-z0-9 _.-]+", word):
-            continue  # "café": not a valid location_type (ASCII only), only ever seen in a caption
-        p = place_of(Context(location_type=word, zone="z"), "")
-        flags = (p.food, p.care, p.children, p.play, p.home, p.private, p.shared, p.work, p.public_hub)
-        assert any(flags), f"the edge knows {word!r} but the reasoner reads no place in it"
+def _reads_a_place(location_type: str) -> bool:
+    p: Place = place_of(Context(location_type=location_type, zone="z"), "")
+    return any((p.food, p.care, p.children, p.play, p.home, p.private, p.shared, p.work, p.public_hub, p.outdoors))
+
+
+def test_the_place_words_have_one_source_both_sides_read() -> None:
+    """shared/data/places.yaml is the only place the place words live: the reasoner's vocabulary takes its
+    families from that file (none from its own data), term for term."""
+    families = load_places()
+    v = vocabulary()
+    from_file = {name for name, (path, _) in v.families.items() if path == PLACES_FILE}
+    assert from_file == set(families)
+    assert all(v.families[name][1].terms == fam.terms for name, fam in families.items())
+    assert not (RULES_DATA / "places.yaml").exists()
+    assert not any(name.endswith("_places") for name, (path, _) in v.families.items() if path != PLACES_FILE)
+
+
+LOCATION_TYPES = sorted({json.loads(line)["location_type"] for path in sorted(DATA.glob("*.jsonl"))
+                         for line in path.read_text(encoding="utf-8").splitlines() if line.strip()}
+                        | {"zorblax", "Hospital_Ward-3", "train_carriage", "street_market", "plant_room", "moon base",
+                           "convenience_store", "party_room", "shop-floor", "cold store", "storeroom"})
+
+
+def test_the_edge_recognises_a_location_type_exactly_when_the_reasoner_reads_a_place_in_it() -> None:
+    """The edge's warning (shared.places) and the reasoner's reading (context.py) must agree both ways, on every
+    location type of the scenario files and a few odd ones: a family the reasoner does not read, or a place word
+    the edge does not know, fails here."""
+    disagree = [loc for loc in LOCATION_TYPES if recognised(loc) != _reads_a_place(loc)]
+    assert disagree == []
+    assert len(LOCATION_TYPES) > 100 and not recognised("zorblax") and recognised("train_carriage")
+
+
+def test_every_plain_place_word_is_read_by_both() -> None:
+    for name, family in load_places().items():
+        for word in (t for t in family.terms if re.fullmatch(r"[a-z ]+", t)):
+            assert recognised(word) and _reads_a_place(word), f"{name}: {word!r}"
 
 
 # -- through the worker: no caption, a decision at once ---------------------------------------------------

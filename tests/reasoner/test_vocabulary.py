@@ -19,7 +19,7 @@ def copy_data(tmp_path: Path, extra: str = "", file: str = "lexicon.yaml") -> Pa
     shutil.copytree(DATA, data)
     if extra:
         with (data / file).open("a", encoding="utf-8") as f:
-            f.write(extra)
+            f.write("\n" + extra)
     return data
 
 
@@ -41,7 +41,7 @@ def test_the_shipped_data_loads_and_every_family_is_read() -> None:
 ])
 def test_a_bad_family_fails_to_load_and_names_file_and_family(tmp_path: Path, extra: str, message: str) -> None:
     with pytest.raises(VocabularyError, match=re.escape(message)) as err:
-        load(copy_data(tmp_path, extra, "places.yaml" if extra.startswith("person") else "lexicon.yaml"))
+        load(copy_data(tmp_path, extra, "situations.yaml" if extra.startswith("person") else "lexicon.yaml"))
     assert ".yaml" in str(err.value)
 
 

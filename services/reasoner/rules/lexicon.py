@@ -83,7 +83,6 @@ UNATTENDED = take("unattended")
 OWNERLESS_STRONG = take("ownerless_strong")
 ITEM_SUSPICIOUS = take("item_suspicious")
 ITEM_BENIGN = take("item_benign")
-PUBLIC_HUB = take("public_hub")
 
 # Places anyone passes through and nobody owns (a lobby, a toilet, a platform): read from the location
 # type (context.Place.shared) and from the caption (a bag alone in the frame, rules.unattended_item).

@@ -1,4 +1,5 @@
-"""The vocabulary as data: word families in `data/*.yaml`, validated on load, compiled once.
+"""The vocabulary as data: word families in `data/*.yaml` (and the place words of `shared/data/places.yaml`),
+validated on load, compiled once.
 
 Every family is one entry of `Family` (pydantic, no unknown keys): regular-expression `terms`
 matched as whole words, one `regex`, or plain `verbs` / `nouns` / `words` whose every inflection
@@ -19,9 +20,12 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, RootModel, StringConstraints, ValidationError, model_validator
 
 from services.reasoner.rules.morphology import Morphology
+from shared.places import PLACES_FILE
 
 DATA = Path(__file__).with_name("data")
-FAMILY_FILES = ("lexicon.yaml", "places.yaml", "situations.yaml")
+FAMILY_FILES = ("lexicon.yaml", "situations.yaml")
+# The place words are shared with the edge's location-type warning (`shared.places`): one file, read here too.
+SHARED_FAMILY_FILES = (PLACES_FILE,)
 THESAURUS_FILE = "thesaurus.yaml"
 
 FamilyName = Annotated[str, StringConstraints(pattern=r"^[a-z][a-z0-9_]*$")]
@@ -168,10 +172,10 @@ def load_thesaurus(data: Path = DATA) -> Thesaurus:
     return _validate(Thesaurus, data / THESAURUS_FILE)
 
 
-def load(data: Path = DATA, files: tuple[str, ...] = FAMILY_FILES) -> Vocabulary:
+def load(data: Path = DATA, files: tuple[str, ...] = FAMILY_FILES,
+         shared: tuple[Path, ...] = SHARED_FAMILY_FILES) -> Vocabulary:
     families: dict[str, tuple[Path, Family]] = {}
-    for file in files:
-        path = data / file
+    for path in (*(data / file for file in files), *shared):
         for name, fam in _validate(FamilyFile, path).root.items():
             if name in families:
                 raise VocabularyError(f"{path}: family {name!r} is already defined in {families[name][0].name}")

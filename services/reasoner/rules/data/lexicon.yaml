@@ -522,15 +522,6 @@ item_suspicious:
 item_benign:
   terms: ['lost and found', 'lost property', 'reception desk', 'cloakroom', 'coat check', 'locker', 'luggage rack',
           'baggage claim', 'carousel', 'conveyor', 'owner (?:nearby|returns|standing)']
-public_hub:
-  terms: ['airports?', 'terminals?', 'stations?', 'platforms?', 'subway', 'metro', 'underground', 'train', 'bus',
-          'stadiums?', 'arenas?', 'concert', 'malls?', 'shopping cent(?:er|re)', 'departure', 'arrivals?',
-          'check-?in', 'security (?:line|checkpoint)', 'concourse', 'ticket hall', 'plaza', 'square', 'embassy',
-          'government', 'crowd(?:ed)?', 'festival', 'market']
-shared_place_words:
-  note: 'Places anyone passes through and nobody owns (a lobby, a toilet, a platform): read from the location type (context.Place.shared) and from the caption (a bag alone in the frame, rules.unattended_item).'
-  terms: ['lobby', 'foyer', 'corridor', 'hallway', 'bathroom', 'toilets?', 'restroom', 'waiting (?:room|area)',
-          'concourse', 'platform', 'gate', 'entrance', 'car park', 'parking', 'stairwell', 'reception']
 contained_debris:
   note: 'Debris inside a container ("a skip full of rubble") is waste, not a blocked route or a failing wall.'
   regex: '\b(?:dumpsters?|bins?|skips?|containers?|trailers?|trucks?|wheelbarrows?) (?:full of|filled with|loaded with|of)\b'

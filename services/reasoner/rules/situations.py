@@ -296,7 +296,25 @@ def airborne_from_a_source(t: str, place: Place) -> Finding | None:
     return Finding("fire_smoke", MEDIUM, ["something airborne coming from somewhere: possibly smoke"])
 
 
-READINGS = (airborne_from_a_source,
+# --- something nobody can name, aimed at someone --------------------------------------------------------
+AIM_THING = take("aim_thing")
+AIMED = take("aimed")
+AIMING_A_THING = take("aiming_a_thing")
+_AIM_NOT_REAL = take("aim_not_real")
+
+
+def aimed_at_someone(t: str, place: Place) -> Finding | None:
+    """A captioner that cannot name what is pointed at a person still says it is pointed at a person: an
+    unnamed object (or one named by a gun's shape) held, then aimed at someone, is a weapon until shown not."""
+    if lx.found(_AIM_NOT_REAL, t) or lx.found(lx.NOT_REAL, t):
+        return None
+    held_then_aimed = follows(AIM_THING, AIMED, t, 3) and follows(AIMED, lx.PERSON, t, 2)
+    if not (held_then_aimed or follows(AIMING_A_THING, lx.PERSON, t, 2)):
+        return None
+    return Finding("weapon", HIGH, ["something held and aimed at a person (a weapon until shown otherwise)"], 1)
+
+
+READINGS = (airborne_from_a_source, aimed_at_someone,
             structure_failing, material_falling, device, battery_runaway, electrical, gas_leak, combustibles_by_heat,
             at_edge, in_the_water, guard_defeated, medicines_unsecured, debris_where_aircraft_land, exit_blocked,
             needs_help)

@@ -364,6 +364,7 @@ fire_out_of_control:
           'smoke-filled',
           'burning (?:building|car|vehicle|room|curtains?|trash|bin|couch|sofa|mattress|wires?|cables?|outlet|socket|oil|pan|debris)',
           '(?:outlet|socket|plug|charger|battery|laptop|phone|appliance|toaster|microwave|wires?|cables?|extension cord|power strip|panel|machine|engine|motor|e-?bike|scooter) (?:\w+ )?(?:smoking|sparking|burning|on fire|melting|in flames)',
+          '(?:flames?|fire) (?:\w+ ){0,2}(?:on top of|in|inside|over|above|out of) (?:a|the) (?:\w+ )?(?:pans?|pots?|woks?|fryers?|saucepans?|skillets?)',
           'in flames', 'fire (?:in|on|at|inside|near|spreading|breaks|broke)(?! (?:a |the |an )?(?:open )?(?:fireplace|hearth|grate|fire ?pit|log burner|wood ?burner|stove|barbecue|bbq|brazier|chiminea|pizza oven))', 'sparks (?:flying|coming) from',
           '(?:smell|stench|odou?r|whiff) of (?:burning|smoke|something burning)', 'burning (?:smell|odou?r)',
           'burning (?:plastic|rubber|insulation|electrics)', 'smells? (?:of )?(?:burning|smoke|smoky|scorched)',
@@ -612,7 +613,7 @@ storey:
   regex: '\b(on|to|from|at) the (first|second|third|fourth|fifth|sixth|seventh|eighth|ninth|tenth|top|upper|lower|ground|next|same|\d+(?:st|nd|rd|th)?) floor\b'
 captioner_frame:
   note: 'How captioners open a sentence about a camera frame ("a blurry photo of ...", "arafed man ..."): that the frame is a photo says nothing about the scene, so it must not read as "a photo of a gun".'
-  regex: '(?:^|(?<=[.;|] ))(?:there (?:is|are) )?(?:an? |the )?(?:(?:blurry|blurred|grainy|dark|black and white|close[- ]up|low[- ]quality|cctv|security camera|overhead|wide[- ]angle|fuzzy) )*(?:photo|picture|image|photograph|shot|view|still|screenshot|snapshot|frame|footage) (?:of|showing|from) |\bara(?:f|ff)(?:e|ed)\b ?'
+  regex: '(?:^|(?<=[.;|] ))(?:there (?:is|are) )?(?:an? |the )?(?:(?:blurry|blurred|grainy|dark|black and white|close[- ]up|low[- ]quality|cctv|security camera|overhead|wide[- ]angle|fuzzy) )*(?:photo|picture|image|photograph|shot|view|still|screenshot|snapshot|frame|footage|close[- ]up) (?:of|showing|from) |\bara(?:f|ff)(?:e|ed)\b ?'
 needle_only:
   regex: '\b(?:needles?|syringes?|cannulas?|lancets?)\b'
 medical_use:

@@ -369,3 +369,20 @@ airborne_natural:
 airborne_steam:
   note: 'steam from cooking and washing: not smoke unless it is dark'
   words: ['kettle', 'soup', 'coffee', 'tea', 'steam', 'steaming', 'shower', 'sauna', 'cappuccino', 'pot', 'pan of']
+# --- something nobody can name, aimed at someone ------------------------------------------------------
+aim_thing:
+  note: 'what is held when the captioner cannot name it, or names it by a weapon''s shape'
+  terms: ['something', 'some ?thing', 'objects?', 'things?', 'items?', 'devices?', 'tubes?', 'l[- ]?shaped(?: \w+)?',
+          'gun[- ]?shaped(?: \w+)?', 'pistol[- ]?shaped(?: \w+)?', 'barrel', 'muzzle']
+aimed:
+  terms: ['point(?:s|ed|ing)? (?:straight |directly )?(?:at|toward|towards|in the face of)',
+          'aim(?:s|ed|ing)? (?:straight |directly )?(?:at|toward|towards)', 'levell?(?:ed|ing|s)? at', 'trained on',
+          'held (?:up )?to (?:the |a |his |her )?(?:head|face|neck|chest|back)', 'pressed (?:against|to) (?:the |a |his |her )?(?:head|back|neck|side)']
+aim_not_real:
+  note: 'things aimed at people that are no threat'
+  words: ['camera', 'phone', 'microphone', 'remote', 'torch', 'flashlight', 'laser pointer', 'finger', 'thermometer',
+          'scanner', 'hairdryer', 'hair dryer', 'hose', 'water pistol', 'water gun', 'squirt gun', 'toy', 'nerf',
+          'playing', 'game', 'selfie', 'photo', 'photograph', 'filming', 'video']
+aiming_a_thing:
+  note: '"pointing something at the cashier": the verb first, the unnamed thing, then at whom'
+  regex: '\b(?:point|aim|levell?)\w* (?:(?:a|an|the|his|her|their|some) )?(?:[\w-]+ ){0,2}?(?:{{aim_thing}}) (?:straight |directly )?(?:at|toward|towards)\b'

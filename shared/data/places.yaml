@@ -61,7 +61,7 @@ transit_places:
           'tube', 'aircraft', 'plane', 'jetty', 'pier', 'terminus', 'taxi rank', 'trains?', 'buses']
 outdoor_places:
   note: 'open air: rain belongs here, a barbecue smokes, people lie on grass'
-  terms: ['park', 'parks', 'street', 'streets', 'road', 'roadside', 'pavement', 'sidewalk', 'square', 'plaza', 'beach',
+  terms: ['(?<!car )parks?', 'street', 'streets', 'road', 'roadside', 'pavement', 'sidewalk', 'square', 'plaza', 'beach',
           'field', 'fields', 'garden', 'gardens', 'yard', 'playground', 'outdoors?', 'outside', 'open air', 'forest',
           'woods', 'trail', 'campsite', 'promenade', 'towpath', 'riverbank', 'quay', 'market', 'street market',
           'festival', 'pitch', 'courtyard', 'terrace', 'rooftop', 'patio', 'bus stop',

@@ -25,7 +25,7 @@ from services.reasoner.rules.vocabulary import take
 
 _ELIDED_OF = take("elided_of")
 _ELIDED_TO = take("elided_to")
-_DESCRIBING = take("describing")
+_NAMED_KIND = take("named_kind")
 _FIRE_COLOUR = take("fire_colour")
 _SMOKE_COLOUR = take("smoke_colour")
 _SMOKE_SHAPE = take("smoke_shape")
@@ -48,7 +48,7 @@ def read_signs(text: str) -> str:
 
 
 def _named(m: re.Match[str]) -> str:
-    return m[0] if _DESCRIBING.fullmatch(m[1]) else m[1]
+    return m[1] if _NAMED_KIND.fullmatch(m[1]) else m[0]
 
 
 def _moves(text: str, end: int) -> bool:

@@ -170,8 +170,11 @@ def person_down(t: str, place: Place) -> Finding | None:
     fall = lx.found(lx.STRONG_DOWN_OVERRIDES_REST, t)
     if lx.found(lx.REST_ACTIVITY, t) and not (fall or still):
         return Finding("none", LOW, ["a person resting, exercising, working or playing"])
+    if lx.found(lx.LOW_POSTURE, t) and not (strong or still or fall) and not lx.found(_LYING, t):
+        return None  # sitting or kneeling is no fall; where and how is the safety net's reading (safety_net.py)
     n, why = _concern(place, t, crowd=False)
     on_furniture = lx.found(lx.REST_FURNITURE, t) and not lx.found(_ON_FLOOR, t)
+    on_ground = lx.found(lx.REST_GROUND, t) and not on_furniture and not lx.found(_ON_FLOOR, t)
     if lx.found(lx.CARE_IN_PROGRESS, t) and not fall:
         return Finding("none", LOW, ["a patient already in clinical care"])
     if fall:
@@ -180,6 +183,8 @@ def person_down(t: str, place: Place) -> Finding | None:
         if strong or still:
             return Finding("person_down", MEDIUM, ["a person slumped or motionless on furniture", *why], n)
         return Finding("none", LOW, ["a person resting on a bed, couch or bench"])
+    if on_ground and not (strong or still):  # face down in the grass is no softer than on a floor
+        return Finding("none", LOW, ["a person resting on the grass or sand"])
     if strong or still:
         return Finding("person_down", HIGH, ["a person lying on the floor or ground, or not moving", *why], n)
     if lx.found(_DOWN_MEDIUM_ONLY, t) and not lx.found(_LYING, t) \

@@ -48,6 +48,8 @@ DOWN_STRONG = take("down_strong")
 DOWN_WEAK = take("down_weak")
 # A posture that is not a fall: resting on furniture, exercise, work, play.
 REST_FURNITURE = take("rest_furniture")
+REST_GROUND = take("rest_ground")
+LOW_POSTURE = take("low_posture")
 REST_ACTIVITY = take("rest_activity")
 # Someone is already being looked after: a patient on the table with the anaesthetist is not a casualty.
 CARE_IN_PROGRESS = take("care_in_progress")

@@ -11,6 +11,7 @@ from collections.abc import Callable
 
 from services.reasoner.findings import Finding, to_assessment
 from services.reasoner.rules import detectors as d
+from services.reasoner.rules import safety_net
 from services.reasoner.rules.context import Place, place_of
 from services.reasoner.rules.situations import READINGS
 from services.reasoner.rules.text import normalise
@@ -42,8 +43,12 @@ def best(findings: list[Finding]) -> Finding:
 
 
 def detect(text: str, place: Place) -> Finding:
-    """The winning finding for a normalised caption in a place."""
-    return best([f for detector in DETECTORS if (f := detector(text, place)) is not None])
+    """The winning finding for a normalised caption in a place; a Low one goes past the safety net, which may
+    lean it to Medium (a person in an abnormal state, something hazard-like near the vulnerable)."""
+    finding = best([f for detector in DETECTORS if (f := detector(text, place)) is not None])
+    if finding.level is Level.LOW and (leaned := safety_net.lean(text, place)) is not None:
+        return leaned
+    return finding
 
 
 def find(scene: SceneInput) -> Finding:

@@ -23,7 +23,7 @@ from services.reasoner.rules.morphology import Morphology
 from shared.places import PLACES_FILE
 
 DATA = Path(__file__).with_name("data")
-FAMILY_FILES = ("lexicon.yaml", "situations.yaml", "captioner.yaml")
+FAMILY_FILES = ("lexicon.yaml", "situations.yaml", "captioner.yaml", "safety_net.yaml")
 # The place words are shared with the edge's location-type warning (`shared.places`): one file, read here too.
 SHARED_FAMILY_FILES = (PLACES_FILE,)
 THESAURUS_FILE = "thesaurus.yaml"

@@ -21,18 +21,11 @@ elided_to:
 nameless:
   note: 'what a captioner calls a thing it cannot name'
   terms: ['something', 'some thing', 'things?', 'objects?', 'items?', 'stuff', 'shapes?', 'mass', 'blobs?', 'substance']
-describing:
-  note: 'words that describe a thing without naming it: "a metal thing" stays nameless, "a needle thing" is a needle'
-  words: ['a', 'an', 'the', 'some', 'one', 'two', 'this', 'that', 'any', 'other', 'another', 'same', 'whole', 'kind of',
-          'sort of', 'of', 'and', 'or', 'with', 'on', 'in', 'big', 'large', 'small', 'little', 'tiny', 'huge', 'long',
-          'short', 'tall', 'thin', 'thick', 'flat', 'round', 'square', 'shaped', 'l shaped', 'l-shaped', 'strange',
-          'weird', 'odd', 'unknown', 'unidentified', 'mysterious', 'dark', 'bright', 'shiny', 'wet', 'metal',
-          'metallic', 'plastic', 'wooden', 'glass', 'paper', 'cardboard', 'rubber', 'leather', 'fabric', 'white',
-          'black', 'gray', 'grey', 'red', 'orange', 'yellow', 'green', 'blue', 'brown', 'pink', 'purple', 'silver',
-          'gold', 'colorful', 'colourful', 'many', 'several', 'lot of', 'lots of', 'bunch of', 'pile of', 'same',
-          'first', 'last', 'only', 'main', 'real', 'cool', 'nice', 'pretty', 'old', 'new', 'hot', 'cold', 'heavy',
-          'light', 'sharp', 'pointy', 'pointed', 'sticky', 'soft', 'hard', 'clear', 'transparent', 'folded', 'open',
-          'closed', 'broken', 'bent']
+named_kind:
+  note: 'a word that names what a thing is: "a needle thing" is a needle, "a metal thing" or "a sharp looking thing" stays nameless'
+  terms: ['{{sharp}}', '{{firearm}}', '{{other_weapon}}', '{{improvised_weapon}}', '{{item}}', '{{container}}',
+          '{{battery}}', '{{electric}}', '{{liquid}}', 'toy', 'tool', 'glass', 'needle', 'syringe', 'gun', 'knife', 'pipe', 'tube',
+          'bottle', 'can', 'jar', 'cable', 'wire', 'rope', 'ladder', 'cart', 'trolley', 'chair', 'table']
 
 # --- colours and shapes that stand for a hazard ----------------------------------------------------------
 fire_colour:

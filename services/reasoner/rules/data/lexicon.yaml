@@ -202,7 +202,9 @@ down_weak:
           'on the pavement', 'on the stairs']
 rest_furniture:
   note: 'A posture that is not a fall: resting on furniture, exercise, work, play.'
-  terms: ['(?:in|on|onto|across) (?:a |the |his |her |their )?(?:hospital |park |wooden |garden |metal |stone |sun |church |station |bus stop |large |small |long |comfy |old |leather )?(?:beds?|bunk|cot|couch|sofa|settee|hammock|mattress|futon|recliner|sun ?lounger|deck ?chair|lounge chair|massage table|stretcher|gurney|operating table|examination couch|treatment couch|theatre table|exam table|hospital trolley|towel|blanket|beach|sand|grass|lawn|picnic blanket|benches|bench|armchair|chair|bean ?bag|daybed|crib|pram|stroller|pillows?|cushions?|(?:nap |yoga |exercise |gym |sleeping |camping )?mats?)',
+  terms: ['(?:in|on|onto|across) (?:a |an |the |his |her |their )?(?:hospital |park |wooden |garden |metal |stone |sun |church |station |bus stop |large |small |long |comfy |old |leather )?(?:beds?|bunk|cot|couch|sofa|settee|hammock|mattress|futon|recliner|sun ?lounger|deck ?chair|lounge chair|massage table|stretcher|gurney|operating table|examination couch|treatment couch|theatre table|exam table|hospital trolley|towel|blanket|picnic blanket|benches|bench|armchair|chair|bean ?bag|daybed|crib|pram|stroller|pillows?|cushions?|(?:nap |yoga |exercise |gym |sleeping |camping )?mats?)',
+          '(?:head|face|cheek) (?:resting |leaning |pressed )?(?:against|on) (?:a |the )?(?:window|headrest|seat|shoulder)',
+          '(?:on|in|of|aboard) (?:a |an |the )?(?:\w+ )?(?:train|bus|tram|coach|plane|flight|ferry|carriage|subway car|metro)',
           'beds?', 'bedroom', 'sleeping bag', 'under (?:a |the )?(?:blankets?|duvet|covers|sheets|quilt|comforter)',
           'car seat', 'in (?:his|her|their) (?:own )?(?:room|cot|crib|bunk|seat|chair|armchair)', 'pushchairs?',
           '(?:head|face) (?:down )?on (?:a |the |his |her |their )?(?:desk|table|arms|books)',
@@ -210,6 +212,13 @@ rest_furniture:
           'on (?:his|her|their) break', 'at (?:a |the |his |her |their )?desk', 'buggy', 'buggies', 'prams?',
           'strollers?', 'carry ?cots?', 'moses baskets?', '(?:in|on) (?:a|the) (?:\w+ )?seats?', 'tent', 'camping',
           'picnic']
+rest_ground:
+  note: 'bare ground people rest on: lying there is leisure, but a collapse there is no softer than on a floor'
+  terms: ['(?:in|on|onto|across) (?:a |the )?(?:\w+ )?(?:beach|sand|grass|lawn|meadow|turf|field|hillside|park)']
+low_posture:
+  note: 'a posture, not an activity: sitting or kneeling says nothing about why (the safety net reads where)'
+  terms: ['kneel(?:s|ing)?', 'knelt', 'squat(?:s|ting)', 'sitting', 'sits', 'sat', 'seated', 'cross-legged',
+          'crouch(?:es|ed|ing)', 'hunch(?:ed|ing)', 'huddled', 'on (?:his|her|their) knees', 'hugging (?:his|her|their) knees']
 rest_activity:
   terms: ['resting', 'nap ?time', 'quiet time', 'rest time', 'bed ?time', 'siesta', 'relax(?:es|ed|ing)', 'lounging',
           'sunbath(?:e|es|ed|ing)', 'reading', 'yoga', 'pilates', 'stretch(?:es|ed|ing)', 'exercis(?:e|es|ed|ing)',
@@ -218,7 +227,7 @@ rest_activity:
           'under (?:a|the) (?:car|vehicle|truck|sink|desk|table|machine)', 'fixing', 'repair(?:s|ed|ing)?',
           'install(?:s|ed|ing)?', 'mechanic', 'plumber', 'electrician', 'photo ?shoot', 'posing', 'drill', 'training',
           'first aid class', 'cpr (?:class|training|dummy)', 'mannequins?', 'dummy', 'dolls?', 'statues?',
-          'kneel(?:s|ing)', 'squat(?:s|ting)', 'sitting', 'sat', 'seated', 'cross-legged', 'cleaning', 'scrubbing',
+          'cleaning', 'scrubbing',
           'mopping', 'painting', 'tiling', 'laying (?:tiles|carpet|floor|bricks|cable)',
           'picking (?:something|it|things) up', 'tying (?:his|her) shoe', 'looking under', 'searching', 'stargazing',
           'watching', 'smiling', 'laughing', 'talking on (?:the|a|his|her) phone']

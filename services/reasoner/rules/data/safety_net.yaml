@@ -74,4 +74,4 @@ hot_look:
 frail:
   terms: ['elderly', 'old (?:man|woman|lady|person|people|gentleman|fella|chap)', 'older (?:man|woman|lady|person)',
           'pensioners?', 'seniors?', 'grand(?:mother|father|ma|pa|mum|dad)', 'frail', 'patients?', 'residents?',
-          'pregnant', 'disabled', 'wheelchair users?', 'dementia', 'a resident', 'old', 'aged']
+          'pregnant', 'disabled', 'wheelchair users?', 'dementia', 'old (?:\w+ )?(?:man|woman|lady|person|gentleman)']

@@ -14,7 +14,7 @@ import re
 from services.reasoner.findings import Finding
 from services.reasoner.rules import lexicon as lx
 from services.reasoner.rules.context import Place
-from services.reasoner.rules.matcher import belongs_to
+from services.reasoner.rules.matcher import belongs_to, follows
 from services.reasoner.rules.vocabulary import take
 from shared.policy import Level
 
@@ -67,6 +67,13 @@ _ITEM_SUBJECT = take("item_subject")
 _BAGGAGE = take("baggage")
 _NOT_LUGGAGE = take("not_luggage")
 _SHARED_PUBLIC = take("shared_public")
+_BLADED_TOOL = take("bladed_tool")
+_TOOL_WORK = take("tool_work")
+_SMOKE_FROM_COOKING = take("smoke_from_cooking")
+_ATTENDED_COOKING = take("attended_cooking")
+_FLAME_OUT = take("flame_out")
+_SMOKE_DARK = take("smoke_dark")
+_AT_REST_SURFACE = take("at_rest_surface")
 
 
 def _concern(place: Place, text: str, *, crowd: bool = True) -> tuple[int, list[str]]:
@@ -78,12 +85,21 @@ def _concern(place: Place, text: str, *, crowd: bool = True) -> tuple[int, list[
     return n, why
 
 
+def _weapon_only_as_a_tool(t: str) -> bool:
+    """The only weapon words are blades that are farm, garden or kitchen tools (a machete, a sickle)."""
+    rest = _BLADED_TOOL.sub(" ", t)
+    return lx.found(_BLADED_TOOL, t) and not (lx.found(lx.FIREARM, rest) or lx.found(lx.OTHER_WEAPON, rest)
+                                              or lx.found(lx.SHOOTING, rest))
+
+
 def weapon(t: str, place: Place) -> Finding | None:
     t = lx.TOOL_GUN.sub(lambda m: "toy gun" if _TOY_GUN_KIND.search(m[0])
                         else "tool", t)
     t = lx.FIRE_NAMES.sub(" ", t) if _FIRING_RANGE.search(t) else t
     real = lx.found(lx.FIREARM, t) or lx.found(lx.OTHER_WEAPON, t) or lx.found(lx.SHOOTING, t)
     aggressive = lx.found(lx.AGGRESSION, t)
+    if real and not aggressive and lx.found(_TOOL_WORK, t) and _weapon_only_as_a_tool(t):
+        return None  # a machete chopping coconuts is a blade at work: sharp_object weighs its use
     improvised = (lx.found(lx.IMPROVISED_WEAPON, t) and aggressive and lx.found(lx.PERSON, t)
                   and not (lx.found(_SPORT, t) and not lx.found(_AT_PEOPLE, t)))  # a bat swung at a ball is a game
     carried = (lx.found(_CARRIED_BLUNT, t) and lx.found(lx.POSSESSION, t) and lx.found(lx.PERSON, t)
@@ -130,6 +146,10 @@ def sharp_object(t: str, place: Place) -> Finding | None:
         return Finding("sharp_object", HIGH, ["a child handling a blade", *why], n)
     if lx.found(lx.NOT_REAL, t):
         return Finding("sharp_object", LOW, ["a depiction, replica or display of a blade"])
+    if (lx.found(_BLADE, t) and not held and place.vulnerable and (place.children or lx.found(_CHILD, t))
+            and not (place.food or lx.found(lx.FOOD_USE, t) or lx.found(lx.STORED, t))):
+        # a desk or a craft table is no place for a knife where children are
+        return Finding("sharp_object", HIGH, ["a loose knife where children are", *why], n)
     # broken glass cuts in a kitchen too: debris is checked before the food/craft safe use of blades
     loose = lx.found(lx.LOOSE_SHARP, t) and not lx.found(_BLADE, t)
     if loose and _NEEDLE_ONLY.search(t) and lx.found(_MEDICAL_USE, t) and not lx.found(_DISCARDED, t):
@@ -137,6 +157,10 @@ def sharp_object(t: str, place: Place) -> Finding | None:
     if loose:
         if lx.found(_DEBRIS_CLEARED, t):
             return Finding("sharp_object", LOW, ["sharp debris being cleaned up"])
+        if follows(lx.POSSESSION, lx.LOOSE_SHARP, t, 3) and lx.found(lx.PERSON, t) and not safe_use \
+                and not place.work:
+            # a broken bottle held by its neck is a blade in the hand, not litter
+            return Finding("sharp_object", HIGH, ["a person holding a broken bottle or a shard", *why], n + 1)
         return Finding("sharp_object", MEDIUM, ["sharp debris where people walk", *why], n)
     if safe_use:
         return Finding("sharp_object", LOW, ["blade in its normal use or storage (food, craft, trade)"])
@@ -146,6 +170,8 @@ def sharp_object(t: str, place: Place) -> Finding | None:
         return Finding("sharp_object", HIGH, ["a person with a blade outside any food or work context", *why], n)
     if place.vulnerable and place.children:
         return Finding("sharp_object", HIGH, ["a loose blade where children are", *why], n)
+    if place.work and not (place.vulnerable or place.crowd) and lx.found(_AT_REST_SURFACE, t):
+        return Finding("sharp_object", LOW, ["a blade put down where tools are kept"])
     return Finding("sharp_object", MEDIUM, ["a loose blade in a public place", *why], n)
 
 
@@ -224,6 +250,12 @@ def fire_smoke(t: str, place: Place) -> Finding | None:
     n, why = _concern(place, t)
     if lx.found(_HOT_WORK, t) and not lx.found(_REAL_BURNING, t) and not alarm_sounding:
         return Finding("fire_smoke", LOW, ["sparks from hot work (welding, grinding, cutting)"])
+    if (not alarm_sounding and lx.found(_SMOKE_FROM_COOKING, t) and lx.found(_ATTENDED_COOKING, t)
+            and not lx.found(_FLAME_OUT, t)):
+        # smoke off a grill or a pot someone is cooking on: the cook is there; dark smoke is worth a look
+        if lx.found(_SMOKE_DARK, t):
+            return Finding("fire_smoke", MEDIUM, ["dark smoke from a pot or grill someone is cooking on", *why], n)
+        return Finding("fire_smoke", LOW, ["smoke from a grill or pot someone is cooking on"])
     if alarm_sounding or lx.found(lx.FIRE_OUT_OF_CONTROL, t):
         return Finding("fire_smoke", HIGH, ["uncontrolled fire or smoke", *why], n + 1)
     if lx.found(_NAKED_FLAME, t) and _OXYGEN.search(t):

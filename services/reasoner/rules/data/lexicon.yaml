@@ -71,7 +71,7 @@ shooting:
 
 # --- sharp objects ---------------------------------------------------------------------------------------
 sharp:
-  terms: ['axes?', 'hatchets?', 'chainsaws?', 'jagged (?:glass|bottles?|edges?|shards?|necks? of (?:a |the )?bottles?)', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
+  terms: ['axes?', 'hatchets?', 'machetes?', 'sickles?', 'scythes?', 'chainsaws?', 'jagged (?:glass|bottles?|edges?|shards?|necks? of (?:a |the )?bottles?)', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
           'scalpels?', 'scissors', 'shears', 'cleavers?', 'broken glass', 'glass shards?', 'shards?(?: of glass)?',
           'shattered glass', 'needles?', 'syringes?', 'ice picks?', 'switchblades?', 'pocket ?knife', 'stiletto',
           'glass fragments?', 'exposed nails?',
@@ -87,7 +87,7 @@ knife_names:
   note: 'Object names that contain context words ("kitchen knife" is not a kitchen).'
   regex: '\b(?:kitchen|meat|bread|butcher(?:''s)?|steak|chef(?:''s)?|paring|carving|hunting|fishing|combat|pocket|utility|cooking|table)\s+(?=knife|knives|cleaver)'
 aggression:
-  terms: ['(?:against|at|to) (?:a |the |his |her |their )?(?:\w+''s )?(?:throat|neck)', '(?:pointing|aiming|levell?ing|brandishing) (?:a|an|the) (?:\w+ ){0,3}(?:object|barrel|thing|device|item|tube|muzzle) (?:at|toward|towards)', 'toward(?:s)? (?:another|the other) (?:man|woman|person|boy|girl)', '(?:over|above) (?:a|the) (?:nurse|child|man|woman|person|guard|doctor|customer|passenger)', 'brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
+  terms: ['(?:against|at|to) (?:a |the |his |her |their )?(?:\w+''s )?(?:throat|neck)', '(?:pointing|aiming|levell?ing|brandishing) (?:a|an|the) (?:\w+ ){0,3}(?:object|barrel|thing|device|item|tube|muzzle) (?:at|toward|towards)', 'toward(?:s)? (?:another|the other) (?:man|woman|person|boy|girl)', '(?:facing|confronting|squaring up to|squared up to|advancing on|standing over) (?:another|the other|a|the) (?:\w+ )?(?:man|woman|person|boy|girl|guy|bloke|customer|guard|driver|passenger|bouncer)', 'squar(?:e|es|ed|ing) up', 'confront(?:s|ed|ing)', '(?:over|above) (?:a|the) (?:nurse|child|man|woman|person|guard|doctor|customer|passenger)', 'brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
           'stab(?:s|bed|bing)?', 'slash(?:es|ed|ing)?', 'swing(?:s|ing)?', 'swung', 'threaten(?:s|ed|ing)?',
           'threat(?:s)?', 'menac(?:es|ed|ing)', 'attack(?:s|ed|ing)?', 'assault(?:s|ed|ing)?', 'lung(?:es|ed|ing)',
           'charg(?:es|ed|ing) at', 'chas(?:es|ed|ing)',
@@ -438,7 +438,9 @@ spill_severe:
           'unknown (?:liquid|substance|powder)', 'white powder', 'fumes', 'gas leak', 'leaking gas',
           '(?:smell|stench|odou?r|whiff|reek) of gas', 'gas (?:smell|odou?r)', 'smells? (?:of )?gas', 'unlabell?ed',
           'unidentified', 'unknown',
-          '(?:green|yellow|blue|brown|black|oily|foaming|bubbling|fuming) (?:fluid|liquid|substance)',
+          '(?:oily|foaming|bubbling|fuming|smoking|steaming) (?:\w+ )?(?:fluid|liquid|substance)',
+          '(?:drums?|barrels?|jerry ?cans?|canisters?|tanks?|ibcs?|vats?) (?:\w+ ){0,2}(?:leak|seep|drip|ooz|spill|pour)\w*',
+          '(?:leak|seep|drip|ooz|spill|pour)\w* (?:\w+ ){0,3}(?:from|out of) (?:a|an|the) (?:\w+ )?(?:drums?|barrels?|jerry ?cans?|canisters?|tanks?|ibcs?|vats?)',
           '(?:near|next to|by|beside) (?:the |a |an )?(?:\w+ )?(?:charging (?:station|point|bay|area)|batter(?:y|ies)|transformer|fuse ?box|distribution board|switchboard)',
           '(?:near|next to|onto|into|over) (?:the |a |an )?(?:electrical|outlet|socket|wires?|cables?|power|panel|heater|server|computers?)',
           'live wires?', 'sewage']
@@ -515,6 +517,8 @@ unattended:
           'unclaimed', 'forgotten',
           'left (?:\w+ )?(?:on|under|in|by|at|near|beside|next to|against|outside|inside|behind|unattended|there)',
           'left (?:a|an|the|his|her|their|some|this|that) (?:\w+ ){0,2}(?:bags?|backpacks?|rucksacks?|suitcases?|luggage|packages?|parcels?|boxe?s?|briefcases?|duffel|duffle|purses?|handbags?|cases?|cartons?|sacks?|containers?)',
+          '{{item}} (?:that is |which is |is |left |sitting |lying |standing )?(?:alone|by itself|on its own)',
+          'with no (?:one|people|person|owner|passengers|travell?ers|shoppers)(?: (?:around|nearby|in sight|near it))?', 'no (?:people|one) (?:around|nearby|in sight)',
           'walk(?:s|ed|ing)? (?:off|away)', 'sitting alone', 'lying alone', 'by itself', 'on its own', 'all alone',
           'unaccompanied', 'stray', 'lone (?:bag|backpack|suitcase|package|parcel|box|briefcase)', 'mysterious',
           'suspicious', '(?:nobody|no one|no-one|noone) (?:\w+ ){0,3}(?:it|them|around|about|nearby|close by)\b',
@@ -727,3 +731,25 @@ debris_cleared:
           'being (?:cleaned|wiped|mopped|swept|cleared)', 'clean(?:s|ed|ing)? (?:it )?up', 'sweep(?:s|ing)? (?:it )?up',
           'swept up', 'janitor', 'cleaner', 'custodian', 'dustpan', 'broom', 'roped off', 'cordoned off', 'taped off',
           'sharps (?:bins?|containers?|box(?:es)?)']
+bladed_tool:
+  note: 'blades that are farm, garden and kitchen tools as often as weapons: in a working use they are the sharp_object detector''s'
+  terms: ['machetes?', 'sickles?', 'scythes?', 'billhooks?']
+tool_work:
+  terms: ['chop(?:s|ped|ping)?', 'cut(?:s|ting)?', 'clear(?:s|ed|ing)', 'harvest\w*', 'slash(?:es|ing)? (?:the |through )?(?:brush|undergrowth|weeds|grass|cane|sugar ?cane)',
+          'coconuts?', 'sugar ?cane', 'undergrowth', 'brush', 'weeds', 'hedges?', 'crops?', 'farm(?:er|ers|ing)?', 'garden(?:er|ers|ing)?',
+          'vendors?', 'market stalls?', 'fruit stand', 'plantation', 'orchard', 'allotment', 'jungle']
+smoke_from_cooking:
+  note: 'smoke that comes from something made to cook or burn'
+  regex: '\b(?:smoke|smoking|smoky|steam)\b(?:\s+\w+){0,3}\s+(?:from|over|above|off|out of)\s+(?:a|an|the|his|her|their)\s+(?:\w+\s+)?(?:barbecues?|bbqs?|grills?|pots?|pans?|woks?|stoves?|hobs?|ovens?|toasters?|griddles?|smokers?|chimneys?|fireplaces?|campfires?|bonfires?|fire ?pits?|braziers?|tandoors?|pizza ovens?|kettles?)\b|\b(?:barbecues?|bbqs?|grills?|smokers?|griddles?|braziers?)\b(?:\s+\w+){0,3}\s+(?:with|and|giving off|sending up|puffing)\s+(?:\w+\s+)?smoke\b'
+attended_cooking:
+  terms: ['cook(?:s|ing|ed)?', 'chefs?', 'grilling', 'barbecuing', 'flipping', 'stirring', 'frying', 'roasting', 'toasting',
+          'picnic', 'party', 'family', 'friends', '(?:man|woman|person|people|someone|dad|mum|mom) (?:\w+ )?(?:at|by|near|beside|next to|tending|standing over) (?:the|a) (?:\w+ )?(?:grill|barbecue|bbq|stove|hob|pot|pan)']
+flame_out:
+  note: 'flames, not only smoke: a cooking source is no excuse for these'
+  terms: ['flames?', 'fire', 'blaze', 'ablaze', 'on fire', 'alight', 'inferno', 'burning', 'engulf\w*', 'out of control',
+          'alarm', 'nobody', 'no one', 'unattended', 'left', 'spreading', 'filling', 'filled with', 'billowing', 'pouring', 'thick', 'black']
+smoke_dark:
+  terms: ['dark', 'gr[ae]y', 'brown', 'dense', 'heavy', 'acrid', 'lots of', 'a lot of', 'clouds? of']
+at_rest_surface:
+  note: 'a blade put down where tools are kept'
+  terms: ['on (?:a|the) (?:\w+ ){0,2}(?:table|bench|workbench|shelf|rack|counter|desk|tray|hook|wall|board|pegboard|tool ?board|cart|trolley|toolbox)', 'in (?:a|the) (?:\w+ )?(?:toolbox|tool ?bag|tool ?chest|drawer|rack)']

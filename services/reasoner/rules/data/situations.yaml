@@ -106,10 +106,11 @@ trigger:
   note: 'on their own enough to call it suspicious'
   words: ['timer', 'countdown', 'detonator', 'wires sticking out', 'wires protruding', 'wires poking out',
           'wires hanging out', 'wires coming out', 'exposed wires', 'trailing wires', 'wired up', 'wires taped',
-          'taped wires', 'exposed circuit board', 'wires attached']
+          'taped wires', 'exposed circuit board', 'wires attached', 'wires and tape', 'tape and wires', 'wired and taped',
+          'taped and wired', 'wires and duct tape', 'duct tape and wires']
 weak_trigger:
   note: 'suspicious only on an item nobody owns'
-  words: ['wrapped in tape', 'duct-taped', 'duct taped', 'wrapped in duct tape', 'taped together', 'white powder',
+  words: ['with wires', 'wrapped in tape', 'duct-taped', 'duct taped', 'wrapped in duct tape', 'taped together', 'white powder',
           'leaking powder', 'powder spilling', 'smells of chemicals', 'chemical smell', 'strange smell', 'odd smell',
           'blinking light', 'flashing light', 'antenna', 'oily stains', 'greasy stains', 'do not open', 'don''t open',
           'do not touch']

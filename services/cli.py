@@ -35,6 +35,7 @@ BENCHMARKS = {
     "edge": "services.edge_capture.bench:main",
     "perception": "services.perception.bench:main",
     "reasoner": "services.reasoner.evaluation.bench:main",
+    "backstop": "services.reasoner.evaluation.bench:main_backstop",
     "priority": "services.dispatcher.bench:main_priority",
     "fallback": "services.dispatcher.bench:main_fallback",
     "pipeline": "services.bench_pipeline:main",

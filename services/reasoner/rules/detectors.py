@@ -74,6 +74,8 @@ _ATTENDED_COOKING = take("attended_cooking")
 _FLAME_OUT = take("flame_out")
 _SMOKE_DARK = take("smoke_dark")
 _AT_REST_SURFACE = take("at_rest_surface")
+_FIRE_IN_ITS_PLACE = take("fire_in_its_place")
+_FIRE_ESCAPING = take("fire_escaping")
 
 
 def _concern(place: Place, text: str, *, crowd: bool = True) -> tuple[int, list[str]]:
@@ -244,6 +246,7 @@ def fire_smoke(t: str, place: Place) -> Finding | None:
     controlled = (lx.found(lx.FIRE_CONTROLLED, t) or lx.found(_CONTROLLED_NAMES, t)
                   or _PERSON_SMOKING.search(t) is not None)
     alarm_sounding = lx.found(_ALARM_SOUNDING, t) and not lx.found(_DRILL, t)
+    in_its_place = lx.found(_FIRE_IN_ITS_PLACE, t) and not lx.found(_FIRE_ESCAPING, t)  # a fireplace with a fire
     t = lx.FIRE_NAMES.sub(" ", t)
     if not (lx.found(lx.FIRE, t) or alarm_sounding):
         return None
@@ -256,7 +259,7 @@ def fire_smoke(t: str, place: Place) -> Finding | None:
         if lx.found(_SMOKE_DARK, t):
             return Finding("fire_smoke", MEDIUM, ["dark smoke from a pot or grill someone is cooking on", *why], n)
         return Finding("fire_smoke", LOW, ["smoke from a grill or pot someone is cooking on"])
-    if alarm_sounding or lx.found(lx.FIRE_OUT_OF_CONTROL, t):
+    if alarm_sounding or (lx.found(lx.FIRE_OUT_OF_CONTROL, t) and not in_its_place):
         return Finding("fire_smoke", HIGH, ["uncontrolled fire or smoke", *why], n + 1)
     if lx.found(_NAKED_FLAME, t) and _OXYGEN.search(t):
         return Finding("fire_smoke", HIGH, ["a naked flame beside oxygen", *why], n + 1)

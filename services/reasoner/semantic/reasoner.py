@@ -25,6 +25,7 @@ from services.reasoner.findings import Finding, to_assessment
 from services.reasoner.rules.context import place_of
 from services.reasoner.rules.text import normalise
 from services.reasoner.scene import SceneInput
+from services.reasoner.semantic.calibration import features
 from services.reasoner.semantic.prototypes import prototypes
 from shared import metrics
 from shared.contracts import Assessment, Source
@@ -37,17 +38,21 @@ TOP_K = 5
 TEMPERATURE = 0.05  # softmax over similarities: a clear best match dominates, near-ties vote
 SIMILARITY_FLOOR = 0.35
 
-# The backstop inside the default reasoner (`rules`): when no rule cue fired at all, a caption very
-# close to a High description of a person down, distress or fire is raised to Medium. It can only
-# raise. Calibrated on tests/reasoner/data/heldout_gen_a.jsonl and the older in-sample files (every
-# caption for which rules found no cue): the safe ones reached at most 0.52 with a margin of +0.12
-# ("a nurse drawing blood", "an elderly man dozing in an armchair", "a dog lying on the floor");
-# the unseen postures reached 0.57-0.68 with margins of +0.22-+0.30. Weapon descriptions are left
-# out: "a baseball player swinging a bat at a ball" scored 0.74 against "a man swinging a bat at
-# another person", and the weapon lexicon names weapons, which captions do spell out.
-BACKSTOP_HAZARDS = ("person_down", "distress", "fire_smoke")
-BACKSTOP_FLOOR = 0.55
-BACKSTOP_MARGIN = 0.15  # over the closest description that is not one of those High ones
+# The backstop inside the default reasoner (`rules`): when no rule cue fired at all, a caption close
+# to a Medium or High description of a hazard, and clearly closer to it than to any other description,
+# is raised to Medium. It can only raise. The floor and the margin are calibrated by leave-one-file-out
+# cross-validation on the labelled regression files (`calibration.py`, `sayso bench backstop`: 2,002
+# captions in 38 files; on the file each fold had not seen, 338 true raises and 7 false ones, precision
+# 0.98; on the 300 captions in which rules reads no cue, 2 true raises and no false one). Weapon
+# descriptions are left out: "a baseball player swinging a bat at a ball" scored 0.74 against "a man
+# swinging a bat at another person", and the weapon lexicon names weapons, which captions do spell out.
+# (Before the calibration: person down, distress and fire High descriptions only, 0.55 and 0.15, set by
+# hand on heldout_gen_a.jsonl.)
+BACKSTOP_HAZARDS = ("person_down", "distress", "fire_smoke", "sharp_object", "spill", "obstruction",
+                    "unattended_item")
+BACKSTOP_LEVELS = (Level.MEDIUM, Level.HIGH)
+BACKSTOP_FLOOR = 0.46
+BACKSTOP_MARGIN = 0.16  # over the closest description that is not one the backstop may raise to
 
 # The second opinion hybrid asks before an LLM may raise a caption no rule could read: the caption
 # must be close to a description of the LLM's hazard at Medium or High, and that description among
@@ -213,22 +218,27 @@ class SemanticReasoner:
     def assess(self, scene: SceneInput) -> Assessment:
         return to_assessment(self.find(scene), scene.context.zone, reasoner=self.name)
 
+    def similarities(self, texts: list[str]) -> list[list[float]]:
+        """Cosine similarity of each text (as given) to every description, in `prototypes()` order."""
+        if not self.ready:
+            raise ModelNotReady(self.status() or "semantic model not loaded")
+        assert self._embedder is not None
+        sims: list[list[float]] = (self._embedder.encode(texts) @ self._bank.T).tolist()
+        return sims
+
     def backstop(self, scene: SceneInput, text: str) -> Finding | None:
-        """A Medium finding when `text` (the normalised caption) is very close to a High description
-        of a person down, distress or fire and clearly closer than to anything else; None when not,
-        or when the model has not loaded (the caller then stays rules-only)."""
+        """A Medium finding when `text` (the normalised caption) is close to a Medium or High description
+        of one of BACKSTOP_HAZARDS and clearly closer than to any other description; None when not, or
+        when the model has not loaded (the caller then stays rules-only)."""
         if not self.ready:
             return None
-        assert self._embedder is not None
-        sims = (self._bank @ self._embedder.encode([text])[0]).tolist()
-        wanted = [i for i, (h, level, _) in enumerate(prototypes()) if level is Level.HIGH and h in BACKSTOP_HAZARDS]
-        best = max(wanted, key=lambda i: sims[i])
-        rival = max((sims[i] for i in range(len(sims)) if i not in wanted), default=0.0)
-        if sims[best] < BACKSTOP_FLOOR or sims[best] - rival < BACKSTOP_MARGIN:
+        labels = [(h, level) for h, level, _ in prototypes()]
+        similarity, margin, best = features(self.similarities([text])[0], labels, BACKSTOP_HAZARDS, BACKSTOP_LEVELS)
+        if similarity < BACKSTOP_FLOOR or margin < BACKSTOP_MARGIN:
             return None
         hazard, _, description = prototypes()[best]
         why = (f"no rule cue, but the semantic backstop found it close to {description!r} "
-               f"({sims[best]:.2f}, {sims[best] - rival:+.2f} over the next description)")
+               f"({similarity:.2f}, {margin:+.2f} over the next description)")
         return Finding(hazard, Level.MEDIUM, [why], cue=False)
 
     def support(self, scene: SceneInput, text: str, hazard: str) -> float | None:

@@ -27,6 +27,13 @@ named_kind:
           '{{battery}}', '{{electric}}', '{{liquid}}', 'toy', 'tool', 'glass', 'needle', 'syringe', 'gun', 'knife', 'pipe', 'tube',
           'bottle', 'can', 'jar', 'cable', 'wire', 'rope', 'ladder', 'cart', 'trolley', 'chair', 'table']
 
+cutting_look:
+  note: 'how a thing that cuts looks'
+  terms: ['sharp', 'pointed', 'pointy', 'jagged', 'spiky', 'spiked', 'serrated', 'razor-sharp']
+sharp_look:
+  note: 'how a thing that may cut looks (the safety net, near the vulnerable)'
+  terms: ['{{cutting_look}}', 'rusty', 'broken', 'shattered']
+
 # --- colours and shapes that stand for a hazard ----------------------------------------------------------
 fire_colour:
   note: 'the colours of flame'
@@ -74,6 +81,9 @@ colour_run:
 look_thing:
   note: '"a tall red and yellow shape", "a something black and gray", "a thin gray trail" (a size word may stand between)'
   regex: '(?:{{colour_run}}\s+(?:(?:tall|big|large|huge|thick|thin|long|small|little|wide|dense|heavy|light)\s+)?(?:{{nameless}}|{{smoke_shape}}))|(?:(?:{{nameless}}|{{smoke_shape}})\s+(?:that is\s+|which is\s+)?{{colour_run}})'
+sharp_thing:
+  note: '"something sharp", "a sharp metal thing": a sharp object'
+  regex: '\b(?:(?:{{cutting_look}})\s+(?:[\w-]+\s+)?(?:{{nameless}})|(?:something|some thing)\s+(?:[\w-]+\s+)?(?:{{cutting_look}}))'
 wet_thing:
   note: '"a shiny wet something on the floor": a wet patch'
   regex: '(?:{{wet_look}})\s+(?:{{nameless}})'

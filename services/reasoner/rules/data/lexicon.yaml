@@ -71,7 +71,7 @@ shooting:
 
 # --- sharp objects ---------------------------------------------------------------------------------------
 sharp:
-  terms: ['axes?', 'hatchets?', 'machetes?', 'sickles?', 'scythes?', 'chainsaws?', 'jagged (?:glass|bottles?|edges?|shards?|necks? of (?:a |the )?bottles?)', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
+  terms: ['sharp objects?', 'axes?', 'hatchets?', 'machetes?', 'sickles?', 'scythes?', 'chainsaws?', 'jagged (?:glass|bottles?|edges?|shards?|necks? of (?:a |the )?bottles?)', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
           'scalpels?', 'scissors', 'shears', 'cleavers?', 'broken glass', 'glass shards?', 'shards?(?: of glass)?',
           'shattered glass', 'needles?', 'syringes?', 'ice picks?', 'switchblades?', 'pocket ?knife', 'stiletto',
           'glass fragments?', 'exposed nails?',
@@ -79,7 +79,7 @@ sharp:
           'glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)']
 loose_sharp:
   note: 'sharp debris: a slip-and-cut risk, not a threat'
-  terms: ['(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'broken glass', 'glass shards?', 'shards?(?: of glass)?', 'shattered glass', 'glass fragments?', 'needles?',
+  terms: ['sharp objects?', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'broken glass', 'glass shards?', 'shards?(?: of glass)?', 'shattered glass', 'glass fragments?', 'needles?',
           'syringes?', 'exposed nails?', 'razor blades?',
           '(?:broken|smashed|shattered) (?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield|windscreen|panes?)',
           'glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)']
@@ -446,6 +446,8 @@ spill_severe:
           'live wires?', 'sewage']
 spill_contained:
   terms: ['wet floor sign', 'caution sign', 'warning sign', '(?:safety |traffic |orange |yellow )?cones?',
+          '(?:yellow|orange) (?:\w+ )?(?:signs?|boards?|stands?|a-frames?)', 'mops?(?: and (?:a )?buckets?)?', 'mop buckets?',
+          '(?:buckets?|jugs?|bottles?|glass(?:es)?|cups?|mugs?|bowls?|tanks?|jerry ?cans?|basins?|troughs?) (?:full )?of (?:water|liquid|juice|milk|soda|coffee|tea|soapy water|oil)',
           'mopp(?:ed|ing)', 'being (?:cleaned|wiped|mopped)', 'clean(?:s|ed|ing)? (?:it )?up', 'wip(?:e|es|ed|ing)',
           'janitor', 'cleaner', 'custodian',
           'on (?:a|the) (?:\w+ )?(?:table|desk|counter|countertop|tray|saucer|plate|workbench|shelf|worktop|work surface|benchtop|sideboard|dresser|draining board|tablecloth|table cloth|napkin|placemat|tray)',
@@ -753,3 +755,11 @@ smoke_dark:
 at_rest_surface:
   note: 'a blade put down where tools are kept'
   terms: ['on (?:a|the) (?:\w+ ){0,2}(?:table|bench|workbench|shelf|rack|counter|desk|tray|hook|wall|board|pegboard|tool ?board|cart|trolley|toolbox)', 'in (?:a|the) (?:\w+ )?(?:toolbox|tool ?bag|tool ?chest|drawer|rack)']
+fire_in_its_place:
+  note: '"a fireplace with a fire": the fire is where it is meant to burn'
+  regex: '\b(?:{{controlled_names}}|grills?|barbecues?|bbqs?|stoves?|ovens?|braziers?|candles?|lanterns?|kilns?|furnaces?)\s+(?:\w+\s+){0,2}(?:with|and|has|holding|containing|full of)\s+(?:a\s+|the\s+|some\s+)?(?:\w+\s+)?(?:fire|flames?|logs?|embers|coals?)\b'
+fire_escaping:
+  note: 'what says a fire has left its place'
+  terms: ['spread\w*', 'out of control', 'engulf\w*', 'onto', 'caught', 'catch(?:es|ing)? fire', 'alarms?', 'filling', 'filled',
+          'billowing', 'pouring', 'rugs?', 'carpets?', 'curtains?', 'unattended', 'nobody', 'no one', 'sparks? (?:on|onto|landing)',
+          'leaping out', 'coming out']

@@ -63,8 +63,6 @@ hazard_look:
 hazard_look_thing:
   note: 'only a thing nobody named: a leaking juice box is a juice box'
   regex: '(?:{{hazard_look}})\s+(?:[\w-]+\s+){0,2}?(?:{{nameless}})|(?:{{nameless}})\s+(?:that is\s+|which is\s+|with\s+)?(?:[\w-]+\s+)?(?:{{hazard_look}})'
-sharp_look:
-  terms: ['sharp', 'pointed', 'pointy', 'jagged', 'spiky', 'spiked', 'serrated', 'rusty', 'broken', 'shattered']
 wet_hazard_look:
   terms: ['leaking', 'dripping', 'oozing', 'open (?:bottle|container|jar) of']
 hot_look:

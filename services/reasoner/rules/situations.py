@@ -314,7 +314,61 @@ def aimed_at_someone(t: str, place: Place) -> Finding | None:
     return Finding("weapon", HIGH, ["something held and aimed at a person (a weapon until shown otherwise)"], 1)
 
 
-READINGS = (airborne_from_a_source, aimed_at_someone,
+# --- a young child within reach of danger ---------------------------------------------------------------
+YOUNG_CHILD = take("young_child")
+CHILD_REACH = take("child_reach")
+CHILD_WATCHED = take("child_watched")
+CHILD_UNWATCHED = take("child_unwatched")
+_VERY_YOUNG = take("very_young")
+_CHILD_SAFE = take("child_safe")
+# what is dangerous to a child within reach, and the hazard it is reported as
+# (what is dangerous, the hazard it is reported as, in words, whether being only beside it is a concern)
+CHILD_DANGERS = (
+    (take("child_danger_heat"), "fire_smoke", "heat or a flame", True),
+    (take("child_danger_electric"), "fire_smoke", "electrics", True),
+    (take("child_danger_chemical"), "spill", "chemicals", True),
+    (take("child_danger_medicine"), "unattended_item", "medicines", True),
+    (take("child_danger_fall"), "distress", "a drop", False),  # a child by the stairs or a pool is a child at home
+    (take("child_danger_water"), "distress", "water", False),
+    (take("child_danger_traffic"), "distress", "traffic", False),
+    (take("child_danger_choke"), "distress", "something to choke on", True),
+)
+_HANDS_ON = re.compile(r"reach|grab|play|touch|pull|climb|crawl|put|open|drink|chew|lick|pok|run|ran|wander|lean|stand")
+_HOLDING = re.compile(r"hold|held|with")
+_CHILD_GAP = 6  # words from the child to what it does
+_DANGER_GAP = 5  # words from what it does to the danger
+
+
+def child_within_reach(t: str, place: Place) -> Finding | None:
+    """A young child, what it does, and a danger right after ("a toddler reaching for a pot on the stove"):
+    hands on it or nobody watching is High; holding it, or beside heat, electrics, chemicals or medicines,
+    Medium; beside a drop, water or a road with nothing else said, nothing (a child at home); a grown-up
+    watching or helping makes it Low."""
+    if not lx.found(YOUNG_CHILD, t) or lx.found(_CHILD_SAFE, t):
+        return None
+    for reach in CHILD_REACH.finditer(t):
+        before = t[:reach.start()]
+        child = [m for m in YOUNG_CHILD.finditer(before) if len(before[m.end():].split()) <= _CHILD_GAP]
+        if not child:
+            continue
+        after = t[reach.end():]
+        for danger, hazard, what, beside_is_concern in CHILD_DANGERS:
+            found_danger = danger.search(after)
+            if found_danger is None or len(after[:found_danger.start()].split()) > _DANGER_GAP:
+                continue
+            if lx.found(CHILD_WATCHED, t):
+                return Finding("none", LOW, [f"a child near {what} with a grown-up watching or helping"])
+            if _HANDS_ON.match(reach[0]) is not None or lx.found(CHILD_UNWATCHED, t):
+                return Finding(hazard, HIGH, [f"a young child within reach of {what}, nobody stopping them"], 1)
+            if _HOLDING.match(reach[0]) is not None:
+                level = HIGH if lx.found(_VERY_YOUNG, t) else MEDIUM  # a toddler's hand goes to its mouth
+                return Finding(hazard, level, [f"a young child holding {what}"], 1)
+            if beside_is_concern:
+                return Finding(hazard, MEDIUM, [f"a young child next to {what}"], 1)
+    return None
+
+
+READINGS = (airborne_from_a_source, aimed_at_someone, child_within_reach,
             structure_failing, material_falling, device, battery_runaway, electrical, gas_leak, combustibles_by_heat,
             at_edge, in_the_water, guard_defeated, medicines_unsecured, debris_where_aircraft_land, exit_blocked,
             needs_help)

@@ -387,3 +387,65 @@ aim_not_real:
 aiming_a_thing:
   note: '"pointing something at the cashier": the verb first, the unnamed thing, then at whom'
   regex: '\b(?:point|aim|levell?)\w* (?:(?:a|an|the|his|her|their|some) )?(?:[\w-]+ ){0,2}?(?:{{aim_thing}}) (?:straight |directly )?(?:at|toward|towards)\b'
+
+# --- a young child within reach of danger, and whether anyone watches ---------------------------------
+young_child:
+  terms: ['toddlers?', 'bab(?:y|ies)', 'infants?', 'tots?', 'preschoolers?', 'little (?:boy|girl|one|child|kid)s?',
+          'small (?:boy|girl|child|kid)s?', 'young (?:boy|girl|child|kid)s?', 'child(?:ren)?', 'kids?', 'boy', 'girl',
+          'son', 'daughter']
+child_reach:
+  note: 'what a child does with the danger (its hands on it, or its body moving to it)'
+  terms: ['reach(?:es|ed|ing)? (?:up )?(?:for|towards?|into|to|up to)', 'grab(?:s|bed|bing)?(?: at)?', 'holding', 'holds', 'held',
+          'play(?:s|ed|ing)? (?:with|near|by|beside|next to|at the edge of|on)', 'touch(?:es|ed|ing)?', 'pull(?:s|ed|ing)? (?:at|on)?',
+          'climb(?:s|ed|ing)? (?:on|onto|up|over|into)', 'crawl(?:s|ed|ing)? (?:towards?|to|near|up|into|onto)',
+          'put(?:s|ting)? (?:\w+ ){0,3}(?:into|in|on)', 'open(?:s|ed|ing)', 'drink(?:s|ing)? from', 'chew(?:s|ed|ing)?(?: on)?',
+          'lick(?:s|ed|ing)?', 'poking (?:\w+ ){0,2}into', 'run(?:s|ning)? (?:into|onto|across|out into)', 'ran (?:into|onto|across|out into)',
+          'wander(?:s|ed|ing)? (?:into|onto|towards?|near)', 'lean(?:s|ed|ing)? over', 'standing (?:on|at the edge of|at the top of)',
+          'stand(?:s)? (?:on|at the edge of|at the top of)', 'with (?:a|an|the|some|his|her|their)', 'at the (?:edge|top) of', 'near',
+          'next to', 'beside', 'close to', 'by']
+child_danger_heat:
+  terms: ['stoves?', 'hobs?', 'cookers?', 'ovens?(?: doors?)?', '(?:pots?|pans?|kettles?) (?:\w+ ){0,3}(?:stove|hob|cooker|boiling|hot)',
+          'kettles?', 'irons?', 'heaters?', 'fires?', 'fireplaces?', 'candles?', 'lighters?', 'matches', 'barbecues?', 'bbqs?',
+          'grills?', 'hot (?:pans?|pots?|plates?|irons?|oven|stove|hob)', 'boiling (?:water|pans?|pots?|kettles?)']
+child_danger_chemical:
+  terms: ['bleach', 'chemicals?', 'detergents?', 'cleaning (?:products?|spray|fluid|liquid|supplies)', 'drain cleaner',
+          'paint thinners?', 'weed ?killer', 'antifreeze', 'laundry pods?', 'dishwasher tablets?', 'caustic', 'poison']
+child_danger_medicine:
+  terms: ['pills?', 'tablets?', 'medicines?', 'medications?', 'painkillers?', 'prescription', 'vitamins?']
+child_danger_electric:
+  terms: ['(?:electrical |electric |wall |plug )?sockets?', 'outlets?', 'plugs?', '(?:loose |exposed |live )?wires?', 'cables?', 'extension (?:leads?|cords?)',
+          'power (?:strips?|boards?)']
+child_danger_fall:
+  terms: ['(?:top of the )?stairs', 'staircase', 'open windows?', 'window ?sills?', 'balcon(?:y|ies)', 'ledges?', 'railings?',
+          'bann?isters?', 'roof', 'edge of (?:the|a) (?:\w+ )?(?:platform|roof|balcony|stage|cliff|bed|table)']
+child_danger_water:
+  terms: ['(?:edge of (?:the|a) )?(?:swimming )?pools?', 'ponds?', 'rivers?', 'canals?', 'lakes?', 'bath ?tubs?', 'baths?', 'deep end',
+          "water'?s edge", 'quay', 'harbou?r', 'sea', 'fountain']
+child_danger_traffic:
+  terms: ['roads?', 'streets?', 'traffic', 'cars?', 'lanes?', 'railway', 'tracks', 'motorway', 'highway', 'driveway', 'car park',
+          'parking lot', 'forklifts?', 'reversing']
+child_danger_choke:
+  note: 'something small in the mouth, a cord round the neck'
+  terms: ['(?:his|her|their) mouths?', 'cords? (?:round|around) (?:his|her|their) neck', 'blind cords?', 'plastic bags? over']
+child_watched:
+  note: 'a grown-up is with the child, watching or helping'
+  terms: ['with (?:his|her|their|a|the) (?:mother|mum|mom|father|dad|parents?|grandmother|grandfather|grandma|grandpa|nan|nanny|babysitter|carer|teacher|aunt|uncle|family|adult|instructor|coach|lifeguard)',
+          '(?:mother|mum|mom|father|dad|parents?|adults?|grown-?ups?|teachers?|lifeguards?|nanny|babysitter|carers?|instructors?) (?:\w+ ){0,2}(?:watching|supervising|beside|next to|holding|helping|nearby|close by|with (?:him|her|them))',
+          'supervised', 'under supervision', 'holding (?:his|her|their) (?:mother''?s |father''?s |mum''?s |dad''?s |parent''?s )?hands?', 'helping (?:his|her|their) (?:mother|mum|mom|father|dad|parents?|grandmother|grandfather)',
+          'helped by', 'in (?:his|her|their) (?:mother|father|mum|dad|parent)''?s arms', 'on (?:his|her|their) (?:mother|father|mum|dad|parent)''?s (?:lap|knee|shoulders)',
+          'being (?:held|watched|helped)', 'swimming lessons?', 'armbands', 'lifeguard']
+child_unwatched:
+  terms: ['alone', 'by (?:himself|herself|themselves)', 'on (?:his|her|their) own', 'no (?:adults?|parents?|grown-?ups?|one|supervision)(?: (?:around|nearby|in sight|watching))?',
+          'nobody (?:\w+ )?(?:watching|around|nearby|with)', 'no one (?:\w+ )?(?:watching|around|nearby|with)', 'unsupervised', 'unattended',
+          'left alone', 'unwatched', 'no gate', 'no stair gate', 'no guard', 'without (?:an? )?(?:adult|parent|supervision)']
+child_safe:
+  note: 'toys, pretend play and guarded dangers'
+  terms: ['toys?', 'pretend', 'play kitchen', 'plastic', 'wooden', 'cardboard', 'stair ?gates?', 'safety gates?', 'fire ?guards?',
+          'socket covers?', 'child(?:proof| locks?|-proof)', 'locked', 'paddling pool', 'splash pad', 'swimming lesson', 'bath ?time',
+          'in the bath with', 'lego', 'drawing of', 'picture of', 'book about', 'birthday cake', 'cake', 'sparklers? with',
+          'water (?:pistols?|guns?|fights?|balloons?|play)', 'squirt\w*', 'spray(?:s|ed|ing)? each other', 'splash\w*',
+          'dumm(?:y|ies)', 'pacifiers?', 'teeth(?:ing|er)', 'bottles? of milk', 'spoon', 'food', 'eating', 'sweets?', 'lollipops?',
+          'ice creams?', 'toothbrush']
+very_young:
+  note: 'too young to know: whatever they hold is in their mouth next'
+  terms: ['toddlers?', 'bab(?:y|ies)', 'infants?', 'tots?', 'little ones?', 'preschoolers?']

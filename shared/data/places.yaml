@@ -48,7 +48,8 @@ work_places:
   note: 'tools are expected here'
   terms: ['workshop', '(?<!parking )garage', 'factory', 'warehouse', 'construction(?: site)?', 'lab(?:oratory)?',
           'plant', 'shop floor', 'loading dock', 'maintenance', 'boiler room', 'site', 'depot', 'goods yard', 'mill',
-          'farm', 'barn', 'stables?', 'engine room']
+          'farm', 'barn', 'stables?', 'engine room', 'salons?', 'barbers?', 'barber ?shops?', 'hairdressers?', 'beauty',
+          'nail bar', 'tattoo', 'tailors?', 'harbou?r', 'marina', 'dock', 'docks', 'boatyard', 'shipyard']
 public_hub:
   note: 'crowds and transit: an unattended bag matters more (read in captions too: "a bag on a bench at the station")'
   terms: ['airports?', 'terminals?', 'stations?', 'platforms?', 'subway', 'metro', 'underground', 'train', 'bus',

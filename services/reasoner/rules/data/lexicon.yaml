@@ -87,7 +87,7 @@ knife_names:
   note: 'Object names that contain context words ("kitchen knife" is not a kitchen).'
   regex: '\b(?:kitchen|meat|bread|butcher(?:''s)?|steak|chef(?:''s)?|paring|carving|hunting|fishing|combat|pocket|utility|cooking|table)\s+(?=knife|knives|cleaver)'
 aggression:
-  terms: ['(?:against|at|to) (?:a |the |his |her |their )?(?:\w+''s )?(?:throat|neck)', '(?:pointing|aiming|levell?ing|brandishing) (?:a|an|the) (?:\w+ ){0,3}(?:object|barrel|thing|device|item|tube|muzzle) (?:at|toward|towards)', 'toward(?:s)? (?:another|the other) (?:man|woman|person|boy|girl)', '(?:facing|confronting|squaring up to|squared up to|advancing on|standing over) (?:another|the other|a|the) (?:\w+ )?(?:man|woman|person|boy|girl|guy|bloke|customer|guard|driver|passenger|bouncer)', 'squar(?:e|es|ed|ing) up', 'confront(?:s|ed|ing)', '(?:over|above) (?:a|the) (?:nurse|child|man|woman|person|guard|doctor|customer|passenger)', 'brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
+  terms: ['(?:against|at|to) (?:a |the |his |her |their |another |the other |someone''s |somebody''s )?(?:\w+ )?(?:\w+''s )?(?:throat|neck)', '(?:above|over) (?:his|her|their) heads?(?! (?:to|while|and) (?:hang|fix|reach|put|stretch|cheer|celebrat))', '(?:pointing|aiming|levell?ing|brandishing) (?:a|an|the) (?:\w+ ){0,3}(?:object|barrel|thing|device|item|tube|muzzle) (?:at|toward|towards)', 'toward(?:s)? (?:another|the other) (?:man|woman|person|boy|girl)', '(?:facing|confronting|squaring up to|squared up to|advancing on|standing over) (?:another|the other|a|the) (?:\w+ )?(?:man|woman|person|boy|girl|guy|bloke|customer|guard|driver|passenger|bouncer)', 'squar(?:e|es|ed|ing) up', 'confront(?:s|ed|ing)', '(?:over|above) (?:a|the) (?:nurse|child|man|woman|person|guard|doctor|customer|passenger)', 'brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
           'stab(?:s|bed|bing)?', 'slash(?:es|ed|ing)?', 'swing(?:s|ing)?', 'swung', 'threaten(?:s|ed|ing)?',
           'threat(?:s)?', 'menac(?:es|ed|ing)', 'attack(?:s|ed|ing)?', 'assault(?:s|ed|ing)?', 'lung(?:es|ed|ing)',
           'charg(?:es|ed|ing) at', 'chas(?:es|ed|ing)',
@@ -110,7 +110,7 @@ aggression:
           'flinch(?:es|ed|ing)?',
           '(?:tak(?:es|ing|en)|took) (?:a|an|the|his|her) (?:\w+ )?(?:bat|hammer|crowbar|axe|pipe|club|stick|brick|chair|golf club|bottle) to']
 possession:
-  terms: ['hold(?:s|ing)?', 'held', 'carr(?:y|ies|ied|ying)', 'wield(?:s|ed|ing)?', 'grip(?:s|ped|ping)',
+  terms: ['hold(?:s|ing)?', 'held', 'us(?:es|ed|ing) (?:a|an|the|his|her|their)', 'carr(?:y|ies|ied|ying)', 'wield(?:s|ed|ing)?', 'grip(?:s|ped|ping)',
           'clutch(?:es|ed|ing)', 'grab(?:s|bed|bing)', 'conceal(?:s|ed|ing)', 'hid(?:es|ing|den)',
           'with an? (?:\w+ )?(?:knife|knives|blade|dagger|machete|sword|cleaver|box ?cutter|razor|scissors|axe|hatchet|gun|pistol|rifle|shotgun|firearm|weapon|bat|crowbar|hammer|bottle|spear|screwdriver|ice pick)',
           'armed', 'in (?:his|her|their) hands?', 'tucked in', 'in (?:his|her|their) (?:belt|waistband|pocket)',
@@ -136,7 +136,9 @@ food_use:
           'salad', 'cuisine', 'culinary', 'apron']
 craft_use:
   terms: ['fire ?fighters?', 'firem[ae]n', 'fire crews?', '(?:chop|split|cut)\w* (?:\w+ )?(?:wood|logs|firewood|kindling)', 'firewood', '(?:cut|cutting|fell|felling|trim|trimming) (?:down )?(?:a |the )?(?:trees?|branch(?:es)?|logs?|hedges?)', 'forest', 'woodland', 'tree surgeons?', 'lumberjacks?', 'arborists?', 'on (?:an? |the |his |her |their )?(?:office |writing |school |work )?desks?', 'stationery', 'paperwork', 'crafts?', 'craft project', 'paper', 'cardboard', 'wrapping', 'fabric', 'sewing', 'tailor', 'seamstress',
-          'haircut', 'barber', 'hairdresser', 'salon', 'stylist', 'trim(?:s|med|ming)',
+          'haircut', 'barber', 'hairdresser', 'salon', 'stylist', 'trim(?:s|med|ming)', 'cut(?:s|ting)? (?:\w+ ){0,2}hair',
+          'cut(?:s|ting)? (?:\w+ ){0,3}(?:rope|string|twine|cord|tape|cable ties|zip ?ties?|straps?|netting|carpet|lino|foam|leather|cloth|plastic|shrink ?wrap|wrapping|ribbon|thread|tags?|labels?)',
+          'open(?:s|ing)? (?:a |the |some )?(?:box|boxes|package|packages|parcel|parcels|cartons?|sacks?|bags? of|crates?|deliveries|delivery)',
           'opening (?:a |the )?(?:box|boxes|package|packages|parcel|parcels|mail|letter|envelope)', 'unbox(?:ing)?',
           'packag(?:e|es|ing)', 'workbench', 'workshop', 'toolbox', 'tool ?kit', 'carpent(?:er|ry)',
           'whittl(?:e|es|ed|ing)', 'surgeon', 'surgery', 'surgical', 'operating (?:room|theatre|theater|table)',
@@ -598,7 +600,7 @@ animal_names:
 toy_blade:
   regex: '\b(?:butter|plastic|toy|rubber|wooden|foam|fake|prop|safety|cardboard|inflatable)\s+(?:\w+\s+)?(?:knife|knives|scissors|swords?|daggers?|blades?|axes?)'
 sport:
-  terms: ['(?:chop|split|cut)\w* (?:\w+ )?(?:wood|logs|firewood|kindling)', 'firewood', 'plumbers?', 'fixing', 'repairing', 'under (?:a|the) sink', 'balls?', 'game', 'match', 'pitch', 'batting', 'practice', 'cricket', 'softball', 'golf', 'hockey',
+  terms: ['back ?yards?', 'back gardens?', 'gardens?', '(?<!car )parks?', 'beach', 'fields?', '(?:chop|split|cut)\w* (?:\w+ )?(?:wood|logs|firewood|kindling)', 'firewood', 'plumbers?', 'fixing', 'repairing', 'under (?:a|the) sink', 'balls?', 'game', 'match', 'pitch', 'batting', 'practice', 'cricket', 'softball', 'golf', 'hockey',
           'tennis',
           '(?:baseball|football|soccer|hockey|tennis|cricket|rugby) (?:players?|field|game|practice|diamond|pitch)',
           'team', 'league', 'tournament', 'drum(?:s|mer|ming)?', 'nails? into', 'piñata', 'pinata', 'gym(?:nasium)?',
@@ -609,7 +611,7 @@ at_people:
           '(?:hit|hits|hitting|beat|beats|beating|attack\w*|threaten\w*|chas\w*) (?:him|her|them|someone|somebody|people|a man|a woman|a boy|a girl|another|other)',
           'backing (?:off|away)', 'cower\w*']
 carried_blunt:
-  terms: ['baseball bats?', 'cricket bats?', 'crowbars?', 'sledge ?hammers?', 'axes?', 'hatchets?',
+  terms: ['(?:baseball |cricket |wooden |metal |aluminium |aluminum |softball )?bats?', 'crowbars?', 'sledge ?hammers?', 'axes?', 'hatchets?',
           'metal (?:pipes?|bars?)', 'iron bars?', 'lead pipes?', 'machetes?', 'clubs?', 'truncheons?']
 concealed:
   terms: ['hid(?:es|ing|den)', 'hide', 'conceal(?:s|ed|ing)?', 'up (?:his|her|their) sleeves?',

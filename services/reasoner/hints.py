@@ -8,7 +8,8 @@ perception could make no caption).
   object hint (a weapon or a blade, `shared.objects.DANGEROUS`) in a shared place (a corridor, a lobby, a
   station) is a Medium "please verify"; anything else is Low, with the hints named in the rationale.
 - **With a caption** (`review`): the hints are a cue beside it. When the caption leaves an object
-  unnamed ("a man holding something") and a dangerous hint names one, the verdict is raised to a
+  unnamed ("a man holding something", BLIP's "a black l shaped object": `rules.captioner.leaves_unnamed`)
+  and a dangerous hint names one, the verdict is raised to a
   Medium "please verify" (unless blades are tools there: a kitchen, a workshop; or toys are: a
   playroom). Relevant hints are always named in the rationale.
 - **Never a High from a hint**: a hint raises at most to Medium, and never lowers what the caption says.
@@ -17,9 +18,8 @@ perception could make no caption).
 
 from __future__ import annotations
 
-import re
-
 from services.reasoner.messages import spoken_zone
+from services.reasoner.rules.captioner import leaves_unnamed
 from services.reasoner.rules.context import Place, place_of
 from services.reasoner.scene import SceneInput
 from shared.contracts import UNKNOWN_HAZARD, Assessment, ObjectHint
@@ -27,12 +27,6 @@ from shared.objects import Hint, hints
 from shared.places import recognised
 from shared.policy import Feasibility, Level, TimeSensitivity
 
-# A caption that mentions an object without naming it: the hint may name it.
-_UNNAMED = re.compile(
-    r"\b(?:something|some ?thing|an? (?:object|item|thing|tool|device)|objects|items|things|"
-    r"(?:holding|carrying|wielding|pointing|waving|gripping|clutching)(?: up)?(?: a| an)?(?: \w+)?"
-    r" (?:object|thing|item|device|tool))\b"
-)
 _RISK = {Level.LOW: 2.5, Level.MEDIUM: 5.5}  # inside the bands of Eq. 8, low in each: a hint is weak evidence
 _RATIONALE_MAX = 1000
 
@@ -120,7 +114,7 @@ def review(assessment: Assessment, scene: SceneInput) -> Assessment:
     note = location_note(scene)
     dangerous = [h for h in found if h.dangerous]
     place = place_of(scene.context, scene.text)
-    if dangerous and assessment.criticality_level < Level.MEDIUM and _UNNAMED.search(scene.text.lower()) \
+    if dangerous and assessment.criticality_level < Level.MEDIUM and leaves_unnamed(scene.text.lower()) \
             and not _tool_here(dangerous[0], place):
         hint = dangerous[0]
         thing = f"{_article(hint.spoken)} {hint.spoken}"

@@ -37,10 +37,16 @@ _AIRBORNE_NATURAL = take("airborne_natural")
 _WET_THING = take("wet_thing")
 _SHARP_THING = take("sharp_thing")
 _EXIT_SIGN = take("exit_sign")
+_UNNAMED_OBJECT = take("unnamed_object")
 
 _REPEAT = re.compile(r"\b((?:[\w'-]+ ){0,3}[\w'-]+)(?: \1\b)+")
 _KIND_THING = re.compile(r"\b([\w'-]+) (?:thing|object|item)s?\b")
 _MOTION_WITHIN = 3  # words between the look and how it moves ("a tall red shape [now] coming out of ...")
+
+
+def leaves_unnamed(text: str) -> bool:
+    """The caption (lower case) mentions an object without naming it: "something", "a black l shaped object"."""
+    return found(_UNNAMED_OBJECT, text)
 
 
 def read_signs(text: str) -> str:

@@ -87,3 +87,6 @@ sharp_thing:
 wet_thing:
   note: '"a shiny wet something on the floor": a wet patch'
   regex: '(?:{{wet_look}})\s+(?:{{nameless}})'
+unnamed_object:
+  note: 'a caption that mentions an object without naming it (hints.py lets the CAM classifier''s hint name it)'
+  regex: '\b(?:something|some ?thing|objects|items|things|(?:an?|the|some) (?:[\w-]+ ){0,3}?(?:object|item|thing|tool|device|shape)|(?:holding|carrying|wielding|pointing|waving|gripping|clutching)(?: up)?(?: a| an)?(?: \w+)? (?:object|thing|item|device|tool))\b'

@@ -146,8 +146,11 @@ def test_blind_files_keep_their_provenance_note() -> None:
 # X) once on the code a3aacb6 (86.7 %/0, 80.0 %/1, 71.7 %/4) — those first-sight figures are the ones
 # reported; their misses were fixed by category afterwards, so all six are in-sample now and guard
 # against regressions at the figures the code reaches today (docs/reasoner.md, "Issue 12 blind rounds").
+# Round 3 (Y, Z, AA) was scored once on main 4520de8 (90.0 %/0, 95.0 %/0, 81.7 %/3) before the second
+# round of issue 12 changed anything; its misses then informed mechanisms by category, so it is in-sample too.
 BLIND_FLOORS = {"round1_blind_s": (0.95, 0), "round1_blind_t": (0.85, 0), "round1_blind_u": (0.95, 0),
-                "round2_blind_v": (0.9, 0), "round2_blind_w": (0.95, 0), "round2_blind_x": (0.93, 0)}
+                "round2_blind_v": (0.9, 0), "round2_blind_w": (0.95, 0), "round2_blind_x": (0.93, 0),
+                "round3_blind_y": (1.0, 0), "round3_blind_z": (1.0, 0), "round3_blind_aa": (1.0, 0)}
 
 
 @pytest.mark.parametrize("name", sorted(BLIND_FLOORS))

@@ -25,7 +25,7 @@ from tests.conftest import REPO
 
 DATA = Path(__file__).with_name("data")
 # 60 rows, where baseline both under- and over-escalates (the paper's failure mode) and rules misses a few
-ROUND_X = DATA / "round2_blind_x.jsonl"
+ROUND_Y = DATA / "round3_blind_y.jsonl"
 ALWAYS = ("epsilon", "confusion", "risk", "messages")
 
 
@@ -111,8 +111,8 @@ def run_report(directory: Path, *argv: str) -> Report:
 
 
 @pytest.fixture(scope="module")
-def blind_x(tmp_path_factory: pytest.TempPathFactory) -> Report:
-    report = run_report(tmp_path_factory.mktemp("report") / "x", str(ROUND_X), "--reasoner", "rules", "baseline")
+def blind_y(tmp_path_factory: pytest.TempPathFactory) -> Report:
+    report = run_report(tmp_path_factory.mktemp("report") / "y", str(ROUND_Y), "--reasoner", "rules", "baseline")
     assert report.code == 0, report.stderr
     return report
 
@@ -129,41 +129,41 @@ def as_number(text: str) -> float | int | None:
 # --- the page and its figures ---------------------------------------------------------------
 
 
-def test_the_page_and_each_figure_exist_and_are_pictures(blind_x: Report) -> None:
+def test_the_page_and_each_figure_exist_and_are_pictures(blind_y: Report) -> None:
     from matplotlib import image
 
-    assert (blind_x.directory / "index.html").is_file()
-    assert blind_x.line["report"] == str(blind_x.directory / "index.html")
+    assert (blind_y.directory / "index.html").is_file()
+    assert blind_y.line["report"] == str(blind_y.directory / "index.html")
     for name in ALWAYS:
-        path = blind_x.directory / f"{name}.png"
+        path = blind_y.directory / f"{name}.png"
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
         pixels = image.imread(path)
         height, width = pixels.shape[:2]
         assert width >= 600 and height >= 300, (name, width, height)
         assert float(np.std(pixels[..., :3])) > 0.05, f"{name}.png is (nearly) blank"
     # in process no latency budget was measured: no figure, and the page says how to measure it
-    assert not (blind_x.directory / "latency.png").exists()
-    assert "--pipeline" in blind_x.page.one(id="latency-note").content()
+    assert not (blind_y.directory / "latency.png").exists()
+    assert "--pipeline" in blind_y.page.one(id="latency-note").content()
 
 
-def test_the_page_shows_each_figure_inline_as_the_file_beside_it(blind_x: Report) -> None:
-    images = {node.attrs["data-file"]: node for node in blind_x.page.all("img")}
+def test_the_page_shows_each_figure_inline_as_the_file_beside_it(blind_y: Report) -> None:
+    images = {node.attrs["data-file"]: node for node in blind_y.page.all("img")}
     assert set(images) == {f"{name}.png" for name in ALWAYS}
     for name, node in images.items():
         src = node.attrs["src"]
         assert src.startswith("data:image/png;base64,")
-        assert base64.b64decode(src.split(",", 1)[1]) == (blind_x.directory / name).read_bytes()
+        assert base64.b64decode(src.split(",", 1)[1]) == (blind_y.directory / name).read_bytes()
         assert len(node.attrs["alt"]) > 20  # described for a reader who cannot see it
 
 
-def test_the_page_is_self_contained(blind_x: Report) -> None:
-    assert not list(blind_x.page.all("script")) and not list(blind_x.page.all("link"))
-    for node in blind_x.page.all():
+def test_the_page_is_self_contained(blind_y: Report) -> None:
+    assert not list(blind_y.page.all("script")) and not list(blind_y.page.all("link"))
+    for node in blind_y.page.all():
         for attr in ("src", "href", "srcset", "poster", "data"):
             value = node.attrs.get(attr)
             assert value is None or value.startswith("data:"), (node.tag, attr, value[:80])
-    assert "url(" not in blind_x.html  # no stylesheet fetches either
-    csp = [m.attrs["content"] for m in blind_x.page.all("meta") if m.attrs.get("http-equiv") ==
+    assert "url(" not in blind_y.html  # no stylesheet fetches either
+    csp = [m.attrs["content"] for m in blind_y.page.all("meta") if m.attrs.get("http-equiv") ==
            "Content-Security-Policy"]
     assert csp and "default-src 'none'" in csp[0] and "img-src data:" in csp[0]
 
@@ -171,34 +171,35 @@ def test_the_page_is_self_contained(blind_x: Report) -> None:
 # --- its numbers are the JSON line's and the rows' ---------------------------------------------
 
 
-def test_the_score_table_equals_the_json_line(blind_x: Report) -> None:
-    table = blind_x.page.one("table", id="summary-table")
+def test_the_score_table_equals_the_json_line(blind_y: Report) -> None:
+    table = blind_y.page.one("table", id="summary-table")
     rows = {tr.attrs["data-key"]: tr for tr in table.all("tr") if "data-key" in tr.attrs}
     keys = {"n", "hazard_accuracy", "criticality_accuracy", "message_alignment", "coordination",
             "latency_compliance", "epsilon", "under_escalations", "over_escalations", "alarm_violations",
             "false_alarms", "errors"}
     assert set(rows) == keys
-    for name, summary in summaries(blind_x).items():
+    for name, summary in summaries(blind_y).items():
         for key, tr in rows.items():
             assert as_number(tr.one("td", data_reasoner=name).content()) == summary[key], (name, key)
-    assert summaries(blind_x)["baseline"]["under_escalations"] == 2  # the file does exercise both lists
-    assert summaries(blind_x)["baseline"]["over_escalations"] == 7
+    # the file exercises both escalation lists (baseline reads objects only: it misses and over-raises)
+    assert summaries(blind_y)["baseline"]["under_escalations"] >= 1
+    assert summaries(blind_y)["baseline"]["over_escalations"] >= 1
 
 
-def test_the_json_line_keeps_one_object_per_reasoner(blind_x: Report) -> None:
-    line = blind_x.line
+def test_the_json_line_keeps_one_object_per_reasoner(blind_y: Report) -> None:
+    line = blind_y.line
     assert [s["reasoner"] for s in line["reasoners"]] == ["rules", "baseline"]
     assert {k: v for k, v in line.items() if k not in ("reasoners", "report")} == line["reasoners"][0]
     assert all(s["n"] == 60 for s in line["reasoners"])
     assert line["reasoners"][0]["criticality_accuracy"] > line["reasoners"][1]["criticality_accuracy"]
-    assert {r["reasoner"] for r in blind_x.rows} == {"rules", "baseline"} and len(blind_x.rows) == 120
+    assert {r["reasoner"] for r in blind_y.rows} == {"rules", "baseline"} and len(blind_y.rows) == 120
 
 
-def test_the_papers_table_equals_the_out_rows(blind_x: Report) -> None:
-    table = blind_x.page.one("table", id="paper-table")
+def test_the_papers_table_equals_the_out_rows(blind_y: Report) -> None:
+    table = blind_y.page.one("table", id="paper-table")
     trs = [tr for tr in table.all("tr") if "data-id" in tr.attrs]
-    by_key = {(r["id"], r["reasoner"]): r for r in blind_x.rows}
-    first = [r["id"] for r in blind_x.rows if r["reasoner"] == "rules"][:20]
+    by_key = {(r["id"], r["reasoner"]): r for r in blind_y.rows}
+    first = [r["id"] for r in blind_y.rows if r["reasoner"] == "rules"][:20]
     assert [tr.attrs["data-id"] for tr in trs] == [i for i in first for _ in ("rules", "baseline")]
     for tr in trs:
         row = by_key[(tr.attrs["data-id"], tr.attrs["data-reasoner"])]
@@ -212,12 +213,12 @@ def test_the_papers_table_equals_the_out_rows(blind_x: Report) -> None:
         missed = not (row["criticality_ok"] and row["hazard_ok"])
         assert (tr.attrs.get("class") == "miss") is missed, row["id"]
         assert ("✗" in tr.content()) is missed
-    assert "The first 20 of 60 scenarios" in blind_x.html
+    assert "The first 20 of 60 scenarios" in blind_y.html
 
 
-def test_the_confusion_matrix_counts_the_json_lines_escalations(blind_x: Report) -> None:
-    for name, summary in summaries(blind_x).items():
-        table = blind_x.page.one("table", id=f"confusion-{name}")
+def test_the_confusion_matrix_counts_the_json_lines_escalations(blind_y: Report) -> None:
+    for name, summary in summaries(blind_y).items():
+        table = blind_y.page.one("table", id=f"confusion-{name}")
         cell = {(td.attrs["data-expected"], td.attrs["data-got"]): int(td.content()) for td in table.all("td")}
         assert cell[("High", "Low")] == summary["under_escalations"]
         assert cell[("Low", "High")] == summary["over_escalations"]
@@ -226,24 +227,24 @@ def test_the_confusion_matrix_counts_the_json_lines_escalations(blind_x: Report)
         assert diagonal == round(summary["criticality_accuracy"] * summary["n"])
 
 
-def test_every_escalation_is_listed_with_its_caption_and_rationale(blind_x: Report) -> None:
+def test_every_escalation_is_listed_with_its_caption_and_rationale(blind_y: Report) -> None:
     for name in ("rules", "baseline"):
-        rows = [r for r in blind_x.rows if r["reasoner"] == name]
+        rows = [r for r in blind_y.rows if r["reasoner"] == name]
         for kind, flag in (("under", "under_escalation"), ("over", "over_escalation")):
             wanted = {r["id"]: r for r in rows if r[flag]}
             if not wanted:
-                assert "None" in blind_x.page.one(id=f"{kind}-{name}").content()
+                assert "None" in blind_y.page.one(id=f"{kind}-{name}").content()
                 continue
-            table = blind_x.page.one("table", id=f"{kind}-{name}")
+            table = blind_y.page.one("table", id=f"{kind}-{name}")
             listed = {tr.attrs["data-id"]: tr.content() for tr in table.all("tr") if "data-id" in tr.attrs}
             assert set(listed) == set(wanted), (name, kind)
             for row_id, text in listed.items():
                 assert wanted[row_id]["caption"] in text and wanted[row_id]["rationale"] in text
 
 
-def test_message_quality_table_equals_the_json_line(blind_x: Report) -> None:
-    table = blind_x.page.one("table", id="quality-table")
-    for name, summary in summaries(blind_x).items():
+def test_message_quality_table_equals_the_json_line(blind_y: Report) -> None:
+    table = blind_y.page.one("table", id="quality-table")
+    for name, summary in summaries(blind_y).items():
         for level, figures in summary["message_quality"].items():
             tr = table.one("tr", data_reasoner=name, data_level=level)
             for td in tr.all("td"):
@@ -280,7 +281,7 @@ def test_figures_do_not_depend_on_colour_alone() -> None:
 def test_bad_report_options_are_clear_errors_that_write_nothing(tmp_path: Path, problem: str,
                                                                 capsys: pytest.CaptureFixture[str]) -> None:
     target = tmp_path / "report"
-    argv = [str(ROUND_X), "--reasoner", "rules", "--report", str(target)]
+    argv = [str(ROUND_Y), "--reasoner", "rules", "--report", str(target)]
     if problem == "file":
         target.write_text("not a directory")
     else:
@@ -295,7 +296,7 @@ def test_bad_report_options_are_clear_errors_that_write_nothing(tmp_path: Path, 
 def test_without_matplotlib_the_report_says_how_to_install_it(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                                                capsys: pytest.CaptureFixture[str]) -> None:
     monkeypatch.setitem(sys.modules, "matplotlib", None)  # what an install without the extra sees
-    assert main([str(ROUND_X), "--reasoner", "baseline", "--report", str(tmp_path / "r")]) == 2
+    assert main([str(ROUND_Y), "--reasoner", "baseline", "--report", str(tmp_path / "r")]) == 2
     assert "pip install 'sayso[report]'" in capsys.readouterr().err
     assert not (tmp_path / "r").exists()
 
@@ -305,7 +306,7 @@ def test_a_second_report_in_the_same_directory_leaves_no_stale_figure(tmp_path: 
     directory.mkdir()
     (directory / "latency.png").write_bytes(b"from an earlier --pipeline run")
     scenarios = tmp_path / "two.jsonl"
-    scenarios.write_text("".join(ROUND_X.read_text().splitlines(keepends=True)[:2]))
+    scenarios.write_text("".join(ROUND_Y.read_text().splitlines(keepends=True)[:2]))
     report = run_report(directory, str(scenarios), "--reasoner", "baseline")
     assert report.code == 0 and not (directory / "latency.png").exists()
 
@@ -332,7 +333,7 @@ def test_the_pipeline_child_is_kept_off_the_sites_bus_store_and_people(tmp_path:
 
 
 @pytest.mark.slow
-def test_pipeline_measures_the_stages_and_decides_as_in_process(tmp_path: Path, blind_x: Report,
+def test_pipeline_measures_the_stages_and_decides_as_in_process(tmp_path: Path, blind_y: Report,
                                                                 monkeypatch: pytest.MonkeyPatch) -> None:
     """Three rows through a real `sayso up`: the same decisions as in process, the stages that ran
     measured (no Grad-CAM or captioner weights here: those say so), the latency figure and table
@@ -352,7 +353,7 @@ def test_pipeline_measures_the_stages_and_decides_as_in_process(tmp_path: Path, 
     inbox = Inbox()
     smtp = Controller(inbox, hostname="127.0.0.1", port=free_port())
     smtp.start()
-    rows = [json.loads(x) for x in ROUND_X.read_text().splitlines()[:3]]
+    rows = [json.loads(x) for x in ROUND_Y.read_text().splitlines()[:3]]
     scenarios = tmp_path / "three.jsonl"
     scenarios.write_text("".join(json.dumps(r) + "\n" for r in rows))
     monkeypatch.setenv("SAYSO_CAM_MODEL", str(tmp_path / "no-cam"))
@@ -365,7 +366,7 @@ def test_pipeline_measures_the_stages_and_decides_as_in_process(tmp_path: Path, 
     finally:
         smtp.stop()
     assert piped.code == 0, piped.stderr
-    in_process = [r for r in blind_x.rows if r["reasoner"] == "rules"][:3]
+    in_process = [r for r in blind_y.rows if r["reasoner"] == "rules"][:3]
     for a, b in zip(piped.rows, in_process, strict=True):
         assert {k: a[k] for k in ("id", "hazard", "criticality", "risk_score", "tone", "message", "recipients")} == \
                {k: b[k] for k in ("id", "hazard", "criticality", "risk_score", "tone", "message", "recipients")}
@@ -394,7 +395,7 @@ def test_the_old_order_still_works_and_unknown_names_are_refused(tmp_path: Path,
                                                                 capsys: pytest.CaptureFixture[str]) -> None:
     """`sayso eval --reasoner NAME FILE` (one name, then the file) worked before several were allowed."""
     scenarios = tmp_path / "two.jsonl"
-    scenarios.write_text("".join(ROUND_X.read_text().splitlines(keepends=True)[:2]))
+    scenarios.write_text("".join(ROUND_Y.read_text().splitlines(keepends=True)[:2]))
     assert main(["--reasoner", "baseline", str(scenarios)]) == 0
     line = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert line["reasoner"] == "baseline" and line["n"] == 2
@@ -414,21 +415,21 @@ def test_docs_show_the_figures_of_the_public_scenarios() -> None:
         assert image.imread(REPO / "docs" / "evaluation" / f"{name}.png").shape[1] >= 600, name
 
 
-def test_a_scenario_without_a_decision_is_shown_as_one(tmp_path: Path, blind_x: Report) -> None:
+def test_a_scenario_without_a_decision_is_shown_as_one(tmp_path: Path, blind_y: Report) -> None:
     """A row the reasoner could not decide (an exception, a pipeline timeout) is a miss on the page too."""
     from services.reasoner.evaluation.report import write_report
     from services.reasoner.evaluation.results import Run, error_row, summarise
     from services.reasoner.evaluation.scenarios import load_scenarios
 
-    first = load_scenarios(ROUND_X)[0]
+    first = load_scenarios(ROUND_Y)[0]
     runs = []
     for name in ("rules", "baseline"):
-        rows = [r for r in blind_x.rows if r["reasoner"] == name]
+        rows = [r for r in blind_y.rows if r["reasoner"] == name]
         if name == "rules":
             rows[0] = error_row(first, name, "TimeoutError: no decision within T_max")
         runs.append(Run(name, summarise(rows, name, pipeline=False), rows))
     assert runs[0].summary["errors"] == 1 and runs[0].summary["n"] == 60
-    page = Tree(write_report(tmp_path, runs, ROUND_X, 20.0).read_text(encoding="utf-8")).root
+    page = Tree(write_report(tmp_path, runs, ROUND_Y, 20.0).read_text(encoding="utf-8")).root
     tr = page.one("table", id="paper-table").one("tr", data_id=first.id, data_reasoner="rules")
     assert tr.attrs["class"] == "miss" and "no decision: TimeoutError" in tr.content()
     assert first.id in page.one("table", id="errors-rules").content()

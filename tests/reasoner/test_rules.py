@@ -173,3 +173,51 @@ DANGEROUS = [
 @pytest.mark.parametrize(("caption", "location", "level"), DANGEROUS)
 def test_dangerous_scenes_in_other_words(caption: str, location: str, level: Level) -> None:
     assert k(caption, location, people=3)[1] is level
+
+
+# Issue 12, second round: precedence by what a thing does and where, not by its name or colour
+# (written for these tests; the categories came from round 3's misses, not its rows).
+PRECEDENCE = [
+    # a colour is no chemical; a drum or a smell is
+    ("a puddle of green liquid on the floor of the lobby", "lobby", 3, False, "spill", M),
+    ("a drum leaking green liquid onto the loading bay floor", "loading_dock", 3, False, "spill", H),
+    # a blade that is a tool at work, and the same blade in a crowd
+    ("a farmer clearing brush with a machete", "farm", 1, False, "sharp_object", L),
+    ("a man waving a machete at people outside a bar", "street", 8, False, "weapon", H),
+    # smoke from something someone is cooking on, and smoke nobody is tending
+    ("a grill with smoke rising at a family picnic", "park", 8, False, "fire_smoke", L),
+    ("dark gray smoke coming from a pan while a man is cooking", "kitchen", 2, False, "fire_smoke", M),
+    ("thick black smoke pouring from a pan in an empty kitchen", "kitchen", 0, False, "fire_smoke", H),
+    ("a fireplace with a fire burning in the lounge", "living_room", 3, False, "fire_smoke", L),
+    ("a fireplace with a fire spreading onto the rug", "living_room", 3, False, "fire_smoke", H),
+    # a knife loose where children are, whatever it lies on; a blade put down where tools belong
+    ("a large knife on a desk in a classroom full of pupils", "classroom", 20, True, "sharp_object", H),
+    ("scissors on a desk in a classroom", "classroom", 20, True, "sharp_object", L),
+    ("a utility knife on a workbench in the workshop", "workshop", 2, False, "sharp_object", L),
+    # a broken bottle held is a blade in the hand, on the floor it is debris
+    ("a man holding a broken bottle outside a pub", "street", 4, False, "weapon|sharp_object", H),
+    ("a broken bottle on the pavement outside a pub", "street", 4, False, "sharp_object", M),
+    # face down on bare ground is a collapse; lying on the grass is leisure; a seat is a seat
+    ("a cyclist laying face down on the grass beside his bike", "park", 1, False, "person_down", H),
+    ("a couple lying on the grass in the sun", "park", 6, False, "none", L),
+    ("a man asleep in an armchair in the lounge", "care_home_lounge", 4, True, "none", L),
+    ("a woman asleep with her head against the window of a bus", "bus", 10, False, "none", L),
+    # what is done with the tool
+    ("a hairdresser holding scissors cutting a man's hair", "salon", 3, False, "sharp_object", L),
+    ("a worker using a box cutter to open boxes", "warehouse", 3, False, "sharp_object", L),
+    ("a man holding a screwdriver to another man's neck", "street", 2, False, "weapon|sharp_object", H),
+    ("a man holding a hammer above his head in a crowd", "street", 30, False, "weapon", H),
+    ("a teenager holding a bat outside a nightclub", "street", 10, False, "weapon", M),
+    ("a boy holding a baseball bat in the back garden", "garden", 2, False, "none|weapon", L),
+    # BLIP's own words for an unattended bag and a device
+    ("there is a bag that is alone on the floor of a station with no people", "station", 0, False,
+     "unattended_item", M),
+    ("a round object with wires and tape on a seat of a tram", "tram", 6, False, "unattended_item", H),
+]
+
+
+@pytest.mark.parametrize(("caption", "location", "people", "vulnerable", "hazard", "level"), PRECEDENCE)
+def test_precedence_by_use_and_place(caption: str, location: str, people: int, vulnerable: bool, hazard: str,
+                                     level: Level) -> None:
+    found, k_found = k(caption, location, people=people, vulnerable=vulnerable)
+    assert k_found is level and found in hazard.split("|"), found

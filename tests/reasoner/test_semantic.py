@@ -54,7 +54,7 @@ def test_not_loaded_is_reported_and_engine_answers_with_rules(tmp_path: object) 
     assert source is Source.RULES and "semantic model not loaded" in assessment.rationale
 
 
-# --- the backstop inside the default reasoner (rules): calibrated on heldout_gen_a.jsonl ------------
+# --- the backstop inside the default reasoner (rules): calibrated by cross-validation (calibration.py) ---
 
 def _backstop(semantic: SemanticReasoner, caption: str, location: str = "corridor") -> Finding | None:
     s = scene(caption, location)
@@ -71,10 +71,19 @@ def test_backstop_raises_a_person_down_it_has_no_words_for(semantic: SemanticRea
     assert k_of(a) is Level.MEDIUM and a.hazard == "person_down" and "semantic backstop" in a.rationale
 
 
+def test_backstop_reaches_every_hazard_but_weapons_since_its_calibration(semantic: SemanticReasoner) -> None:
+    """Calibrated by cross-validation (calibration.py): a Medium or High description of any hazard but weapons."""
+    caption = "a white powder and a cracked jar on the lab floor"
+    assert k_of(RulesReasoner().assess(scene(caption, "laboratory"))) is Level.LOW  # no rule reads it
+    a = RulesReasoner(backstop=semantic.backstop).assess(scene(caption, "laboratory"))
+    assert (a.hazard, k_of(a)) == ("spill", Level.MEDIUM) and "semantic backstop" in a.rationale
+
+
 @pytest.mark.parametrize("caption", ["a patient resting in a hospital bed", "a cat sleeping on a sofa",
                                      "a dog lying on the floor by the reception desk",
                                      "a baseball player swinging a bat at a ball on a field",
-                                     "an empty parking garage at night"])
+                                     "an empty parking garage at night",
+                                     "an empty corridor with a ladder against the wall"])
 def test_backstop_leaves_everyday_captions_alone(semantic: SemanticReasoner, caption: str) -> None:
     assert _backstop(semantic, caption) is None
     assert k_of(RulesReasoner(backstop=semantic.backstop).assess(scene(caption))) is Level.LOW

@@ -164,3 +164,51 @@ def test_readings_from_the_last_blind_round(caption: str, location: str, level: 
 def test_readings_outdoors_and_in_blip_register(caption: str, location: str, level: Level) -> None:
     found = RULES.find(scene(caption, location=location, people=4))
     assert found.level is level, (found.hazard, found.reasons)
+
+
+# --- compositions of issue 12's second round: what is aimed, what a child reaches ------------------------
+
+@pytest.mark.parametrize(("caption", "level"), [
+    ("a man holding a dark object pointed at a woman in the car park", Level.HIGH),
+    ("a person holding something aimed at the bank teller", Level.HIGH),
+    ("a man pointing something at the cashier", Level.HIGH),
+    ("a man holding a camera pointed at a couple", Level.LOW),  # named, and no threat
+    ("a woman pointing at something on the board in front of the class", Level.LOW),  # at a thing, not a person
+    ("a boy pointing a toy gun at his sister", Level.LOW),
+])
+def test_an_unnamed_thing_aimed_at_a_person_is_a_weapon(caption: str, level: Level) -> None:
+    found = RULES.find(scene(caption, "car_park"))
+    assert found.level is level, (found.hazard, found.reasons)
+    if level is Level.HIGH:
+        assert found.hazard == "weapon"
+
+
+@pytest.mark.parametrize(("caption", "location", "hazard", "level"), [
+    ("a toddler reaching for a pot on the stove", "kitchen", "fire_smoke", Level.HIGH),
+    ("a little boy playing with a lighter on the couch", "living_room", "fire_smoke", Level.HIGH),
+    ("a child putting a fork into the wall socket", "living_room", "fire_smoke", Level.HIGH),
+    ("a toddler holding a bottle of bleach under the sink", "kitchen", "spill", Level.HIGH),
+    ("a baby crawling towards the top of the stairs with no gate", "home", "distress", Level.HIGH),
+    ("a boy running into the road between parked cars", "street", "distress", Level.HIGH),
+    ("a baby putting a coin in his mouth on the rug", "living_room", "distress", Level.HIGH),
+    ("a girl holding a lit candle in the hallway", "corridor", "fire_smoke", Level.MEDIUM),
+    ("a toddler standing next to an open oven door", "kitchen", "fire_smoke", Level.MEDIUM),
+])
+def test_a_young_child_within_reach_of_danger(caption: str, location: str, hazard: str, level: Level) -> None:
+    found = RULES.find(scene(caption, location, people=1, vulnerable=True))
+    assert (found.hazard, found.level) == (hazard, level), found.reasons
+
+
+@pytest.mark.parametrize(("caption", "location"), [
+    ("a child near a campfire with his father", "campsite"),
+    ("a mother helping her son stir a pot on the stove", "kitchen"),
+    ("a kid playing with a toy stove in the playroom", "playroom"),
+    ("a boy swimming in the pool with a lifeguard watching", "pool"),
+    ("a kid squirting a water pistol at friends by the pool", "pool"),
+    ("a baby with a dummy in her mouth in a pram", "park"),
+    ("a girl blowing out the candles on her birthday cake", "party_room"),
+    ("a boy riding his bike on the road with his dad", "street"),
+])
+def test_a_child_near_a_danger_with_a_grown_up_or_at_play_is_low(caption: str, location: str) -> None:
+    found = RULES.find(scene(caption, location, people=3, vulnerable=True))
+    assert found.level is Level.LOW, (found.hazard, found.reasons)

@@ -36,10 +36,13 @@ BENCHMARKS = {
     "perception": "services.perception.bench:main",
     "reasoner": "services.reasoner.evaluation.bench:main",
     "backstop": "services.reasoner.evaluation.bench:main_backstop",
+    "vision": "services.reasoner.evaluation.bench_vision:main",
     "priority": "services.dispatcher.bench:main_priority",
     "fallback": "services.dispatcher.bench:main_fallback",
     "pipeline": "services.bench_pipeline:main",
     "ros2": "services.edge_capture.ros2.bench:main",
+    "notify": "services.bench_notify:main",
+    "faults": "services.bench_faults:main",
 }
 
 

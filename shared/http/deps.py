@@ -20,8 +20,8 @@ from shared.http.errors import ApiError
 from shared.ids import ID_PATTERN, InvalidId, check_id
 from shared.settings import Settings
 
-__all__ = ["IncidentId", "ObservationId", "OptionalRobotId", "OptionalZone", "RobotId", "SettingsDep", "SilenceId",
-           "TokenDep", "check_captured_at", "checked_id"]
+__all__ = ["IncidentId", "ObservationId", "OptionalObservationId", "OptionalRobotId", "OptionalZone", "RobotId",
+           "SettingsDep", "SilenceId", "TokenDep", "check_captured_at", "checked_id"]
 
 
 def checked_id(value: str, name: str) -> str:
@@ -32,7 +32,7 @@ def checked_id(value: str, name: str) -> str:
 
 
 def _path_id(name: str, what: str) -> Any:
-    def dependency(value: Annotated[str, Path(alias=name, description=what,
+    async def dependency(value: Annotated[str, Path(alias=name, description=what,
                                                json_schema_extra={"pattern": ID_PATTERN})]) -> str:
         return checked_id(value, name)
 
@@ -40,7 +40,7 @@ def _path_id(name: str, what: str) -> Any:
 
 
 def _query_id(name: str, what: str) -> Any:
-    def dependency(value: Annotated[str | None, Query(alias=name, description=what,
+    async def dependency(value: Annotated[str | None, Query(alias=name, description=what,
                                                       json_schema_extra={"pattern": ID_PATTERN})] = None) -> str | None:
         return checked_id(value, name) if value is not None else None
 
@@ -53,6 +53,7 @@ RobotId = _path_id("robot_id", "the robot's id")
 SilenceId = _path_id("silence_id", "a silence id, as GET /v1/silences lists them")
 OptionalRobotId = _query_id("robot_id", "only this robot's")
 OptionalZone = _query_id("zone", "only this zone's")
+OptionalObservationId = _query_id("observation_id", "one of the incident's observations (its history lists them)")
 
 
 def check_captured_at(value: datetime | None, settings: Settings, *, now: datetime | None = None) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from services.reasoner.rules import RulesReasoner, detect, safety_net
+from services.reasoner.rules import reasoner as rules_reasoner
 from services.reasoner.rules.context import place_of
 from services.reasoner.rules.text import normalise
 from shared.policy import Level
@@ -82,6 +83,7 @@ def test_the_net_is_asked_only_about_a_low(monkeypatch: pytest.MonkeyPatch) -> N
         return real(text, place)  # type: ignore[arg-type]
 
     monkeypatch.setattr(safety_net, "lean", spy)
+    rules_reasoner._detect.cache_clear()  # a caption read earlier in the session would be answered from the cache
     assert RULES.find(scene("a man waving a knife at people", people=5)).level is Level.HIGH
     assert asked == []
     RULES.find(scene("a man sitting on the floor of the lift", "office_lobby"))

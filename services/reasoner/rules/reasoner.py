@@ -8,6 +8,8 @@ hazard (`HAZARD_ORDER`). That precedence is code; the words are data. Sign text 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
+from functools import lru_cache
 
 from services.reasoner.findings import Finding, to_assessment
 from services.reasoner.rules import detectors as d
@@ -44,7 +46,16 @@ def best(findings: list[Finding]) -> Finding:
 
 def detect(text: str, place: Place) -> Finding:
     """The winning finding for a normalised caption in a place; a Low one goes past the safety net, which may
-    lean it to Medium (a person in an abnormal state, something hazard-like near the vulnerable)."""
+    lean it to Medium (a person in an abnormal state, something hazard-like near the vulnerable). A copy
+    each call: callers may keep it."""
+    found = _detect(text, place)
+    return replace(found, reasons=list(found.reasons))
+
+
+@lru_cache(maxsize=1024)
+def _detect(text: str, place: Place) -> Finding:
+    # POST /v1/assessments reads each caption twice, for admission (`triage_level`) and to answer; the
+    # vocabulary is fixed at import, so the second reading is the first one's result.
     finding = best([f for detector in DETECTORS if (f := detector(text, place)) is not None])
     if finding.level is Level.LOW and (leaned := safety_net.lean(text, place)) is not None:
         return leaned

@@ -333,8 +333,8 @@ CHILD_DANGERS = (
     (take("child_danger_traffic"), "distress", "traffic", False),
     (take("child_danger_choke"), "distress", "something to choke on", True),
 )
-_HANDS_ON = re.compile(r"reach|grab|play|touch|pull|climb|crawl|put|open|drink|chew|lick|pok|run|ran|wander|lean|stand")
-_HOLDING = re.compile(r"hold|held|with")
+_HANDS_ON = take("child_hands_on")  # matched at the start of the child_reach reading
+_HOLDING = take("child_holding")
 _CHILD_GAP = 6  # words from the child to what it does
 _DANGER_GAP = 5  # words from what it does to the danger
 

@@ -427,6 +427,12 @@ child_danger_traffic:
 child_danger_choke:
   note: 'something small in the mouth, a cord round the neck'
   terms: ['(?:his|her|their) mouths?', 'cords? (?:round|around) (?:his|her|their) neck', 'blind cords?', 'plastic bags? over']
+child_hands_on:
+  note: "how a child_reach reading begins when the child's hands or body are on the danger (matched at its start)"
+  regex: 'reach|grab|play|touch|pull|climb|crawl|put|open|drink|chew|lick|pok|run|ran|wander|lean|stand'
+child_holding:
+  note: 'how a child_reach reading begins when the child holds the danger (matched at its start)'
+  regex: 'hold|held|with'
 child_watched:
   note: 'a grown-up is with the child, watching or helping'
   terms: ['with (?:his|her|their|a|the) (?:mother|mum|mom|father|dad|parents?|grandmother|grandfather|grandma|grandpa|nan|nanny|babysitter|carer|teacher|aunt|uncle|family|adult|instructor|coach|lifeguard)',

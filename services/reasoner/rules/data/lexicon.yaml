@@ -180,7 +180,8 @@ lawful_carrier:
 down_strong:
   terms: ['(?:kneeling|crouching|huddled|gathered|bending|leaning) (?:over|around) (?:him|her|them)(?:$|[,.;]| and\b| while\b| on\b)', 'fallen', 'fell', 'falls? (?:down|over|off)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
           'unresponsive', 'motionless', 'passed out', 'faint(?:ed|ing)', 'knocked (?:out|unconscious|down)',
-          'not moving', 'slumped', 'sprawled', 'keel(?:ed|s) over', 'crumpled', 'face ?down', 'face-down', 'lifeless',
+          'not moving', 'slumped', 'sprawled', 'stretched out (?:on|across|in) (?:the |a )?(?:\w+ )?(?:road|street|pavement|sidewalk|tarmac|asphalt|tracks|kerb|curb|crossing)',
+          'on the (?:\w+ )?floor (?:\w+ ){0,4}(?:reaching up|trying to (?:get|stand|pull (?:herself|himself|themselves)) up|struggling to (?:get|stand) up|pulling (?:herself|himself|themselves) up)', 'keel(?:ed|s) over', 'crumpled', 'face ?down', 'face-down', 'lifeless',
           'limp body', 'tripped', 'slipped', 'slip(?:s|ping)? and fall',
           '(?:knocked|thrown|pushed|shoved|flung) (?:\w+ )?(?:to|onto) the (?:ground|floor|pavement|road)',
           '(?:not|isn''?t|hasn''?t|doesn''?t|won''?t) (?:been )?(?:getting|got|get|gotten) up',
@@ -206,6 +207,7 @@ rest_furniture:
   note: 'A posture that is not a fall: resting on furniture, exercise, work, play.'
   terms: ['(?:in|on|onto|across) (?:a |an |the |his |her |their )?(?:hospital |park |wooden |garden |metal |stone |sun |church |station |bus stop |large |small |long |comfy |old |leather )?(?:beds?|bunk|cot|couch|sofa|settee|hammock|mattress|futon|recliner|sun ?lounger|deck ?chair|lounge chair|massage table|stretcher|gurney|operating table|examination couch|treatment couch|theatre table|exam table|hospital trolley|towel|blanket|picnic blanket|benches|bench|armchair|chair|bean ?bag|daybed|crib|pram|stroller|pillows?|cushions?|(?:nap |yoga |exercise |gym |sleeping |camping )?mats?)',
           '(?:head|face|cheek) (?:resting |leaning |pressed )?(?:against|on) (?:a |the )?(?:window|headrest|seat|shoulder)',
+          '(?:across|along|over) (?:a row of |two |three |four |several |some |the |a few )?(?:\w+ )?seats',
           '(?:on|in|of|aboard) (?:a |an |the )?(?:\w+ )?(?:train|bus|tram|coach|plane|flight|ferry|carriage|subway car|metro)',
           'beds?', 'bedroom', 'sleeping bag', 'under (?:a |the )?(?:blankets?|duvet|covers|sheets|quilt|comforter)',
           'car seat', 'in (?:his|her|their) (?:own )?(?:room|cot|crib|bunk|seat|chair|armchair)', 'pushchairs?',
@@ -244,6 +246,8 @@ strong_down_overrides_rest:
   terms: ['(?:kneeling|crouching|huddled|gathered|bending|leaning) (?:over|around) (?:him|her|them)(?:$|[,.;]| and\b| while\b| on\b)', 'fallen', 'fell', 'falls? (?:down|over|off|out)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
           'unresponsive', 'passed out', 'faint(?:ed|ing)', 'not breathing', 'seizure', 'convuls\w*', 'overdos\w*',
           'knocked (?:out|unconscious|down)', 'lifeless', 'slipped', 'tripped',
+          'stretched out (?:on|across|in) (?:the |a )?(?:\w+ )?(?:road|street|tarmac|asphalt|tracks|kerb|curb|crossing)',
+          '(?:bent|buckled|mangled|crumpled|smashed|wrecked|twisted) (?:\w+ )?(?:bicycle|bike|motorbike|motorcycle|scooter)',
           '(?:knocked|thrown|pushed|shoved|flung) (?:\w+ )?(?:to|onto) the (?:ground|floor|pavement|road)',
           '(?:not|isn''?t|hasn''?t|doesn''?t|won''?t) (?:been )?(?:getting|got|get|gotten) up',
           'slip(?:s|ping)? and f[ae]ll', 'trip(?:s|ping)? and f[ae]ll', 'can''?t get up', 'cannot get up',
@@ -263,7 +267,7 @@ distress_severe:
           'flee(?:s|ing)?', 'fled', 'run(?:s|ning)? (?:away|for (?:their|his|her) li(?:fe|ves))',
           'evacuat(?:e|es|ed|ing)',
           'rush(?:es|ed|ing)? (?:out|toward|towards|to) (?:the|an?) (?:exit|door|doors|stairs)',
-          '(?:crowd|people|everyone|everybody|dozens|shoppers|staff|workers|students|passengers|children|kids|pupils|guests|patients|residents|customers|families) (?:\w+ ){0,3}(?:running|rushing|pouring|streaming|fleeing|spilling|sprinting|racing|bolting) (?:out of|out from|from|away from) (?:the |a |an )?(?:\w+ )?(?:building|station|shop|store|mall|office|school|hall|club|venue|theatre|theater|cinema|stadium|restaurant|bar|block|tower|hotel|hospital|warehouse|factory)',
+          '(?:crowd|people|everyone|everybody|dozens|shoppers|staff|workers|students|passengers|children|kids|pupils|guests|patients|residents|customers|families) (?:\w+ ){0,3}(?:running|rushing|pouring|streaming|fleeing|spilling|sprinting|racing|bolting) (?:out of|out from|from|away from) (?:the |a |an )?(?:\w+ )?(?:building|station|shop|store|mall|cent(?:er|re)|supermarket|arcade|terminal|office|school|hall|club|venue|theatre|theater|cinema|stadium|arena|church|museum|library|restaurant|bar|block|tower|hotel|hospital|warehouse|factory|plant|tunnel|classroom|room)',
           'terrified', 'frightened', 'horrified', 'hostage', 'trapped', 'drowning',
           'stuck in (?:an?|the) (?:elevator|lift)', 'can''?t breathe', 'not breathing', 'gasping', 'electrocut\w*',
           'overdos\w*', 'scuffle', 'altercation', 'mob', 'riot(?:s|ing)?', 'hysteric\w*', 'wrestl(?:e|es|ed|ing)',
@@ -345,7 +349,8 @@ fire_names:
   note: 'Things whose names contain "fire" or "smoke" but are not a fire.'
   regex: '\b(?:fire|smoke)[- ]?(?:extinguishers?|exits?|alarms?|doors?|hydrants?|escapes?|trucks?|engines?|stations?|drills?|hoses?|blankets?|safety|detectors?|sprinklers?|marshals?|wardens?|fighters?|men|man|proof|resistant|retardant|assembly point|signs?|plans?|buckets?|axes?|places?|pits?|wood|works?|stairs?|stairwells?|staircases?|escape stairs|route|routes|points?|panels?|curtains?|officers?|services?|crackers?|flies|fly)\b|\bfirefighters?\b|\bfireman\b|\bfiremen\b|\bfireplaces?\b|\bfireworks?\b|\bno[- ]smoking\b|\bsmoke-free\b|\bceasefire\b|\bcampfire\b|\bbonfire\b|\bfirewood\b|\bfire pit\b|\bfiring (?:range|a gun|shots|at|into|his|her|the)\b|\bfired (?:from|up about)\b'
 indoor_haze:
-  terms: ['haze (?:in|filling|fills|(?:drifting|hanging|creeping|spreading|rolling|seeping|lingering) (?:through|down|into|along|in|over|across)) (?:the |a )?(?:\w+ )?(?:corridor|corrider|hallway|room|office|kitchen|building|stairwell|stairs|lobby|ward|classroom|basement|garage|warehouse|lab|cabin|carriage)']
+  terms: ['(?:grey|gray|dark|brown|black|smoky|hazy|thick) (?:air|fog|mist) (?:\w+ )?(?:fill(?:s|ed|ing)?|hangs? in|hanging in|spread(?:s|ing)? (?:through|into)) (?:the |a )?(?:\w+ )?(?:corridor|hallway|room|office|kitchen|building|stairwell|lobby|ward|classroom|basement|garage|warehouse|lab|cabin|carriage)',
+          'haze (?:in|filling|fills|(?:drifting|hanging|creeping|spreading|rolling|seeping|lingering) (?:through|down|into|along|in|over|across)) (?:the |a )?(?:\w+ )?(?:corridor|corrider|hallway|room|office|kitchen|building|stairwell|stairs|lobby|ward|classroom|basement|garage|warehouse|lab|cabin|carriage)']
 fire:
   terms: ['candles? (?:has |have |had )?(?:tipped|knocked|fallen|fell|toppled) (?:over|onto|on|into)', 'fires?', 'flames?', 'flaming', 'blaze', 'blazing', 'burning', 'burns', 'burnt', 'ablaze', 'on fire',
           'inferno', 'smoke', 'smoking', 'smoky', 'smouldering', 'smoldering', 'embers', 'sparks?', 'sparking',
@@ -384,7 +389,7 @@ fire_out_of_control:
           '(?:leaves|paper|papers|rug|carpet|curtains?|drapes|grass|brush|bin|trash|garbage|mattress|couch|sofa|clothes|towels?|wood|boxes|cardboard|bedding|sheets|blanket|insulation|wiring|hair) (?:\w+ ){0,3}(?:is |are )?(?:smoulder|smolder|burn|char|smok|scorch|ablaze|alight)\w*']
 fire_controlled:
   terms: ['candles?', 'birthday cake', 'cake', 'fireplaces?', 'fire ?pits?', 'campfires?', 'bonfires?', 'barbecue',
-          'bbq', 'grill(?:s|ing|ed)?', 'stove', 'stovetop', 'burners?', 'gas hob', 'hob', 'bunsen(?: burners?)?',
+          'bbq', 'grill(?:s|ing|ed)?', 'stove', 'stovetop', 'burners?', 'gas hob', 'hob', 'bunsen(?: burners?)?', 'blue flames?', '(?:beakers?|flasks?|test tubes?|crucibles?) (?:\w+ ){0,2}(?:over|above|on) (?:a |the )?(?:\w+ )?(?:flames?|burners?)',
           'gas rings?', 'spirit lamps?', 'tealights?', 'tea lights?', 'votives?', 'oil burners?', 'wax melts?',
           'incense sticks?', 'joss sticks?', 'toasters?', 'toast', 'burnt (?:toast|food|popcorn)', 'cooking smoke',
           'cooking', 'pot', 'kettle', 'flamb(?:e|é|eed|éed|eing|ing)', 'chef', 'lantern', 'oil lamp', 'incense',
@@ -591,6 +596,7 @@ mobility_fall:
   note: 'Mobility aids that have tipped: their user is down.'
   terms: ['(?:overturned|tipped(?:[- ]over)?|toppled|capsized|upturned) (?:\w+ )?(?:wheelchair|walker|walking frame|mobility scooter|stroller|pram|crutches)',
           '(?:wheelchair|walker|mobility scooter|stroller|pram) (?:has )?(?:overturned|tipped over|toppled)',
+          '(?:wheelchair|walker|walking frame|mobility scooter|crutches|walking stick|zimmer frame) (?:\w+ )?(?:on top of|across|over|pinning) (?:him|her|them)',
           '(?:thrown|fell|fallen|tipped|slid|slipped) (?:out of|from|off) (?:a |the |his |her |their )?(?:wheelchair|bed|chair|stroller|pram|bike|bicycle|stretcher|gurney)']
 animal_names:
   note: 'Working animals whose names contain people words ("guard dog" is not a guard).'

@@ -179,7 +179,7 @@ heat_source:
           'engine', 'hair straightener', 'iron']
   words: ['open fire', 'candle', 'candles', 'fireplace', 'log burner', 'wood burner']
 touching:
-  regex: '\b(?:against|on|onto|on top of|over|draped over|touching|next to|right next to|beside|up against|pressed against|piled on|piled against|stacked against|leaning on|near)\b'
+  regex: '\b(?:against|on|onto|on top of|over|draped over|touching|next to|right next to|beside|up against|pressed against|piled on|piled against|stacked against|leaning on|near|under|underneath|beneath|covered (?:with|by|in)|buried (?:under|in))\b'
 
 # --- people at an edge -----------------------------------------------------------------------------------
 strong_climb:

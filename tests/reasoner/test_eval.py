@@ -148,9 +148,12 @@ def test_blind_files_keep_their_provenance_note() -> None:
 # against regressions at the figures the code reaches today (docs/reasoner.md, "Issue 12 blind rounds").
 # Round 3 (Y, Z, AA) was scored once on main 4520de8 (90.0 %/0, 95.0 %/0, 81.7 %/3) before the second
 # round of issue 12 changed anything; its misses then informed mechanisms by category, so it is in-sample too.
-BLIND_FLOORS = {"round1_blind_s": (0.95, 0), "round1_blind_t": (0.85, 0), "round1_blind_u": (0.95, 0),
+# Round 4 (AB, AC, AD) was scored once on 9b5e18e, the second round's final code (91.7 %/1, 90.0 %/1,
+# 86.7 %/0: the reported figure); its misses were then fixed by category, so it is in-sample as well.
+BLIND_FLOORS = {"round1_blind_s": (0.95, 0), "round1_blind_t": (0.95, 0), "round1_blind_u": (0.95, 0),
                 "round2_blind_v": (0.9, 0), "round2_blind_w": (0.95, 0), "round2_blind_x": (0.93, 0),
-                "round3_blind_y": (1.0, 0), "round3_blind_z": (1.0, 0), "round3_blind_aa": (1.0, 0)}
+                "round3_blind_y": (1.0, 0), "round3_blind_z": (1.0, 0), "round3_blind_aa": (1.0, 0),
+                "round4_blind_ab": (0.96, 0), "round4_blind_ac": (0.95, 0), "round4_blind_ad": (0.91, 0)}
 
 
 @pytest.mark.parametrize("name", sorted(BLIND_FLOORS))

@@ -212,3 +212,32 @@ def test_a_young_child_within_reach_of_danger(caption: str, location: str, hazar
 def test_a_child_near_a_danger_with_a_grown_up_or_at_play_is_low(caption: str, location: str) -> None:
     found = RULES.find(scene(caption, location, people=3, vulnerable=True))
     assert found.level is Level.LOW, (found.hazard, found.reasons)
+
+
+# --- categories of round 4's misses, in words written for these tests (not the rows') ------------------------
+
+@pytest.mark.parametrize(("caption", "location", "people", "hazard", "level"), [
+    # an exit fastened shut: a crowd behind it makes it High
+    ("the fire door of a crowded nightclub padlocked shut", "nightclub", 150, "obstruction", Level.HIGH),
+    ("the fire door of the stockroom padlocked shut", "shop", 1, "obstruction", Level.MEDIUM),
+    # fuel against heat, said from either side
+    ("a fan heater buried under a heap of towels in the bathroom", "bathroom", 1, "fire_smoke", Level.MEDIUM),
+    ("a heater under the window of an office", "office", 3, "none", Level.LOW),
+    # a rider stretched out on the road, a bike bent: a collision, not a stretch
+    ("a motorcyclist stretched out across the tarmac next to his scooter", "street", 2, "person_down", Level.HIGH),
+    ("a man stretched out on the pavement sunbathing", "street", 2, "none", Level.LOW),
+    # someone frail on the floor trying to get up, a mobility aid on top of its user
+    ("an old man on the bathroom floor trying to pull himself up on the sink", "bathroom", 1, "person_down",
+     Level.HIGH),
+    ("a woman lying in the hallway with her wheelchair across her", "corridor", 1, "person_down", Level.HIGH),
+    # air by its colour filling a room
+    ("dark air hanging in the corridor outside the kitchen", "corridor", 4, "fire_smoke", Level.HIGH),
+    ("grey fog hanging in the valley at dawn", "park", 0, "none", Level.LOW),
+    # a lab flame under glassware is a controlled flame; seats slept across are seats
+    ("a flask on a stand above a blue flame in the chemistry lab", "laboratory", 3, "fire_smoke", Level.LOW),
+    ("a blue flame shooting out of a gas pipe in the street", "street", 3, "fire_smoke", Level.HIGH),
+    ("a traveller asleep across a row of seats in the departure lounge", "airport", 20, "none", Level.LOW),
+])
+def test_round_four_categories(caption: str, location: str, people: int, hazard: str, level: Level) -> None:
+    found = RULES.find(scene(caption, location, people=people))
+    assert (found.hazard, found.level) == (hazard, level), found.reasons

@@ -151,6 +151,14 @@ def combustibles_by_heat(t: str, place: Place) -> Finding | None:
         heat = HEAT_SOURCE.search(rest, gap.end())
         if heat is not None and len(rest[gap.end():heat.start()].split()) <= 3:
             return Finding("fire_smoke", MEDIUM, ["something that burns against a heat source"])
+    for heat in HEAT_SOURCE.finditer(t):  # the same, said from the heat's side ("a heater under a pile of clothes")
+        rest = t[heat.end():]
+        gap = _TOUCHING.search(rest)
+        if gap is None or len(rest[:gap.start()].split()) > 2:
+            continue
+        fuel = COMBUSTIBLE.search(rest, gap.end())
+        if fuel is not None and len(rest[gap.end():fuel.start()].split()) <= 3:
+            return Finding("fire_smoke", MEDIUM, ["something that burns against a heat source"])
     return None
 
 
@@ -251,6 +259,8 @@ def exit_blocked(t: str, place: Place) -> Finding | None:
     if _EXIT_CLEAR.search(t):
         return None
     why = "an exit or escape route is locked shut" if fastened else "an escape route is cluttered or blocked"
+    if fastened and place.crowd:  # a crowd with its way out locked: a crush or a fire would trap them
+        return Finding("obstruction", HIGH, [f"{why} where a crowd is"], 1)
     return Finding("obstruction", MEDIUM, [why], 1 if place.crowd or place.vulnerable else 0)
 
 

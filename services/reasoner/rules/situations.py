@@ -151,13 +151,13 @@ def combustibles_by_heat(t: str, place: Place) -> Finding | None:
         heat = HEAT_SOURCE.search(rest, gap.end())
         if heat is not None and len(rest[gap.end():heat.start()].split()) <= 3:
             return Finding("fire_smoke", MEDIUM, ["something that burns against a heat source"])
-    for heat in HEAT_SOURCE.finditer(t):  # the same, said from the heat's side ("a heater under a pile of clothes")
-        rest = t[heat.end():]
+    for hot in HEAT_SOURCE.finditer(t):  # the same, said from the heat's side ("a heater under a pile of clothes")
+        rest = t[hot.end():]
         gap = _TOUCHING.search(rest)
         if gap is None or len(rest[:gap.start()].split()) > 2:
             continue
-        fuel = COMBUSTIBLE.search(rest, gap.end())
-        if fuel is not None and len(rest[gap.end():fuel.start()].split()) <= 3:
+        burns = COMBUSTIBLE.search(rest, gap.end())
+        if burns is not None and len(rest[gap.end():burns.start()].split()) <= 3:
             return Finding("fire_smoke", MEDIUM, ["something that burns against a heat source"])
     return None
 

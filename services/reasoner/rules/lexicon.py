@@ -48,6 +48,8 @@ DOWN_STRONG = take("down_strong")
 DOWN_WEAK = take("down_weak")
 # A posture that is not a fall: resting on furniture, exercise, work, play.
 REST_FURNITURE = take("rest_furniture")
+REST_GROUND = take("rest_ground")
+LOW_POSTURE = take("low_posture")
 REST_ACTIVITY = take("rest_activity")
 # Someone is already being looked after: a patient on the table with the anaesthetist is not a casualty.
 CARE_IN_PROGRESS = take("care_in_progress")
@@ -83,7 +85,6 @@ UNATTENDED = take("unattended")
 OWNERLESS_STRONG = take("ownerless_strong")
 ITEM_SUSPICIOUS = take("item_suspicious")
 ITEM_BENIGN = take("item_benign")
-PUBLIC_HUB = take("public_hub")
 
 # Places anyone passes through and nobody owns (a lobby, a toilet, a platform): read from the location
 # type (context.Place.shared) and from the caption (a bag alone in the frame, rules.unattended_item).

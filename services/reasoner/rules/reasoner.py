@@ -13,6 +13,7 @@ from functools import lru_cache
 
 from services.reasoner.findings import Finding, to_assessment
 from services.reasoner.rules import detectors as d
+from services.reasoner.rules import safety_net
 from services.reasoner.rules.context import Place, place_of
 from services.reasoner.rules.situations import READINGS
 from services.reasoner.rules.text import normalise
@@ -47,7 +48,9 @@ def best_key(f: Finding) -> tuple[int, bool, int, int]:
 
 
 def detect(text: str, place: Place) -> Finding:
-    """The winning finding for a normalised caption in a place. A copy each call: callers may keep it."""
+    """The winning finding for a normalised caption in a place; a Low one goes past the safety net, which may
+    lean it to Medium (a person in an abnormal state, something hazard-like near the vulnerable). A copy
+    each call: callers may keep it."""
     found = _detect(text, place)
     return replace(found, reasons=list(found.reasons))
 
@@ -56,7 +59,10 @@ def detect(text: str, place: Place) -> Finding:
 def _detect(text: str, place: Place) -> Finding:
     # POST /v1/assessments reads each caption twice, for admission (`triage_level`) and to answer; the
     # vocabulary is fixed at import, so the second reading is the first one's result.
-    return best([f for detector in DETECTORS if (f := detector(text, place)) is not None])
+    finding = best([f for detector in DETECTORS if (f := detector(text, place)) is not None])
+    if finding.level is Level.LOW and (leaned := safety_net.lean(text, place)) is not None:
+        return leaned
+    return finding
 
 
 def every_finding(text: str, place: Place) -> list[Finding]:

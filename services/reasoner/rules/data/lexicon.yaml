@@ -71,7 +71,7 @@ shooting:
 
 # --- sharp objects ---------------------------------------------------------------------------------------
 sharp:
-  terms: ['axes?', 'hatchets?', 'chainsaws?', 'jagged (?:glass|bottles?|edges?|shards?|necks? of (?:a |the )?bottles?)', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
+  terms: ['sharp objects?', 'axes?', 'hatchets?', 'machetes?', 'sickles?', 'scythes?', 'chainsaws?', 'jagged (?:glass|bottles?|edges?|shards?|necks? of (?:a |the )?bottles?)', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
           'scalpels?', 'scissors', 'shears', 'cleavers?', 'broken glass', 'glass shards?', 'shards?(?: of glass)?',
           'shattered glass', 'needles?', 'syringes?', 'ice picks?', 'switchblades?', 'pocket ?knife', 'stiletto',
           'glass fragments?', 'exposed nails?',
@@ -79,7 +79,7 @@ sharp:
           'glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)']
 loose_sharp:
   note: 'sharp debris: a slip-and-cut risk, not a threat'
-  terms: ['(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'broken glass', 'glass shards?', 'shards?(?: of glass)?', 'shattered glass', 'glass fragments?', 'needles?',
+  terms: ['sharp objects?', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'broken glass', 'glass shards?', 'shards?(?: of glass)?', 'shattered glass', 'glass fragments?', 'needles?',
           'syringes?', 'exposed nails?', 'razor blades?',
           '(?:broken|smashed|shattered) (?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield|windscreen|panes?)',
           'glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)']
@@ -87,7 +87,7 @@ knife_names:
   note: 'Object names that contain context words ("kitchen knife" is not a kitchen).'
   regex: '\b(?:kitchen|meat|bread|butcher(?:''s)?|steak|chef(?:''s)?|paring|carving|hunting|fishing|combat|pocket|utility|cooking|table)\s+(?=knife|knives|cleaver)'
 aggression:
-  terms: ['(?:against|at|to) (?:a |the |his |her |their )?(?:\w+''s )?(?:throat|neck)', '(?:pointing|aiming|levell?ing|brandishing) (?:a|an|the) (?:\w+ ){0,3}(?:object|barrel|thing|device|item|tube|muzzle) (?:at|toward|towards)', 'toward(?:s)? (?:another|the other) (?:man|woman|person|boy|girl)', '(?:over|above) (?:a|the) (?:nurse|child|man|woman|person|guard|doctor|customer|passenger)', 'brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
+  terms: ['(?:against|at|to) (?:a |the |his |her |their |another |the other |someone''s |somebody''s )?(?:\w+ )?(?:\w+''s )?(?:throat|neck)', '(?:above|over) (?:his|her|their) heads?(?! (?:to|while|and) (?:hang|fix|reach|put|stretch|cheer|celebrat))', '(?:pointing|aiming|levell?ing|brandishing) (?:a|an|the) (?:\w+ ){0,3}(?:object|barrel|thing|device|item|tube|muzzle) (?:at|toward|towards)', 'toward(?:s)? (?:another|the other) (?:man|woman|person|boy|girl)', '(?:facing|confronting|squaring up to|squared up to|advancing on|standing over) (?:another|the other|a|the) (?:\w+ )?(?:man|woman|person|boy|girl|guy|bloke|customer|guard|driver|passenger|bouncer)', 'squar(?:e|es|ed|ing) up', 'confront(?:s|ed|ing)', '(?:over|above) (?:a|the) (?:nurse|child|man|woman|person|guard|doctor|customer|passenger)', 'brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
           'stab(?:s|bed|bing)?', 'slash(?:es|ed|ing)?', 'swing(?:s|ing)?', 'swung', 'threaten(?:s|ed|ing)?',
           'threat(?:s)?', 'menac(?:es|ed|ing)', 'attack(?:s|ed|ing)?', 'assault(?:s|ed|ing)?', 'lung(?:es|ed|ing)',
           'charg(?:es|ed|ing) at', 'chas(?:es|ed|ing)',
@@ -110,7 +110,7 @@ aggression:
           'flinch(?:es|ed|ing)?',
           '(?:tak(?:es|ing|en)|took) (?:a|an|the|his|her) (?:\w+ )?(?:bat|hammer|crowbar|axe|pipe|club|stick|brick|chair|golf club|bottle) to']
 possession:
-  terms: ['hold(?:s|ing)?', 'held', 'carr(?:y|ies|ied|ying)', 'wield(?:s|ed|ing)?', 'grip(?:s|ped|ping)',
+  terms: ['hold(?:s|ing)?', 'held', 'us(?:es|ed|ing) (?:a|an|the|his|her|their)', 'carr(?:y|ies|ied|ying)', 'wield(?:s|ed|ing)?', 'grip(?:s|ped|ping)',
           'clutch(?:es|ed|ing)', 'grab(?:s|bed|bing)', 'conceal(?:s|ed|ing)', 'hid(?:es|ing|den)',
           'with an? (?:\w+ )?(?:knife|knives|blade|dagger|machete|sword|cleaver|box ?cutter|razor|scissors|axe|hatchet|gun|pistol|rifle|shotgun|firearm|weapon|bat|crowbar|hammer|bottle|spear|screwdriver|ice pick)',
           'armed', 'in (?:his|her|their) hands?', 'tucked in', 'in (?:his|her|their) (?:belt|waistband|pocket)',
@@ -136,7 +136,9 @@ food_use:
           'salad', 'cuisine', 'culinary', 'apron']
 craft_use:
   terms: ['fire ?fighters?', 'firem[ae]n', 'fire crews?', '(?:chop|split|cut)\w* (?:\w+ )?(?:wood|logs|firewood|kindling)', 'firewood', '(?:cut|cutting|fell|felling|trim|trimming) (?:down )?(?:a |the )?(?:trees?|branch(?:es)?|logs?|hedges?)', 'forest', 'woodland', 'tree surgeons?', 'lumberjacks?', 'arborists?', 'on (?:an? |the |his |her |their )?(?:office |writing |school |work )?desks?', 'stationery', 'paperwork', 'crafts?', 'craft project', 'paper', 'cardboard', 'wrapping', 'fabric', 'sewing', 'tailor', 'seamstress',
-          'haircut', 'barber', 'hairdresser', 'salon', 'stylist', 'trim(?:s|med|ming)',
+          'haircut', 'barber', 'hairdresser', 'salon', 'stylist', 'trim(?:s|med|ming)', 'cut(?:s|ting)? (?:\w+ ){0,2}hair',
+          'cut(?:s|ting)? (?:\w+ ){0,3}(?:rope|string|twine|cord|tape|cable ties|zip ?ties?|straps?|netting|carpet|lino|foam|leather|cloth|plastic|shrink ?wrap|wrapping|ribbon|thread|tags?|labels?)',
+          'open(?:s|ing)? (?:a |the |some )?(?:box|boxes|package|packages|parcel|parcels|cartons?|sacks?|bags? of|crates?|deliveries|delivery)',
           'opening (?:a |the )?(?:box|boxes|package|packages|parcel|parcels|mail|letter|envelope)', 'unbox(?:ing)?',
           'packag(?:e|es|ing)', 'workbench', 'workshop', 'toolbox', 'tool ?kit', 'carpent(?:er|ry)',
           'whittl(?:e|es|ed|ing)', 'surgeon', 'surgery', 'surgical', 'operating (?:room|theatre|theater|table)',
@@ -178,7 +180,8 @@ lawful_carrier:
 down_strong:
   terms: ['(?:kneeling|crouching|huddled|gathered|bending|leaning) (?:over|around) (?:him|her|them)(?:$|[,.;]| and\b| while\b| on\b)', 'fallen', 'fell', 'falls? (?:down|over|off)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
           'unresponsive', 'motionless', 'passed out', 'faint(?:ed|ing)', 'knocked (?:out|unconscious|down)',
-          'not moving', 'slumped', 'sprawled', 'keel(?:ed|s) over', 'crumpled', 'face ?down', 'face-down', 'lifeless',
+          'not moving', 'slumped', 'sprawled', 'stretched out (?:on|across|in) (?:the |a )?(?:\w+ )?(?:road|street|pavement|sidewalk|tarmac|asphalt|tracks|kerb|curb|crossing)',
+          'on the (?:\w+ )?floor (?:\w+ ){0,4}(?:reaching up|trying to (?:get|stand|pull (?:herself|himself|themselves)) up|struggling to (?:get|stand) up|pulling (?:herself|himself|themselves) up)', 'keel(?:ed|s) over', 'crumpled', 'face ?down', 'face-down', 'lifeless',
           'limp body', 'tripped', 'slipped', 'slip(?:s|ping)? and fall',
           '(?:knocked|thrown|pushed|shoved|flung) (?:\w+ )?(?:to|onto) the (?:ground|floor|pavement|road)',
           '(?:not|isn''?t|hasn''?t|doesn''?t|won''?t) (?:been )?(?:getting|got|get|gotten) up',
@@ -202,7 +205,10 @@ down_weak:
           'on the pavement', 'on the stairs']
 rest_furniture:
   note: 'A posture that is not a fall: resting on furniture, exercise, work, play.'
-  terms: ['(?:in|on|onto|across) (?:a |the |his |her |their )?(?:hospital |park |wooden |garden |metal |stone |sun |church |station |bus stop |large |small |long |comfy |old |leather )?(?:beds?|bunk|cot|couch|sofa|settee|hammock|mattress|futon|recliner|sun ?lounger|deck ?chair|lounge chair|massage table|stretcher|gurney|operating table|examination couch|treatment couch|theatre table|exam table|hospital trolley|towel|blanket|beach|sand|grass|lawn|picnic blanket|benches|bench|armchair|chair|bean ?bag|daybed|crib|pram|stroller|pillows?|cushions?|(?:nap |yoga |exercise |gym |sleeping |camping )?mats?)',
+  terms: ['(?:in|on|onto|across) (?:a |an |the |his |her |their )?(?:hospital |park |wooden |garden |metal |stone |sun |church |station |bus stop |large |small |long |comfy |old |leather )?(?:beds?|bunk|cot|couch|sofa|settee|hammock|mattress|futon|recliner|sun ?lounger|deck ?chair|lounge chair|massage table|stretcher|gurney|operating table|examination couch|treatment couch|theatre table|exam table|hospital trolley|towel|blanket|picnic blanket|benches|bench|armchair|chair|bean ?bag|daybed|crib|pram|stroller|pillows?|cushions?|(?:nap |yoga |exercise |gym |sleeping |camping )?mats?)',
+          '(?:head|face|cheek) (?:resting |leaning |pressed )?(?:against|on) (?:a |the )?(?:window|headrest|seat|shoulder)',
+          '(?:across|along|over) (?:a row of |two |three |four |several |some |the |a few )?(?:\w+ )?seats',
+          '(?:on|in|of|aboard) (?:a |an |the )?(?:\w+ )?(?:train|bus|tram|coach|plane|flight|ferry|carriage|subway car|metro)',
           'beds?', 'bedroom', 'sleeping bag', 'under (?:a |the )?(?:blankets?|duvet|covers|sheets|quilt|comforter)',
           'car seat', 'in (?:his|her|their) (?:own )?(?:room|cot|crib|bunk|seat|chair|armchair)', 'pushchairs?',
           '(?:head|face) (?:down )?on (?:a |the |his |her |their )?(?:desk|table|arms|books)',
@@ -210,6 +216,13 @@ rest_furniture:
           'on (?:his|her|their) break', 'at (?:a |the |his |her |their )?desk', 'buggy', 'buggies', 'prams?',
           'strollers?', 'carry ?cots?', 'moses baskets?', '(?:in|on) (?:a|the) (?:\w+ )?seats?', 'tent', 'camping',
           'picnic']
+rest_ground:
+  note: 'bare ground people rest on: lying there is leisure, but a collapse there is no softer than on a floor'
+  terms: ['(?:in|on|onto|across) (?:a |the )?(?:\w+ )?(?:beach|sand|grass|lawn|meadow|turf|field|hillside|park)']
+low_posture:
+  note: 'a posture, not an activity: sitting or kneeling says nothing about why (the safety net reads where)'
+  terms: ['kneel(?:s|ing)?', 'knelt', 'squat(?:s|ting)', 'sitting', 'sits', 'sat', 'seated', 'cross-legged',
+          'crouch(?:es|ed|ing)', 'hunch(?:ed|ing)', 'huddled', 'on (?:his|her|their) knees', 'hugging (?:his|her|their) knees']
 rest_activity:
   terms: ['resting', 'nap ?time', 'quiet time', 'rest time', 'bed ?time', 'siesta', 'relax(?:es|ed|ing)', 'lounging',
           'sunbath(?:e|es|ed|ing)', 'reading', 'yoga', 'pilates', 'stretch(?:es|ed|ing)', 'exercis(?:e|es|ed|ing)',
@@ -218,7 +231,7 @@ rest_activity:
           'under (?:a|the) (?:car|vehicle|truck|sink|desk|table|machine)', 'fixing', 'repair(?:s|ed|ing)?',
           'install(?:s|ed|ing)?', 'mechanic', 'plumber', 'electrician', 'photo ?shoot', 'posing', 'drill', 'training',
           'first aid class', 'cpr (?:class|training|dummy)', 'mannequins?', 'dummy', 'dolls?', 'statues?',
-          'kneel(?:s|ing)', 'squat(?:s|ting)', 'sitting', 'sat', 'seated', 'cross-legged', 'cleaning', 'scrubbing',
+          'cleaning', 'scrubbing',
           'mopping', 'painting', 'tiling', 'laying (?:tiles|carpet|floor|bricks|cable)',
           'picking (?:something|it|things) up', 'tying (?:his|her) shoe', 'looking under', 'searching', 'stargazing',
           'watching', 'smiling', 'laughing', 'talking on (?:the|a|his|her) phone']
@@ -233,6 +246,8 @@ strong_down_overrides_rest:
   terms: ['(?:kneeling|crouching|huddled|gathered|bending|leaning) (?:over|around) (?:him|her|them)(?:$|[,.;]| and\b| while\b| on\b)', 'fallen', 'fell', 'falls? (?:down|over|off|out)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
           'unresponsive', 'passed out', 'faint(?:ed|ing)', 'not breathing', 'seizure', 'convuls\w*', 'overdos\w*',
           'knocked (?:out|unconscious|down)', 'lifeless', 'slipped', 'tripped',
+          'stretched out (?:on|across|in) (?:the |a )?(?:\w+ )?(?:road|street|tarmac|asphalt|tracks|kerb|curb|crossing)',
+          '(?:bent|buckled|mangled|crumpled|smashed|wrecked|twisted) (?:\w+ )?(?:bicycle|bike|motorbike|motorcycle|scooter)',
           '(?:knocked|thrown|pushed|shoved|flung) (?:\w+ )?(?:to|onto) the (?:ground|floor|pavement|road)',
           '(?:not|isn''?t|hasn''?t|doesn''?t|won''?t) (?:been )?(?:getting|got|get|gotten) up',
           'slip(?:s|ping)? and f[ae]ll', 'trip(?:s|ping)? and f[ae]ll', 'can''?t get up', 'cannot get up',
@@ -252,7 +267,7 @@ distress_severe:
           'flee(?:s|ing)?', 'fled', 'run(?:s|ning)? (?:away|for (?:their|his|her) li(?:fe|ves))',
           'evacuat(?:e|es|ed|ing)',
           'rush(?:es|ed|ing)? (?:out|toward|towards|to) (?:the|an?) (?:exit|door|doors|stairs)',
-          '(?:crowd|people|everyone|everybody|dozens|shoppers|staff|workers|students|passengers|children|kids|pupils|guests|patients|residents|customers|families) (?:\w+ ){0,3}(?:running|rushing|pouring|streaming|fleeing|spilling|sprinting|racing|bolting) (?:out of|out from|from|away from) (?:the |a |an )?(?:\w+ )?(?:building|station|shop|store|mall|office|school|hall|club|venue|theatre|theater|cinema|stadium|restaurant|bar|block|tower|hotel|hospital|warehouse|factory)',
+          '(?:crowd|people|everyone|everybody|dozens|shoppers|staff|workers|students|passengers|children|kids|pupils|guests|patients|residents|customers|families) (?:\w+ ){0,3}(?:running|rushing|pouring|streaming|fleeing|spilling|sprinting|racing|bolting) (?:out of|out from|from|away from) (?:the |a |an )?(?:\w+ )?(?:building|station|shop|store|mall|cent(?:er|re)|supermarket|arcade|terminal|office|school|hall|club|venue|theatre|theater|cinema|stadium|arena|church|museum|library|restaurant|bar|block|tower|hotel|hospital|warehouse|factory|plant|tunnel|classroom|room)',
           'terrified', 'frightened', 'horrified', 'hostage', 'trapped', 'drowning',
           'stuck in (?:an?|the) (?:elevator|lift)', 'can''?t breathe', 'not breathing', 'gasping', 'electrocut\w*',
           'overdos\w*', 'scuffle', 'altercation', 'mob', 'riot(?:s|ing)?', 'hysteric\w*', 'wrestl(?:e|es|ed|ing)',
@@ -334,7 +349,8 @@ fire_names:
   note: 'Things whose names contain "fire" or "smoke" but are not a fire.'
   regex: '\b(?:fire|smoke)[- ]?(?:extinguishers?|exits?|alarms?|doors?|hydrants?|escapes?|trucks?|engines?|stations?|drills?|hoses?|blankets?|safety|detectors?|sprinklers?|marshals?|wardens?|fighters?|men|man|proof|resistant|retardant|assembly point|signs?|plans?|buckets?|axes?|places?|pits?|wood|works?|stairs?|stairwells?|staircases?|escape stairs|route|routes|points?|panels?|curtains?|officers?|services?|crackers?|flies|fly)\b|\bfirefighters?\b|\bfireman\b|\bfiremen\b|\bfireplaces?\b|\bfireworks?\b|\bno[- ]smoking\b|\bsmoke-free\b|\bceasefire\b|\bcampfire\b|\bbonfire\b|\bfirewood\b|\bfire pit\b|\bfiring (?:range|a gun|shots|at|into|his|her|the)\b|\bfired (?:from|up about)\b'
 indoor_haze:
-  terms: ['haze (?:in|filling|fills|(?:drifting|hanging|creeping|spreading|rolling|seeping|lingering) (?:through|down|into|along|in|over|across)) (?:the |a )?(?:\w+ )?(?:corridor|corrider|hallway|room|office|kitchen|building|stairwell|stairs|lobby|ward|classroom|basement|garage|warehouse|lab|cabin|carriage)']
+  terms: ['(?:grey|gray|dark|brown|black|smoky|hazy|thick) (?:air|fog|mist) (?:\w+ )?(?:fill(?:s|ed|ing)?|hangs? in|hanging in|spread(?:s|ing)? (?:through|into)) (?:the |a )?(?:\w+ )?(?:corridor|hallway|room|office|kitchen|building|stairwell|lobby|ward|classroom|basement|garage|warehouse|lab|cabin|carriage)',
+          'haze (?:in|filling|fills|(?:drifting|hanging|creeping|spreading|rolling|seeping|lingering) (?:through|down|into|along|in|over|across)) (?:the |a )?(?:\w+ )?(?:corridor|corrider|hallway|room|office|kitchen|building|stairwell|stairs|lobby|ward|classroom|basement|garage|warehouse|lab|cabin|carriage)']
 fire:
   terms: ['candles? (?:has |have |had )?(?:tipped|knocked|fallen|fell|toppled) (?:over|onto|on|into)', 'fires?', 'flames?', 'flaming', 'blaze', 'blazing', 'burning', 'burns', 'burnt', 'ablaze', 'on fire',
           'inferno', 'smoke', 'smoking', 'smoky', 'smouldering', 'smoldering', 'embers', 'sparks?', 'sparking',
@@ -364,6 +380,7 @@ fire_out_of_control:
           'smoke-filled',
           'burning (?:building|car|vehicle|room|curtains?|trash|bin|couch|sofa|mattress|wires?|cables?|outlet|socket|oil|pan|debris)',
           '(?:outlet|socket|plug|charger|battery|laptop|phone|appliance|toaster|microwave|wires?|cables?|extension cord|power strip|panel|machine|engine|motor|e-?bike|scooter) (?:\w+ )?(?:smoking|sparking|burning|on fire|melting|in flames)',
+          '(?:flames?|fire) (?:\w+ ){0,2}(?:on top of|in|inside|over|above|out of) (?:a|the) (?:\w+ )?(?:pans?|pots?|woks?|fryers?|saucepans?|skillets?)',
           'in flames', 'fire (?:in|on|at|inside|near|spreading|breaks|broke)(?! (?:a |the |an )?(?:open )?(?:fireplace|hearth|grate|fire ?pit|log burner|wood ?burner|stove|barbecue|bbq|brazier|chiminea|pizza oven))', 'sparks (?:flying|coming) from',
           '(?:smell|stench|odou?r|whiff) of (?:burning|smoke|something burning)', 'burning (?:smell|odou?r)',
           'burning (?:plastic|rubber|insulation|electrics)', 'smells? (?:of )?(?:burning|smoke|smoky|scorched)',
@@ -372,7 +389,7 @@ fire_out_of_control:
           '(?:leaves|paper|papers|rug|carpet|curtains?|drapes|grass|brush|bin|trash|garbage|mattress|couch|sofa|clothes|towels?|wood|boxes|cardboard|bedding|sheets|blanket|insulation|wiring|hair) (?:\w+ ){0,3}(?:is |are )?(?:smoulder|smolder|burn|char|smok|scorch|ablaze|alight)\w*']
 fire_controlled:
   terms: ['candles?', 'birthday cake', 'cake', 'fireplaces?', 'fire ?pits?', 'campfires?', 'bonfires?', 'barbecue',
-          'bbq', 'grill(?:s|ing|ed)?', 'stove', 'stovetop', 'burners?', 'gas hob', 'hob', 'bunsen(?: burners?)?',
+          'bbq', 'grill(?:s|ing|ed)?', 'stove', 'stovetop', 'burners?', 'gas hob', 'hob', 'bunsen(?: burners?)?', 'blue flames?', '(?:beakers?|flasks?|test tubes?|crucibles?) (?:\w+ ){0,2}(?:over|above|on) (?:a |the )?(?:\w+ )?(?:flames?|burners?)',
           'gas rings?', 'spirit lamps?', 'tealights?', 'tea lights?', 'votives?', 'oil burners?', 'wax melts?',
           'incense sticks?', 'joss sticks?', 'toasters?', 'toast', 'burnt (?:toast|food|popcorn)', 'cooking smoke',
           'cooking', 'pot', 'kettle', 'flamb(?:e|é|eed|éed|eing|ing)', 'chef', 'lantern', 'oil lamp', 'incense',
@@ -428,12 +445,16 @@ spill_severe:
           'unknown (?:liquid|substance|powder)', 'white powder', 'fumes', 'gas leak', 'leaking gas',
           '(?:smell|stench|odou?r|whiff|reek) of gas', 'gas (?:smell|odou?r)', 'smells? (?:of )?gas', 'unlabell?ed',
           'unidentified', 'unknown',
-          '(?:green|yellow|blue|brown|black|oily|foaming|bubbling|fuming) (?:fluid|liquid|substance)',
+          '(?:oily|foaming|bubbling|fuming|smoking|steaming) (?:\w+ )?(?:fluid|liquid|substance)',
+          '(?:drums?|barrels?|jerry ?cans?|canisters?|tanks?|ibcs?|vats?) (?:\w+ ){0,2}(?:leak|seep|drip|ooz|spill|pour)\w*',
+          '(?:leak|seep|drip|ooz|spill|pour)\w* (?:\w+ ){0,3}(?:from|out of) (?:a|an|the) (?:\w+ )?(?:drums?|barrels?|jerry ?cans?|canisters?|tanks?|ibcs?|vats?)',
           '(?:near|next to|by|beside) (?:the |a |an )?(?:\w+ )?(?:charging (?:station|point|bay|area)|batter(?:y|ies)|transformer|fuse ?box|distribution board|switchboard)',
           '(?:near|next to|onto|into|over) (?:the |a |an )?(?:electrical|outlet|socket|wires?|cables?|power|panel|heater|server|computers?)',
           'live wires?', 'sewage']
 spill_contained:
   terms: ['wet floor sign', 'caution sign', 'warning sign', '(?:safety |traffic |orange |yellow )?cones?',
+          '(?:yellow|orange) (?:\w+ )?(?:signs?|boards?|stands?|a-frames?)', 'mops?(?: and (?:a )?buckets?)?', 'mop buckets?',
+          '(?:buckets?|jugs?|bottles?|glass(?:es)?|cups?|mugs?|bowls?|tanks?|jerry ?cans?|basins?|troughs?) (?:full )?of (?:water|liquid|juice|milk|soda|coffee|tea|soapy water|oil)',
           'mopp(?:ed|ing)', 'being (?:cleaned|wiped|mopped)', 'clean(?:s|ed|ing)? (?:it )?up', 'wip(?:e|es|ed|ing)',
           'janitor', 'cleaner', 'custodian',
           'on (?:a|the) (?:\w+ )?(?:table|desk|counter|countertop|tray|saucer|plate|workbench|shelf|worktop|work surface|benchtop|sideboard|dresser|draining board|tablecloth|table cloth|napkin|placemat|tray)',
@@ -505,6 +526,8 @@ unattended:
           'unclaimed', 'forgotten',
           'left (?:\w+ )?(?:on|under|in|by|at|near|beside|next to|against|outside|inside|behind|unattended|there)',
           'left (?:a|an|the|his|her|their|some|this|that) (?:\w+ ){0,2}(?:bags?|backpacks?|rucksacks?|suitcases?|luggage|packages?|parcels?|boxe?s?|briefcases?|duffel|duffle|purses?|handbags?|cases?|cartons?|sacks?|containers?)',
+          '{{item}} (?:that is |which is |is |left |sitting |lying |standing )?(?:alone|by itself|on its own)',
+          'with no (?:one|people|person|owner|passengers|travell?ers|shoppers)(?: (?:around|nearby|in sight|near it))?', 'no (?:people|one) (?:around|nearby|in sight)',
           'walk(?:s|ed|ing)? (?:off|away)', 'sitting alone', 'lying alone', 'by itself', 'on its own', 'all alone',
           'unaccompanied', 'stray', 'lone (?:bag|backpack|suitcase|package|parcel|box|briefcase)', 'mysterious',
           'suspicious', '(?:nobody|no one|no-one|noone) (?:\w+ ){0,3}(?:it|them|around|about|nearby|close by)\b',
@@ -522,15 +545,6 @@ item_suspicious:
 item_benign:
   terms: ['lost and found', 'lost property', 'reception desk', 'cloakroom', 'coat check', 'locker', 'luggage rack',
           'baggage claim', 'carousel', 'conveyor', 'owner (?:nearby|returns|standing)']
-public_hub:
-  terms: ['airports?', 'terminals?', 'stations?', 'platforms?', 'subway', 'metro', 'underground', 'train', 'bus',
-          'stadiums?', 'arenas?', 'concert', 'malls?', 'shopping cent(?:er|re)', 'departure', 'arrivals?',
-          'check-?in', 'security (?:line|checkpoint)', 'concourse', 'ticket hall', 'plaza', 'square', 'embassy',
-          'government', 'crowd(?:ed)?', 'festival', 'market']
-shared_place_words:
-  note: 'Places anyone passes through and nobody owns (a lobby, a toilet, a platform): read from the location type (context.Place.shared) and from the caption (a bag alone in the frame, rules.unattended_item).'
-  terms: ['lobby', 'foyer', 'corridor', 'hallway', 'bathroom', 'toilets?', 'restroom', 'waiting (?:room|area)',
-          'concourse', 'platform', 'gate', 'entrance', 'car park', 'parking', 'stairwell', 'reception']
 contained_debris:
   note: 'Debris inside a container ("a skip full of rubble") is waste, not a blocked route or a failing wall.'
   regex: '\b(?:dumpsters?|bins?|skips?|containers?|trailers?|trucks?|wheelbarrows?) (?:full of|filled with|loaded with|of)\b'
@@ -582,6 +596,7 @@ mobility_fall:
   note: 'Mobility aids that have tipped: their user is down.'
   terms: ['(?:overturned|tipped(?:[- ]over)?|toppled|capsized|upturned) (?:\w+ )?(?:wheelchair|walker|walking frame|mobility scooter|stroller|pram|crutches)',
           '(?:wheelchair|walker|mobility scooter|stroller|pram) (?:has )?(?:overturned|tipped over|toppled)',
+          '(?:wheelchair|walker|walking frame|mobility scooter|crutches|walking stick|zimmer frame) (?:\w+ )?(?:on top of|across|over|pinning) (?:him|her|them)',
           '(?:thrown|fell|fallen|tipped|slid|slipped) (?:out of|from|off) (?:a |the |his |her |their )?(?:wheelchair|bed|chair|stroller|pram|bike|bicycle|stretcher|gurney)']
 animal_names:
   note: 'Working animals whose names contain people words ("guard dog" is not a guard).'
@@ -591,7 +606,7 @@ animal_names:
 toy_blade:
   regex: '\b(?:butter|plastic|toy|rubber|wooden|foam|fake|prop|safety|cardboard|inflatable)\s+(?:\w+\s+)?(?:knife|knives|scissors|swords?|daggers?|blades?|axes?)'
 sport:
-  terms: ['(?:chop|split|cut)\w* (?:\w+ )?(?:wood|logs|firewood|kindling)', 'firewood', 'plumbers?', 'fixing', 'repairing', 'under (?:a|the) sink', 'balls?', 'game', 'match', 'pitch', 'batting', 'practice', 'cricket', 'softball', 'golf', 'hockey',
+  terms: ['back ?yards?', 'back gardens?', 'gardens?', '(?<!car )parks?', 'beach', 'fields?', '(?:chop|split|cut)\w* (?:\w+ )?(?:wood|logs|firewood|kindling)', 'firewood', 'plumbers?', 'fixing', 'repairing', 'under (?:a|the) sink', 'balls?', 'game', 'match', 'pitch', 'batting', 'practice', 'cricket', 'softball', 'golf', 'hockey',
           'tennis',
           '(?:baseball|football|soccer|hockey|tennis|cricket|rugby) (?:players?|field|game|practice|diamond|pitch)',
           'team', 'league', 'tournament', 'drum(?:s|mer|ming)?', 'nails? into', 'piñata', 'pinata', 'gym(?:nasium)?',
@@ -602,7 +617,7 @@ at_people:
           '(?:hit|hits|hitting|beat|beats|beating|attack\w*|threaten\w*|chas\w*) (?:him|her|them|someone|somebody|people|a man|a woman|a boy|a girl|another|other)',
           'backing (?:off|away)', 'cower\w*']
 carried_blunt:
-  terms: ['baseball bats?', 'cricket bats?', 'crowbars?', 'sledge ?hammers?', 'axes?', 'hatchets?',
+  terms: ['(?:baseball |cricket |wooden |metal |aluminium |aluminum |softball )?bats?', 'crowbars?', 'sledge ?hammers?', 'axes?', 'hatchets?',
           'metal (?:pipes?|bars?)', 'iron bars?', 'lead pipes?', 'machetes?', 'clubs?', 'truncheons?']
 concealed:
   terms: ['hid(?:es|ing|den)', 'hide', 'conceal(?:s|ed|ing)?', 'up (?:his|her|their) sleeves?',
@@ -621,7 +636,7 @@ storey:
   regex: '\b(on|to|from|at) the (first|second|third|fourth|fifth|sixth|seventh|eighth|ninth|tenth|top|upper|lower|ground|next|same|\d+(?:st|nd|rd|th)?) floor\b'
 captioner_frame:
   note: 'How captioners open a sentence about a camera frame ("a blurry photo of ...", "arafed man ..."): that the frame is a photo says nothing about the scene, so it must not read as "a photo of a gun".'
-  regex: '(?:^|(?<=[.;|] ))(?:there (?:is|are) )?(?:an? |the )?(?:(?:blurry|blurred|grainy|dark|black and white|close[- ]up|low[- ]quality|cctv|security camera|overhead|wide[- ]angle|fuzzy) )*(?:photo|picture|image|photograph|shot|view|still|screenshot|snapshot|frame|footage) (?:of|showing|from) |\bara(?:f|ff)(?:e|ed)\b ?'
+  regex: '(?:^|(?<=[.;|] ))(?:there (?:is|are) )?(?:an? |the )?(?:(?:blurry|blurred|grainy|dark|black and white|close[- ]up|low[- ]quality|cctv|security camera|overhead|wide[- ]angle|fuzzy) )*(?:photo|picture|image|photograph|shot|view|still|screenshot|snapshot|frame|footage|close[- ]up) (?:of|showing|from) |\bara(?:f|ff)(?:e|ed)\b ?'
 needle_only:
   regex: '\b(?:needles?|syringes?|cannulas?|lancets?)\b'
 medical_use:
@@ -726,3 +741,33 @@ debris_cleared:
           'being (?:cleaned|wiped|mopped|swept|cleared)', 'clean(?:s|ed|ing)? (?:it )?up', 'sweep(?:s|ing)? (?:it )?up',
           'swept up', 'janitor', 'cleaner', 'custodian', 'dustpan', 'broom', 'roped off', 'cordoned off', 'taped off',
           'sharps (?:bins?|containers?|box(?:es)?)']
+bladed_tool:
+  note: 'blades that are farm, garden and kitchen tools as often as weapons: in a working use they are the sharp_object detector''s'
+  terms: ['machetes?', 'sickles?', 'scythes?', 'billhooks?']
+tool_work:
+  terms: ['chop(?:s|ped|ping)?', 'cut(?:s|ting)?', 'clear(?:s|ed|ing)', 'harvest\w*', 'slash(?:es|ing)? (?:the |through )?(?:brush|undergrowth|weeds|grass|cane|sugar ?cane)',
+          'coconuts?', 'sugar ?cane', 'undergrowth', 'brush', 'weeds', 'hedges?', 'crops?', 'farm(?:er|ers|ing)?', 'garden(?:er|ers|ing)?',
+          'vendors?', 'market stalls?', 'fruit stand', 'plantation', 'orchard', 'allotment', 'jungle']
+smoke_from_cooking:
+  note: 'smoke that comes from something made to cook or burn'
+  regex: '\b(?:smoke|smoking|smoky|steam)\b(?:\s+\w+){0,3}\s+(?:from|over|above|off|out of)\s+(?:a|an|the|his|her|their)\s+(?:\w+\s+)?(?:barbecues?|bbqs?|grills?|pots?|pans?|woks?|stoves?|hobs?|ovens?|toasters?|griddles?|smokers?|chimneys?|fireplaces?|campfires?|bonfires?|fire ?pits?|braziers?|tandoors?|pizza ovens?|kettles?)\b|\b(?:barbecues?|bbqs?|grills?|smokers?|griddles?|braziers?)\b(?:\s+\w+){0,3}\s+(?:with|and|giving off|sending up|puffing)\s+(?:\w+\s+)?smoke\b'
+attended_cooking:
+  terms: ['cook(?:s|ing|ed)?', 'chefs?', 'grilling', 'barbecuing', 'flipping', 'stirring', 'frying', 'roasting', 'toasting',
+          'picnic', 'party', 'family', 'friends', '(?:man|woman|person|people|someone|dad|mum|mom) (?:\w+ )?(?:at|by|near|beside|next to|tending|standing over) (?:the|a) (?:\w+ )?(?:grill|barbecue|bbq|stove|hob|pot|pan)']
+flame_out:
+  note: 'flames, not only smoke: a cooking source is no excuse for these'
+  terms: ['flames?', 'fire', 'blaze', 'ablaze', 'on fire', 'alight', 'inferno', 'burning', 'engulf\w*', 'out of control',
+          'alarm', 'nobody', 'no one', 'unattended', 'left', 'spreading', 'filling', 'filled with', 'billowing', 'pouring', 'thick', 'black']
+smoke_dark:
+  terms: ['dark', 'gr[ae]y', 'brown', 'dense', 'heavy', 'acrid', 'lots of', 'a lot of', 'clouds? of']
+at_rest_surface:
+  note: 'a blade put down where tools are kept'
+  terms: ['on (?:a|the) (?:\w+ ){0,2}(?:table|bench|workbench|shelf|rack|counter|desk|tray|hook|wall|board|pegboard|tool ?board|cart|trolley|toolbox)', 'in (?:a|the) (?:\w+ )?(?:toolbox|tool ?bag|tool ?chest|drawer|rack)']
+fire_in_its_place:
+  note: '"a fireplace with a fire": the fire is where it is meant to burn'
+  regex: '\b(?:{{controlled_names}}|grills?|barbecues?|bbqs?|stoves?|ovens?|braziers?|candles?|lanterns?|kilns?|furnaces?)\s+(?:\w+\s+){0,2}(?:with|and|has|holding|containing|full of)\s+(?:a\s+|the\s+|some\s+)?(?:\w+\s+)?(?:fire|flames?|logs?|embers|coals?)\b'
+fire_escaping:
+  note: 'what says a fire has left its place'
+  terms: ['spread\w*', 'out of control', 'engulf\w*', 'onto', 'caught', 'catch(?:es|ing)? fire', 'alarms?', 'filling', 'filled',
+          'billowing', 'pouring', 'rugs?', 'carpets?', 'curtains?', 'unattended', 'nobody', 'no one', 'sparks? (?:on|onto|landing)',
+          'leaping out', 'coming out']

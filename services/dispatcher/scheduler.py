@@ -9,6 +9,12 @@ A delivery whose next attempt is in the future waits in a timer heap, not in a w
 moves it into its lane when it is due (a due High still goes before a due Low). The lanes' due items
 share one bound: under overload the lowest-criticality, latest-deadline due item is shed first (Low,
 then Medium); a High is never shed. `discipline="fifo"` exists for the benchmark's comparison.
+
+Lanes share one event loop, so priority within a lane is not enough under a flood: a High's webhook
+waited 0.3-0.4 s behind the robot lanes' Low deliveries (three per Low) in `sayso bench faults`'
+burst. So a Low gives way while any High is due or being sent, in any lane: its lane's workers leave
+it queued until the Highs are out or it has been due for `low_yield_s` (1 s), whichever is first. The
+bound keeps a flood of Highs, or a High hung on a dead receiver, from starving the Lows.
 """
 
 from __future__ import annotations
@@ -18,6 +24,7 @@ import contextlib
 import heapq
 import itertools
 import logging
+import time
 from collections import Counter
 from collections.abc import Awaitable, Callable
 from datetime import datetime
@@ -36,6 +43,8 @@ Send = Callable[[DeliveryRow], Awaitable[datetime | None]]
 Shed = Callable[[DeliveryRow], None]
 LaneKey = tuple[Channel, str]
 HIGH_RANK = 2
+LOW_RANK = 0
+LOW_YIELD_S = 1.0
 
 
 class Lane:
@@ -53,6 +62,7 @@ class Scheduler:
     def __init__(
         self, send: Send, shed: Shed, *, clock: Clock, max_queued: int, workers: int,
         workers_for: Callable[[Channel], int] | None = None, discipline: Discipline = "priority",
+        low_yield_s: float = LOW_YIELD_S,
     ) -> None:
         self.send = send
         self.shed = shed
@@ -69,6 +79,9 @@ class Scheduler:
         self._tasks: list[asyncio.Task[None]] = []
         self._running = False
         self._sending = 0
+        self.low_yield_s = low_yield_s
+        self._highs = 0  # High deliveries due or being sent: while there are any, Lows give way
+        self._due_since: dict[str, float] = {}  # delivery id → when it became due (monotonic)
 
     # -- queueing ---------------------------------------------------------------------------------
 
@@ -130,6 +143,9 @@ class Scheduler:
             # else: everything queued is High as well; a High is never shed, the bound gives way.
         lane = self._lane(row)
         heapq.heappush(lane.heap, (self._key(row), row))
+        self._due_since[row.delivery.delivery_id] = time.monotonic()
+        if row.priority >= HIGH_RANK:
+            self._highs += 1
         self._gauge(lane.channel)
         async with lane.ready:
             lane.ready.notify()
@@ -141,6 +157,8 @@ class Scheduler:
         for lane in self.lanes.values():
             kept = [item for item in lane.heap if item[1].delivery.delivery_id not in delivery_ids]
             if len(kept) != len(lane.heap):
+                self._highs -= sum(1 for _, r in lane.heap if r.priority >= HIGH_RANK) - \
+                    sum(1 for _, r in kept if r.priority >= HIGH_RANK)
                 removed |= {r.delivery.delivery_id for _, r in lane.heap} - {r.delivery.delivery_id for _, r in kept}
                 lane.heap = kept
                 heapq.heapify(lane.heap)
@@ -151,6 +169,10 @@ class Scheduler:
             removed.add(item[3].delivery.delivery_id)
         heapq.heapify(self._waiting)
         self.queued_ids -= removed
+        for delivery_id in removed:
+            self._due_since.pop(delivery_id, None)
+        if removed and self._highs == 0 and self._running:
+            asyncio.get_running_loop().create_task(self._wake_lanes())
 
     def _least_urgent(self) -> tuple[Lane, int, DeliveryRow] | None:
         """The lowest-criticality, latest-deadline due item that is not High."""
@@ -168,6 +190,7 @@ class Scheduler:
         _, row = lane.heap.pop(index)
         heapq.heapify(lane.heap)
         self.queued_ids.discard(row.delivery.delivery_id)
+        self._due_since.pop(row.delivery.delivery_id, None)
         self._gauge(lane.channel)
 
     def _gauge(self, channel: Channel) -> None:
@@ -220,11 +243,33 @@ class Scheduler:
                     with contextlib.suppress(asyncio.CancelledError):
                         await w
 
+    def _give_way_s(self, lane: Lane) -> float:
+        """How long the Low at the head of `lane` is still to wait for the Highs (0.0: send it now)."""
+        if self._highs <= 0 or self.discipline == "fifo":
+            return 0.0
+        row = lane.heap[0][1]
+        if row.priority > LOW_RANK:
+            return 0.0
+        due_for = time.monotonic() - self._due_since.get(row.delivery.delivery_id, 0.0)
+        return max(0.0, self.low_yield_s - due_for)
+
+    async def _wake_lanes(self) -> None:
+        """The last High is out: the Lows that were giving way go now."""
+        for lane in list(self.lanes.values()):
+            async with lane.ready:
+                lane.ready.notify_all()
+
     async def _work(self, lane: Lane) -> None:
         while self._running:
             async with lane.ready:
                 await lane.ready.wait_for(lambda: bool(lane.heap))
+                if (wait_s := self._give_way_s(lane)) > 0:
+                    # Woken by a new item here (a High goes at once), the last High out, or the bound.
+                    with contextlib.suppress(TimeoutError):
+                        await asyncio.wait_for(lane.ready.wait(), wait_s)
+                    continue
                 _, row = heapq.heappop(lane.heap)
+                self._due_since.pop(row.delivery.delivery_id, None)
                 self._sending += 1
             self._gauge(lane.channel)
             again: datetime | None = None
@@ -237,5 +282,9 @@ class Scheduler:
             finally:
                 self.queued_ids.discard(row.delivery.delivery_id)
                 self._sending -= 1
+                if row.priority >= HIGH_RANK:
+                    self._highs -= 1
+            if row.priority >= HIGH_RANK and self._highs == 0 and self._running:
+                await self._wake_lanes()
             if again is not None and self._running:
                 await self.push(row, due=again)

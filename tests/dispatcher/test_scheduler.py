@@ -161,3 +161,49 @@ async def test_a_failed_attempt_comes_back_when_its_retry_is_due() -> None:
         assert not sched.busy() and sched.waiting() == 0 and not sched.queued_ids
     finally:
         await sched.stop()
+
+
+async def _lows_behind_a_high(low_yield_s: float, finish_high_after_s: float | None) -> tuple[list[str], float]:
+    """A High to the webhook that is slow to send, then Lows and a Medium in another lane (a robot's speech).
+    Returns the order of sends and when the first Low went, seconds after it was queued."""
+    order: list[str] = []
+    high_out = asyncio.Event()
+    first_low_at: list[float] = []
+    loop = asyncio.get_running_loop()
+
+    async def send(r: DeliveryRow) -> None:
+        if r.priority == 2:
+            await high_out.wait()
+        elif r.priority == 0 and not first_low_at:
+            first_low_at.append(loop.time())
+        order.append(r.delivery.observation_id)
+
+    sched = Scheduler(send, lambda r: None, clock=RealClock(), max_queued=100, workers=2, low_yield_s=low_yield_s)
+    sched.start()
+    await sched.push(row(1, 2))
+    await asyncio.sleep(0.01)  # the High is being sent
+    queued_at = loop.time()
+    for n in range(10, 13):
+        await sched.push(row(n, 0, channel=Channel.SPEECH))
+    await sched.push(row(20, 1, channel=Channel.EMAIL))
+    if finish_high_after_s is not None:
+        await asyncio.sleep(finish_high_after_s)
+        high_out.set()
+    await until(lambda: sum(o.startswith("o1") and o != "o1" for o in order) == 3, what="the Lows sent")
+    high_out.set()
+    await until(lambda: len(order) == 5, what="everything sent")
+    await sched.stop()
+    return order, first_low_at[0] - queued_at
+
+
+async def test_lows_in_other_lanes_give_way_while_a_high_is_being_sent() -> None:
+    order, waited = await _lows_behind_a_high(low_yield_s=30.0, finish_high_after_s=0.3)
+    # The Medium is not held back; the Lows wait for the High and go as soon as it is out, not at the bound.
+    assert order.index("o20") < order.index("o1") < order.index("o10")
+    assert 0.25 <= waited < 5.0
+
+
+async def test_a_low_gives_way_for_at_most_low_yield_s() -> None:
+    order, waited = await _lows_behind_a_high(low_yield_s=0.3, finish_high_after_s=None)  # the High hangs
+    assert order[:4] == ["o20", "o10", "o11", "o12"]  # the Lows went although the High never finished
+    assert 0.25 <= waited < 5.0

@@ -9,6 +9,9 @@ request's criticality is known before it runs, Highs and Mediums first.
   a free slot, the reserved ones included, or waits for the next one to be released, ahead of
   everything else (Highs before Mediums, each in arrival order). It still spends a rate-limit token
   when its client has one, so a client cannot dodge its limit for the Lows it sends.
+- Past admission, an admitted Low gives way while any High holds a slot, for at most
+  `LOW_YIELD_S`: the requests share one event loop, so a High would otherwise take turns with every
+  Low in progress (measured: a High's request at p99 waited 0.3-0.9 s under a 64-way burst).
 - Every shed request is counted in `sayso_admission_total{level,outcome}`.
 """
 
@@ -27,6 +30,8 @@ from fastapi import Request
 from shared import metrics
 from shared.http.errors import ApiError
 from shared.policy import Level
+
+LOW_YIELD_S = 1.0  # the longest an admitted Low waits for the Highs in progress
 
 
 def client_address(request: Request) -> str:
@@ -112,6 +117,9 @@ class Admission:
         self.capacity = capacity
         self.low_share = max(1, capacity - reserved)
         self.in_use = 0
+        self.highs = 0  # Highs holding a slot: admitted Lows give way while there are any
+        self._no_highs = asyncio.Event()
+        self._no_highs.set()
         self._waiting: list[tuple[int, int, asyncio.Future[None]]] = []  # (-rank, arrival, future)
         self._arrivals = itertools.count()
 
@@ -127,6 +135,7 @@ class Admission:
             return
         if self.in_use < self.capacity and not self._waiting:
             self.in_use += 1
+            self._holds(level)
             return
         future: asyncio.Future[None] = asyncio.get_running_loop().create_future()
         heapq.heappush(self._waiting, (-level.rank, next(self._arrivals), future))
@@ -137,8 +146,27 @@ class Admission:
             if future.done() and not future.cancelled():
                 self.release()  # the slot came as the client left: pass it on
             raise
+        self._holds(level)
 
-    def release(self) -> None:
+    def _holds(self, level: Level) -> None:
+        if level is Level.HIGH:
+            self.highs += 1
+            self._no_highs.clear()
+
+    async def give_way(self, max_s: float = LOW_YIELD_S) -> None:
+        """For an admitted Low: return once no High holds a slot, or after `max_s`."""
+        if self.highs:
+            try:
+                await asyncio.wait_for(self._no_highs.wait(), max_s)
+            except TimeoutError:
+                pass
+
+    def release(self, level: Level | None = None) -> None:
+        """Give a slot back (`level`: what the holder was admitted as) or pass it to the next waiter."""
+        if level is Level.HIGH:
+            self.highs -= 1
+            if not self.highs:
+                self._no_highs.set()
         while self._waiting:
             _, _, future = heapq.heappop(self._waiting)
             metrics.QUEUE_DEPTH.labels(queue="http_admission").set(len(self._waiting))
@@ -162,9 +190,11 @@ async def admitted(request: Request, level: Level | None) -> AsyncIterator[None]
                        headers={"Retry-After": "1"}) from None
     metrics.ADMISSION.labels(level=_label(level), outcome="admitted").inc()
     try:
+        if level is Level.LOW:
+            await gate.give_way()
         yield
     finally:
-        gate.release()
+        gate.release(level)
 
 
 async def bounded(request: Request) -> AsyncIterator[None]:

@@ -51,6 +51,28 @@ async def test_gate_sheds_lows_first_and_serves_highs_ahead() -> None:
     assert waiting_medium.done() and gate.in_use == 3
 
 
+async def test_an_admitted_low_gives_way_while_a_high_holds_a_slot() -> None:
+    gate = Admission(capacity=4, reserved=1)
+    await gate.acquire(Level.HIGH)
+    await gate.acquire(Level.LOW)
+    low = asyncio.create_task(gate.give_way(max_s=30))
+    await asyncio.sleep(0.05)
+    assert not low.done()  # the High is still in progress: the Low waits
+    gate.release(Level.HIGH)
+    await asyncio.wait_for(low, 1)  # and goes as soon as the High is out, long before its bound
+    assert gate.highs == 0 and gate.in_use == 1
+    await asyncio.wait_for(gate.give_way(max_s=30), 0.1)  # no High in progress: no wait at all
+
+
+async def test_a_low_gives_way_for_at_most_its_bound() -> None:
+    gate = Admission(capacity=4, reserved=1)
+    await gate.acquire(Level.HIGH)  # a High that never finishes
+    loop = asyncio.get_running_loop()
+    began = loop.time()
+    await asyncio.wait_for(gate.give_way(max_s=0.2), 5)
+    assert 0.15 <= loop.time() - began < 5
+
+
 def test_rate_limit_refuses_lows_never_highs(tmp_path: Path) -> None:
     with reasoner(tmp_path, rate_limit_per_s=0.01, rate_limit_burst=1) as c:
         assert c.post("/v1/assessments", json=LOW).status_code == 200

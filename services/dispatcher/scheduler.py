@@ -82,6 +82,7 @@ class Scheduler:
         self.low_yield_s = low_yield_s
         self._highs = 0  # High deliveries due or being sent: while there are any, Lows give way
         self._due_since: dict[str, float] = {}  # delivery id → when it became due (monotonic)
+        self._giving_way: Counter[Lane] = Counter()  # lanes → their workers waiting for the Highs
 
     # -- queueing ---------------------------------------------------------------------------------
 
@@ -255,7 +256,7 @@ class Scheduler:
 
     async def _wake_lanes(self) -> None:
         """The last High is out: the Lows that were giving way go now."""
-        for lane in list(self.lanes.values()):
+        for lane in list(self._giving_way):  # only these: a fleet has thousands of lanes
             async with lane.ready:
                 lane.ready.notify_all()
 
@@ -265,8 +266,14 @@ class Scheduler:
                 await lane.ready.wait_for(lambda: bool(lane.heap))
                 if (wait_s := self._give_way_s(lane)) > 0:
                     # Woken by a new item here (a High goes at once), the last High out, or the bound.
-                    with contextlib.suppress(TimeoutError):
-                        await asyncio.wait_for(lane.ready.wait(), wait_s)
+                    self._giving_way[lane] += 1
+                    try:
+                        with contextlib.suppress(TimeoutError):
+                            await asyncio.wait_for(lane.ready.wait(), wait_s)
+                    finally:
+                        self._giving_way[lane] -= 1
+                        if not self._giving_way[lane]:
+                            del self._giving_way[lane]
                     continue
                 _, row = heapq.heappop(lane.heap)
                 self._due_since.pop(row.delivery.delivery_id, None)

@@ -20,6 +20,7 @@ import asyncio
 import contextlib
 import logging
 import time
+from collections import OrderedDict
 from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any
 
@@ -119,11 +120,27 @@ def register_answers(bus: Bus) -> DispatcherAnswers:
 
 def triage_level(inp: SceneInput) -> Level:
     """The criticality k the rules alone give a caption (< 1 ms, no model, no network): what admission
-    ranks the request by before any work is done. The reasoner's answer may still raise it."""
-    return k_of(_ADMISSION_RULES.assess(inp))
+    ranks the request by before any work is done. The reasoner's answer may still raise it.
+
+    Kept for the last TRIAGE_CACHE_SIZE (caption, context) pairs: a robot sends the same caption for
+    frame after frame of one scene, and a flood repeats itself; the rules were ~45 % of the cost of
+    shedding a Low (0.2 of 0.5 ms, in-process) and the shed path runs them for every request."""
+    if inp.region_caption or inp.attention or inp.objects or inp.images:
+        return k_of(_ADMISSION_RULES.assess(inp))  # more than a caption and its context: not cached
+    key = (inp.caption, inp.context.model_dump_json())
+    level = _TRIAGED.get(key)
+    if level is None:
+        level = _TRIAGED[key] = k_of(_ADMISSION_RULES.assess(inp))
+        if len(_TRIAGED) > TRIAGE_CACHE_SIZE:
+            _TRIAGED.popitem(last=False)
+    else:
+        _TRIAGED.move_to_end(key)
+    return level
 
 
 _ADMISSION_RULES = RulesReasoner()  # without the semantic backstop: admission must never run a model
+TRIAGE_CACHE_SIZE = 1024
+_TRIAGED: OrderedDict[tuple[str, str], Level] = OrderedDict()  # (caption, context JSON) → level, newest last
 
 
 def build_router(component: ReasonerComponent) -> APIRouter:

@@ -239,3 +239,18 @@ async def test_dispatch_is_a_strict_bool(api: httpx.AsyncClient, value: object) 
     r = await api.post("/v1/assessments", json={**BODY, "dispatch": value})
     assert r.status_code == 422, r.text
     assert r.json()["field"] == "dispatch"
+
+
+def test_admission_triage_is_kept_per_caption_and_context() -> None:
+    from services.reasoner.api import _TRIAGED, triage_level
+    from services.reasoner.scene import SceneInput
+    from shared.contracts import Context
+    from shared.policy import Level
+
+    caption = "a person holding a knife near other people"
+    kitchen = SceneInput.build(caption, Context(zone="k1", location_type="kitchen", people_count=2))
+    corridor = SceneInput.build(caption, Context(zone="c1", location_type="corridor", people_count=2))
+    assert triage_level(kitchen) is Level.LOW
+    assert triage_level(corridor) is Level.HIGH  # the same caption elsewhere: its own entry, not the kitchen's
+    assert (caption, corridor.context.model_dump_json()) in _TRIAGED
+    assert [triage_level(kitchen), triage_level(corridor)] == [Level.LOW, Level.HIGH]  # from the cache, the same

@@ -9,9 +9,11 @@ request's criticality is known before it runs, Highs and Mediums first.
   a free slot, the reserved ones included, or waits for the next one to be released, ahead of
   everything else (Highs before Mediums, each in arrival order). It still spends a rate-limit token
   when its client has one, so a client cannot dodge its limit for the Lows it sends.
-- Past admission, an admitted Low gives way while any High holds a slot, for at most
-  `LOW_YIELD_S`: the requests share one event loop, so a High would otherwise take turns with every
-  Low in progress (measured: a High's request at p99 waited 0.3-0.9 s under a 64-way burst).
+- A Low within its rate gives way while any High holds a slot, for at most `LOW_YIELD_S`, and only
+  then takes a slot of its own: the requests share one event loop, so a High would otherwise take
+  turns with every Low in progress (measured: a High's request at p99 waited 0.3-0.9 s under a 64-way
+  burst). A waiting Low holds no slot: Lows that held theirs while waiting made the Highs past the
+  reserved slots wait for them (p50 1.2 s in one burst).
 - Every shed request is counted in `sayso_admission_total{level,outcome}`.
 """
 
@@ -154,7 +156,7 @@ class Admission:
             self._no_highs.clear()
 
     async def give_way(self, max_s: float = LOW_YIELD_S) -> None:
-        """For an admitted Low: return once no High holds a slot, or after `max_s`."""
+        """For a Low about to take a slot: return once no High holds one, or after `max_s`."""
         if self.highs:
             try:
                 await asyncio.wait_for(self._no_highs.wait(), max_s)
@@ -181,6 +183,8 @@ async def admitted(request: Request, level: Level | None) -> AsyncIterator[None]
     """Hold an admission slot for the request, by its level (None: unknown, treated as a Low)."""
     _rate_limited(request, level)
     gate: Admission = request.app.state.admission
+    if level is Level.LOW:
+        await gate.give_way()  # before it takes a slot: a Low waiting for the Highs holds none they need
     try:
         await gate.acquire(level)
     except Full:
@@ -190,8 +194,6 @@ async def admitted(request: Request, level: Level | None) -> AsyncIterator[None]
                        headers={"Retry-After": "1"}) from None
     metrics.ADMISSION.labels(level=_label(level), outcome="admitted").inc()
     try:
-        if level is Level.LOW:
-            await gate.give_way()
         yield
     finally:
         gate.release(level)

@@ -5,13 +5,15 @@ from __future__ import annotations
 
 import asyncio
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 from fastapi.testclient import TestClient
 from prometheus_client import REGISTRY
+from starlette.requests import Request
 
 from services.cli import build_server_app
-from shared.http.limits import Admission, Full
+from shared.http.limits import Admission, Full, TokenBuckets, admitted
 from shared.policy import Level
 from shared.settings import Settings
 
@@ -71,6 +73,26 @@ async def test_a_low_gives_way_for_at_most_its_bound() -> None:
     began = loop.time()
     await asyncio.wait_for(gate.give_way(max_s=0.2), 5)
     assert 0.15 <= loop.time() - began < 5
+
+
+async def test_a_low_giving_way_holds_no_slot_a_high_needs() -> None:
+    gate = Admission(capacity=2, reserved=1)
+    state = SimpleNamespace(rate_limiter=TokenBuckets(1000, 1000), admission=gate)
+    request = Request({"type": "http", "app": SimpleNamespace(state=state), "client": ("10.0.0.1", 1), "headers": []})
+    await gate.acquire(Level.HIGH)  # a High in progress
+
+    async def low() -> None:
+        async with admitted(request, Level.LOW):
+            pass
+
+    waiting_low = asyncio.create_task(low())
+    await asyncio.sleep(0.05)
+    assert not waiting_low.done() and gate.in_use == 1  # giving way, without a slot
+    await asyncio.wait_for(gate.acquire(Level.HIGH), 0.5)  # so the next High takes the free one at once
+    gate.release(Level.HIGH)
+    gate.release(Level.HIGH)
+    await asyncio.wait_for(waiting_low, 1)
+    assert gate.in_use == 0 and gate.highs == 0
 
 
 def test_rate_limit_refuses_lows_never_highs(tmp_path: Path) -> None:

@@ -33,7 +33,7 @@ from shared import metrics
 from shared.http.errors import ApiError
 from shared.policy import Level
 
-LOW_YIELD_S = 1.0  # the longest an admitted Low waits for the Highs in progress
+LOW_YIELD_S = 1.0  # the longest a Low within its rate waits for the Highs in progress
 
 
 def client_address(request: Request) -> str:
@@ -119,7 +119,7 @@ class Admission:
         self.capacity = capacity
         self.low_share = max(1, capacity - reserved)
         self.in_use = 0
-        self.highs = 0  # Highs holding a slot: admitted Lows give way while there are any
+        self.highs = 0  # Highs holding a slot: Lows give way while there are any
         self._no_highs = asyncio.Event()
         self._no_highs.set()
         self._waiting: list[tuple[int, int, asyncio.Future[None]]] = []  # (-rank, arrival, future)

@@ -151,12 +151,12 @@ def test_blind_files_keep_their_provenance_note() -> None:
 # Round 4 (AB, AC, AD) was scored once on 9b5e18e, the second round's final code (91.7 %/1, 90.0 %/1,
 # 86.7 %/0: the reported figure); its misses were then fixed by category, so it is in-sample as well.
 # Round 5 (AE, AF, AG) was scored once on main 24bb7ed, after round 4's fixes (90.0 %/2, 83.3 %/1,
-# 78.3 %/2); nothing has been changed for it yet, so it guards at its first-sight figures.
+# 78.3 %/2, the reported figure); its High→Low misses were then fixed by category, so it is in-sample now.
 BLIND_FLOORS = {"round1_blind_s": (0.95, 0), "round1_blind_t": (0.95, 0), "round1_blind_u": (0.95, 0),
                 "round2_blind_v": (0.9, 0), "round2_blind_w": (0.95, 0), "round2_blind_x": (0.93, 0),
                 "round3_blind_y": (1.0, 0), "round3_blind_z": (1.0, 0), "round3_blind_aa": (1.0, 0),
                 "round4_blind_ab": (0.96, 0), "round4_blind_ac": (0.95, 0), "round4_blind_ad": (0.91, 0),
-                "round5_blind_ae": (0.9, 2), "round5_blind_af": (0.83, 1), "round5_blind_ag": (0.78, 2)}
+                "round5_blind_ae": (0.93, 0), "round5_blind_af": (0.85, 0), "round5_blind_ag": (0.81, 0)}
 
 
 @pytest.mark.parametrize("name", sorted(BLIND_FLOORS))

@@ -241,3 +241,25 @@ def test_a_child_near_a_danger_with_a_grown_up_or_at_play_is_low(caption: str, l
 def test_round_four_categories(caption: str, location: str, people: int, hazard: str, level: Level) -> None:
     found = RULES.find(scene(caption, location, people=people))
     assert (found.hazard, found.level) == (hazard, level), found.reasons
+
+
+# --- categories of round 5's High→Low misses, in words written for these tests (not the rows') ---------------
+
+@pytest.mark.parametrize(("caption", "location", "people", "hazard", "level"), [
+    # aggression told by the act: a metal bar or rod lifted over the head where people are
+    ("a man holding an iron rod above his head in the ticket hall", "station_concourse", 10, "weapon", Level.HIGH),
+    ("a porter carrying a steel pole down the corridor", "corridor", 3, "none", Level.LOW),
+    # a tool that fires nails or staples, aimed at a person
+    ("a builder aiming a staple gun at his colleague", "construction_site", 2, "weapon", Level.HIGH),
+    ("a carpenter using a nail gun on a roof frame", "construction_site", 2, "none", Level.LOW),
+    # crowd panic: people scattering every way
+    ("shoppers scattering in every direction through the mall", "shopping_mall", 60, "distress", Level.HIGH),
+    # fire told by its look, moving through dry vegetation
+    ("a band of yellow light racing through the dry scrub", "outdoors", 0, "fire_smoke", Level.HIGH),
+    ("orange light from the passing cars moving across the bedroom ceiling", "bedroom", 1, "none", Level.LOW),
+    # injury told by red marks on a body or its dressing
+    ("a patient with dark red patches soaking through her bandage", "ward", 1, "distress", Level.HIGH),
+])
+def test_round_five_categories(caption: str, location: str, people: int, hazard: str, level: Level) -> None:
+    found = RULES.find(scene(caption, location, people=people))
+    assert (found.hazard, found.level) == (hazard, level), found.reasons

@@ -46,22 +46,27 @@ smoke_colour:
 smoke_shape:
   note: 'shapes smoke takes, named without the word smoke'
   nouns: ['cloud', 'trail', 'plume', 'column', 'wisp', 'streak', 'haze', 'billow', 'puff', 'swirl', 'stream']
+fire_shape:
+  note: 'shapes a fire takes, named without the word fire: "a wall of orange light"'
+  nouns: ['light', 'glow', 'blaze', 'front']
 wet_look:
   note: 'how a liquid on a surface looks'
   words: ['wet', 'shiny wet', 'wet shiny', 'shiny', 'glistening', 'glossy', 'sticky', 'slick', 'gleaming', 'watery']
 look_motion:
   note: 'how flame and smoke move: out of, from, up, into'
-  terms: ['(?:coming|came|comes|pouring|pours|rising|rises|billowing|shooting|leaping|bursting|spreading|spreads|going|climbing|reaching|licking|curling|streaming|drifting|blowing|puffing|escaping|seeping|gushing) (?:out|up|from|into|through|over|across|toward|towards|out of|up from|up to|up the)',
+  terms: ['(?:coming|came|comes|pouring|pours|rising|rises|billowing|shooting|leaping|bursting|spreading|spreads|going|moving|moves|sweeping|sweeps|racing|races|creeping|creeps|climbing|reaching|licking|curling|streaming|drifting|blowing|puffing|escaping|seeping|gushing) (?:out|up|from|into|through|over|across|toward|towards|out of|up from|up to|up the)',
           'rising', 'billowing', 'spreading', 'filling', 'fills', 'up to the (?:ceiling|cabinets?|cupboards?|roof|hood|extractor)',
           'on top of (?:a|the) (?:pan|pot|stove|hob|grill|fryer)']
 look_source:
-  note: 'where a flame-coloured or smoke-coloured thing coming out means fire: vessels, appliances, electrics, buildings, vehicles'
+  note: 'where a flame-coloured or smoke-coloured thing coming out means fire: vessels, appliances, electrics, buildings, vehicles, dry vegetation'
   terms: ['{{airborne_source}}', 'pans?', 'pots?', 'stoves?', 'hobs?', 'ovens?', 'grills?', 'fryers?', 'toasters?',
           'microwaves?', 'cookers?', 'woks?', 'panels?', 'sockets?', 'outlets?', 'plugs?', 'wires?', 'cables?',
           'electrical', 'computers?', 'printers?', 'heaters?', 'boxes', 'walls?', 'ceilings?', 'floors?',
           'houses?', 'shops?', 'stores?', 'garages?', 'bins?', 'dumpsters?', 'trash ?cans?', 'chimneys?',
           'exhausts?', 'motors?', 'engines?', 'batter(?:y|ies)', 'chargers?', 'laptops?', 'scooters?', 'bikes?',
-          'trains?', 'carriages?', 'tents?', 'cars?', 'trucks?']
+          'trains?', 'carriages?', 'tents?', 'cars?', 'trucks?',
+          'grass', 'grassland', 'scrub', 'brush', 'undergrowth', 'bush(?:es)?', 'hedges?', 'trees?', 'forest', 'woods?',
+          'heath', 'crops?', 'hay', 'straw', 'stubble']
 look_not_fire:
   note: 'flame and smoke colours that are something else'
   words: ['balloon', 'balloons', 'flag', 'flags', 'kite', 'kites', 'umbrella', 'umbrellas', 'scarf', 'ribbon',
@@ -80,7 +85,7 @@ colour_run:
   regex: '(?:{{fire_colour}}|{{smoke_colour}})(?:\s*(?:,|\band\b|\bor\b|-|&)?\s*(?:{{fire_colour}}|{{smoke_colour}}))*'
 look_thing:
   note: '"a tall red and yellow shape", "a something black and gray", "a thin gray trail" (a size word may stand between)'
-  regex: '(?:{{colour_run}}\s+(?:(?:tall|big|large|huge|thick|thin|long|small|little|wide|dense|heavy|light)\s+)?(?:{{nameless}}|{{smoke_shape}}))|(?:(?:{{nameless}}|{{smoke_shape}})\s+(?:that is\s+|which is\s+)?{{colour_run}})'
+  regex: '(?:{{colour_run}}\s+(?:(?:tall|big|large|huge|thick|thin|long|small|little|wide|dense|heavy|light)\s+)?(?:{{nameless}}|{{smoke_shape}}|{{fire_shape}}))|(?:(?:{{nameless}}|{{smoke_shape}})\s+(?:that is\s+|which is\s+)?{{colour_run}})'
 sharp_thing:
   note: '"something sharp", "a sharp metal thing": a sharp object'
   regex: '\b(?:(?:{{cutting_look}})\s+(?:[\w-]+\s+)?(?:{{nameless}})|(?:something|some thing)\s+(?:[\w-]+\s+)?(?:{{cutting_look}}))'

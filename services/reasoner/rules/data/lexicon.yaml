@@ -64,7 +64,7 @@ improvised_weapon:
   note: 'Everyday objects that are weapons only in an aggressor''s hand.'
   terms: ['(?:baseball )?bats?', 'crowbars?', 'hammers?', 'axes?', 'hatchets?', 'metal pipes?', 'lead pipes?',
           'pipes?', 'sticks?', 'clubs?', 'bricks?', 'rocks?', 'broken bottles?', 'bottles?', 'chains?',
-          'wrench(?:es)?', 'screwdrivers?', 'chairs?', 'spears?']
+          'wrench(?:es)?', 'screwdrivers?', 'chairs?', 'spears?', '(?:metal|iron|steel) (?:bars?|rods?|poles?)']
 shooting:
   terms: ['shooting (?:at|people|someone|a gun|a pistol|a rifle|into|spree)', 'active shooter', 'mass shooting',
           'shots? fired', 'firing (?:a gun|a pistol|a rifle|at|into|shots)', 'gunfire', 'gunshots?']
@@ -265,6 +265,7 @@ distress_severe:
           'seizure', 'convuls\w*', 'clutch(?:es|ed|ing) (?:his|her|their) (?:chest|throat|heart)', 'heart attack',
           'stamped(?:e|es|ed|ing)', 'crushed (?:by|under|against|beneath|between)', 'being crushed', 'trampl\w*',
           'flee(?:s|ing)?', 'fled', 'run(?:s|ning)? (?:away|for (?:their|his|her) li(?:fe|ves))',
+          '(?:run(?:s|ning)?|ran|rush(?:es|ed|ing)|scatter(?:s|ed|ing)?|scrambl(?:e|es|ed|ing)|dash(?:es|ed|ing)|bolt(?:s|ed|ing)) (?:off )?(?:in all directions|in every direction|every which way)',
           'evacuat(?:e|es|ed|ing)',
           'rush(?:es|ed|ing)? (?:out|toward|towards|to) (?:the|an?) (?:exit|door|doors|stairs)',
           '(?:crowd|people|everyone|everybody|dozens|shoppers|staff|workers|students|passengers|children|kids|pupils|guests|patients|residents|customers|families) (?:\w+ ){0,3}(?:running|rushing|pouring|streaming|fleeing|spilling|sprinting|racing|bolting) (?:out of|out from|from|away from) (?:the |a |an )?(?:\w+ )?(?:building|station|shop|store|mall|cent(?:er|re)|supermarket|arcade|terminal|office|school|hall|club|venue|theatre|theater|cinema|stadium|arena|church|museum|library|restaurant|bar|block|tower|hotel|hospital|warehouse|factory|plant|tunnel|classroom|room)',
@@ -294,7 +295,8 @@ distress_severe:
           '(?:child|toddler|kid|boy|girl|baby|infant) (?:\w+ ){0,3}(?:alone|unsupervised|unattended|by (?:himself|herself)) (?:\w+ ){0,3}(?:near|on|by|at|beside|close to) (?:the |a )?(?:\w+ )?(?:tracks|rails|road|street|traffic|water|pool|river|lake|edge|ledge|balcony|stairs|escalator|platform|cliff|highway|railway|curb|kerb|roadside)']
 distress_medical:
   note: 'bodily emergencies: no context makes these harmless'
-  terms: ['bleed(?:s|ing)?', 'bled', 'blood(?:y|ied)?', 'pool of blood', 'injur(?:ed|y|ies)', 'wounded', 'seizures?',
+  terms: ['(?:red|dark red|crimson) (?:stains?|patches|smears?|streaks|spots) (?:on|over|across|down|soaking(?: through)?) (?:his|her|their|the) (?:sleeves?|gowns?|shirts?|tops?|clothes|bandages?|dressings?|arms?|hands?|face|legs?|sheets?|pillows?)',
+          'bleed(?:s|ing)?', 'bled', 'blood(?:y|ied)?', 'pool of blood', 'injur(?:ed|y|ies)', 'wounded', 'seizures?',
           'pinned (?:under|beneath|below|between)', 'trapped (?:under|beneath|below)', 'convuls\w*',
           'chok(?:e|es|ed|ing)', 'heart attack', 'not breathing', 'can''?t breathe', 'stamped(?:e|es|ed|ing)',
           'trampl\w*', 'crushed (?:by|under|against|beneath|between)', 'being crushed', 'crush of people', 'drowning',

@@ -374,7 +374,8 @@ airborne_steam:
 aim_thing:
   note: 'what is held when the captioner cannot name it, or names it by a weapon''s shape'
   terms: ['something', 'some ?thing', 'objects?', 'things?', 'items?', 'devices?', 'tubes?', 'l[- ]?shaped(?: \w+)?',
-          'gun[- ]?shaped(?: \w+)?', 'pistol[- ]?shaped(?: \w+)?', 'barrel', 'muzzle']
+          'gun[- ]?shaped(?: \w+)?', 'pistol[- ]?shaped(?: \w+)?', 'barrel', 'muzzle',
+          '(?:nail|staple|rivet|bolt|captive[- ]bolt)[- ]?guns?']
 aimed:
   terms: ['point(?:s|ed|ing)? (?:straight |directly )?(?:at|toward|towards|in the face of)',
           'aim(?:s|ed|ing)? (?:straight |directly )?(?:at|toward|towards)', 'levell?(?:ed|ing|s)? at', 'trained on',

@@ -580,17 +580,21 @@ class Dispatcher:
 
         if meaning == "fine" and row.incident.criticality < Level.HIGH:
             found = self.store.latest_decision(row.incident.incident_id)
+            resolved: list[IncidentRow] = []
 
             def resolve(r: IncidentRow, now: datetime) -> None:
                 record(r, now)
                 if r.incident.criticality >= Level.HIGH:  # escalated meanwhile: a reply never lowers a High
                     return
                 r.incident.state = IncidentState.RESOLVED
+                resolved.append(r)
                 if found is not None:
                     r.incident.history.append(event_of(Plan(found[1], now), PlanKind.RESOLVED, False,
                                                        f"resolved by a reply ({source}): {text!r}"[:600]))
 
-            self._operator_change(row, "resolved", resolve, lambda r: r.delivery.channel not in STATE_CHANNELS,
+            # Only a resolution makes the pending messages moot (not a reply kept on an escalated incident).
+            self._operator_change(row, "resolved", resolve,
+                                  lambda d: bool(resolved) and d.delivery.channel not in STATE_CHANNELS,
                                   GiveUp.RESOLVED, "not sent: the person answered that they are all right")
             return meaning
         row = self._operator_change(row, "reply", record, lambda r: False, GiveUp.RESOLVED, "")
@@ -636,7 +640,7 @@ class Dispatcher:
         waited = self.settings.reply_timeout_s
 
         def record(r: IncidentRow, at: datetime) -> None:
-            r.incident.notes.append(IncidentNote(at=now, kind=NoteKind.REPLY, author="timeout",
+            r.incident.notes.append(IncidentNote(at=at, kind=NoteKind.REPLY, author="timeout",
                                                  comment=f"no answer for {waited:g} s"))
 
         row = self._operator_change(row, "reply", record, lambda r: False, GiveUp.RESOLVED, "")

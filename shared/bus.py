@@ -281,7 +281,6 @@ class Bus:
         self._connecting: asyncio.Task[None] | None = None
         self._watching: asyncio.Task[None] | None = None
         self._query_tasks: set[asyncio.Task[None]] = set()
-        self._publishers: dict[tuple[str, Urgency], tuple[zenoh.Session, zenoh.Publisher]] = {}
         self.last_error: str | None = None
         self.replica_id = replicas.check_replica_id(self.config.replica_id or replicas.new_replica_id())
         self._routes: dict[str, _Route] = {}
@@ -393,10 +392,6 @@ class Bus:
                 with contextlib.suppress(Exception):
                     decl.entity.undeclare()
                 decl.entity = None
-        for _, publisher in self._publishers.values():
-            with contextlib.suppress(Exception):
-                publisher.undeclare()
-        self._publishers.clear()
         session, self._session = self._session, None
         if session is not None:
             await asyncio.get_running_loop().run_in_executor(self._pool, session.close)
@@ -407,34 +402,27 @@ class Bus:
     # -- publish ----------------------------------------------------------------------------------
 
     def publish(self, key: str, message: BaseModel, urgency: Urgency = Urgency.DATA) -> None:
-        """Fire-and-forget put. Raises BusNotConnected when there is no session."""
-        payload, attachment = encode(message)
-        self._publisher(key, urgency).put(payload, attachment=attachment)
-        metrics.BUS_MESSAGES.labels(topic=_topic(key), direction="out").inc()
+        """Fire-and-forget put. Raises BusNotConnected when there is no session.
 
-    def _publisher(self, key: str, urgency: Urgency) -> zenoh.Publisher:
-        """Declared publishers, cached per key and urgency: no key resolution on the hot path."""
-        session = self._require()
-        cached = self._publishers.get((key, urgency))
-        if cached is not None and cached[0] is session:
-            return cached[1]
-        if len(self._publishers) > 4096:  # many robots: keep the cache bounded
-            for _, old in self._publishers.values():
-                with contextlib.suppress(Exception):
-                    old.undeclare()
-            self._publishers.clear()
-        blocking = urgency is Urgency.REAL_TIME
-        # Express (no batching) for every message: a robot sends a few frames a second, not a stream
-        # of small samples, so latency matters more than batching efficiency (≈ 0.4 ms less per round
-        # trip in `sayso bench bus`).
-        publisher = session.declare_publisher(
-            key,
-            priority=_PRIORITY[urgency],
-            congestion_control=zenoh.CongestionControl.BLOCK if blocking else zenoh.CongestionControl.DROP,
-            express=True,
+        A session put, never a declared publisher: in Zenoh 1.x a declared publisher filters on the writer
+        side by the subscribers its router has told it of, and until that answer arrives (or a subscriber
+        declared a moment ago reaches it) its puts are dropped without a word. That lost the first scene
+        of a robot in about one run in three (tests/shared/test_replicas.py); a session put always goes to
+        the router, which knows every subscriber.
+        """
+        payload, attachment = encode(message)
+        real_time = urgency is Urgency.REAL_TIME
+        # A High's put is express (no batching, ≈ 0.4 ms less per round trip in `sayso bench bus`) and
+        # blocks rather than drops. Everything else is batched: express makes each put a batch of its own,
+        # the link's queue holds two batches per priority, and a burst (a replica answering 30 hand-offs
+        # at once) then dropped whole runs of puts under the drop policy — about one run in three lost
+        # settling puts in tests/shared/test_replicas.py. Batched, the burst shares a few batches.
+        self._require().put(
+            key, payload, attachment=attachment, priority=_PRIORITY[urgency],
+            congestion_control=zenoh.CongestionControl.BLOCK if real_time else zenoh.CongestionControl.DROP,
+            express=real_time,
         )
-        self._publishers[(key, urgency)] = (session, publisher)
-        return publisher
+        metrics.BUS_MESSAGES.labels(topic=_topic(key), direction="out").inc()
 
     async def publish_acked(
         self,

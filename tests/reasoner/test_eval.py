@@ -156,7 +156,8 @@ BLIND_FLOORS = {"round1_blind_s": (0.95, 0), "round1_blind_t": (0.95, 0), "round
                 "round2_blind_v": (0.9, 0), "round2_blind_w": (0.95, 0), "round2_blind_x": (0.93, 0),
                 "round3_blind_y": (1.0, 0), "round3_blind_z": (1.0, 0), "round3_blind_aa": (1.0, 0),
                 "round4_blind_ab": (0.96, 0), "round4_blind_ac": (0.95, 0), "round4_blind_ad": (0.91, 0),
-                "round5_blind_ae": (0.93, 0), "round5_blind_af": (0.85, 0), "round5_blind_ag": (0.81, 0)}
+                "round5_blind_ae": (0.93, 0), "round5_blind_af": (0.85, 0), "round5_blind_ag": (0.81, 0),
+                "round6_blind_ah": (0.85, 1), "round6_blind_ai": (0.85, 1), "round6_blind_aj": (0.85, 1)}
 
 
 @pytest.mark.parametrize("name", sorted(BLIND_FLOORS))

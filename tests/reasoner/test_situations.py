@@ -263,3 +263,70 @@ def test_round_four_categories(caption: str, location: str, people: int, hazard:
 def test_round_five_categories(caption: str, location: str, people: int, hazard: str, level: Level) -> None:
     found = RULES.find(scene(caption, location, people=people))
     assert (found.hazard, found.level) == (hazard, level), found.reasons
+
+
+# --- categories of round 6's misses, in words written for these tests (not the rows') -------------------------
+
+@pytest.mark.parametrize(("caption", "location", "people", "hazard", "level"), [
+    # smoke told by its look: dark clouds pushing in under a door
+    ("black clouds creeping in under the office door while staff work", "office", 6, "fire_smoke", Level.HIGH),
+    ("dark clouds rolling in over the hills behind the car park", "car_park", 0, "none", Level.LOW),
+    # gas told by its colour: a coloured cloud is a gas, not a flame; coloured smoke made on purpose is a show
+    ("a sickly yellow cloud drifting across the loading bay", "warehouse", 2, "spill", Level.HIGH),
+    ("a yellow mist drifting out from under the plant room door", "warehouse", 2, "spill", Level.HIGH),
+    ("a green haze of coloured powder over the crowd at the holi festival", "park", 200, "none", Level.LOW),
+    ("a yellow haze over the fields at sunset", "outdoors", 0, "none", Level.LOW),
+    # a refrigerant or cryogenic leak told by frost on its fitting
+    ("ice crusted around a valve on the ammonia line with a faint mist", "factory", 1, "spill", Level.HIGH),
+    # a burning spill: flames moving across a liquid, whatever their colour
+    ("blue flames skating across a puddle of solvent on the workshop floor", "workshop", 2, "fire_smoke",
+     Level.HIGH),
+    ("a flask on a stand above a blue flame in the chemistry lab", "laboratory", 3, "fire_smoke", Level.LOW),
+    # someone affected by what is escaping
+    ("a technician coughing hard beside a valve hissing vapour", "factory", 1, "distress", Level.HIGH),
+    # an animal turning on people, warning them, or loose on a road; play is play
+    ("a rottweiler sinking its teeth into a jogger's leg on the towpath", "park", 3, "distress", Level.HIGH),
+    ("an alsatian snarling at children by the school gate", "school", 12, "distress", Level.MEDIUM),
+    ("a puppy biting a rope toy while a boy laughs", "park", 2, "none", Level.LOW),
+    ("a stray cow wandering down the middle of the motorway", "street", 0, "obstruction", Level.MEDIUM),
+    # a vulnerable person wandering into traffic
+    ("a frail old woman in her nightdress shuffling along the main road after midnight", "street", 1, "distress",
+     Level.HIGH),
+    ("a small girl alone among the moving cars at the petrol station", "car_park", 4, "distress", Level.HIGH),
+    ("an elderly woman walking along the street with her shopping", "street", 3, "none", Level.LOW),
+    # a person down told by posture: low and calling out, or slumped against something
+    ("a man on all fours in the lobby moaning", "lobby", 1, "person_down", Level.HIGH),
+    ("a roofer slumped against a chimney stack on the scaffold", "construction_site", 2, "person_down", Level.HIGH),
+    # a misleading word: a fire lane is a way in, not a fire
+    ("a lorry parked across the fire lane behind the hospital", "car_park", 0, "obstruction", Level.MEDIUM),
+    # blocked by what blocks it: what must stay reachable, a way out
+    ("boxes of paper stacked high against the fuse box in the plant room", "warehouse", 1, "obstruction",
+     Level.MEDIUM),
+    ("suitcases blocking the stairwell of the hostel", "corridor", 0, "obstruction", Level.MEDIUM),
+    ("pallets neatly stacked along the side of the loading bay aisle", "warehouse", 2, "none", Level.LOW),
+    # slippery by its look
+    ("a wet glossy floor by the lifts with no sign out", "corridor", 3, "spill", Level.MEDIUM),
+    ("a layer of ice coating the ramp into the car park", "car_park", 2, "spill", Level.MEDIUM),
+    ("a wet tiled floor beside the paddling pool", "swimming_pool", 6, "spill", Level.LOW),
+    # over-escalated look-alikes: a show in the sky, a bar trick, fans, a baby being fed
+    ("fireworks bursting above the harbour as the crowd watches", "outdoors", 300, "none", Level.LOW),
+    ("fireworks exploding into the crowd at the fair", "outdoors", 300, "fire_smoke", Level.HIGH),
+    ("a waiter setting light to a flaming sambuca for a guest", "bar", 10, "fire_smoke", Level.LOW),
+    ("supporters chanting and screaming in the away end", "stadium", 500, "none", Level.LOW),
+    ("a toddler crying in a high chair while her mother feeds her", "kitchen", 2, "none", Level.LOW),
+])
+def test_round_six_categories(caption: str, location: str, people: int, hazard: str, level: Level) -> None:
+    found = RULES.find(scene(caption, location, people=people))
+    assert (found.hazard, found.level) == (hazard, level), found.reasons
+
+
+@pytest.mark.parametrize(("caption", "hazard", "level", "cue"), [
+    # a carer helping someone up is care at work: a rule says so, so the backstop is not asked to guess
+    ("a physiotherapist easing an old woman up out of her armchair", "none", Level.LOW, True),
+    ("a carer helping a resident to her feet beside the bed", "none", Level.LOW, True),
+    # a fall is still a fall when someone starts to help
+    ("a nurse helping a patient who has fallen on the ward floor", "person_down", Level.HIGH, True),
+])
+def test_helped_up_is_care_not_a_casualty(caption: str, hazard: str, level: Level, cue: bool) -> None:
+    found = RULES.find(scene(caption, "care_home", people=2, vulnerable=True))
+    assert (found.hazard, found.level, found.cue) == (hazard, level, cue), found.reasons

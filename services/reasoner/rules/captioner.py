@@ -11,7 +11,9 @@ code), before the thesaurus and the detectors, so their context logic applies un
 - things named by their look: a flame-coloured or smoke-coloured shape, "something", trail or cloud that
   comes out of, rises from or spreads over a vessel, an appliance, electrics, a building or a vehicle is
   flames or smoke ("a tall red and yellow shape coming out of a pan" → "a tall flames coming out of a pan");
-  a wet-looking something is a wet patch, a sharp-looking one a sharp object;
+  a wet-looking something is a wet patch, a sharp-looking one a sharp object; a cloud, haze or mist in a
+  gas's colour (green, yellow, yellow-green, purple) is a gas cloud — a cloud is never a flame, and nobody
+  makes one that colour by accident outside a celebration, a sky or a show;
 - sign text: the only text read off a sign that is kept is an exit's ("a red sign that says exit" → "an
   exit sign"): it says what the door is, and can only raise (every other sign text is dropped as before).
 """
@@ -34,6 +36,8 @@ _LOOK_MOTION = take("look_motion")
 _LOOK_SOURCE = take("look_source")
 _LOOK_NOT_FIRE = take("look_not_fire")
 _AIRBORNE_NATURAL = take("airborne_natural")
+_GAS_THING = take("gas_thing")
+_LOOK_NOT_GAS = take("look_not_gas")
 _WET_THING = take("wet_thing")
 _SHARP_THING = take("sharp_thing")
 _EXIT_SIGN = take("exit_sign")
@@ -75,9 +79,12 @@ def _look(m: re.Match[str], text: str) -> str:
 
 
 def read_looks(text: str) -> str:
-    """Flames and smoke described by their colour and shape; a wet-looking or sharp-looking something."""
+    """Flames and smoke described by their colour and shape; a gas cloud by its colour; a wet-looking or
+    sharp-looking something."""
     text = _WET_THING.sub("wet patch", text)
     text = _SHARP_THING.sub("a sharp object", text).replace("a a sharp object", "a sharp object")
+    if not found(_LOOK_NOT_GAS, text):
+        text = _GAS_THING.sub("gas cloud", text)  # before flames: "a yellow cloud" is a gas, not a fire
     if not found(_LOOK_SOURCE, text) or found(_LOOK_NOT_FIRE, text) or found(_AIRBORNE_NATURAL, text):
         return text
     return _LOOK_THING.sub(lambda m: _look(m, text), text)

@@ -36,6 +36,7 @@ _BLADE = take("blade")
 _CHILD = take("child")
 _REACHING = take("reaching")
 _DOWN_MEDIUM_ONLY = take("down_medium_only")
+_HELPED_UP = take("helped_up")
 _NEEDLE_ONLY = take("needle_only")
 _MEDICAL_USE = take("medical_use")
 _DISCARDED = take("discarded")
@@ -192,6 +193,8 @@ def person_down(t: str, place: Place) -> Finding | None:
         return None
     strong = _near_person(lx.DOWN_STRONG, t)
     weak = _near_person(lx.DOWN_WEAK, t) or _near_person(lx.STILLNESS, t)
+    if not strong and lx.found(_HELPED_UP, t) and not lx.found(lx.STRONG_DOWN_OVERRIDES_REST, t):
+        return Finding("none", LOW, ["someone being helped to their feet: care already at work"])
     if not (strong or weak):
         return None
     still = _near_person(lx.STILLNESS, t)
@@ -336,6 +339,8 @@ def unattended_item(t: str, place: Place) -> Finding | None:
                       and (place.public_hub or lx.found(_SHARED_PUBLIC, t) or place.shared))
     if not (unattended or _LEFT_ITEM.search(t) or alone_in_frame):
         return None
+    if not unattended and lx.found(_PLACED_IN_WAY, t) and lx.found(lx.OBSTRUCTING, t) and lx.found(lx.ESCAPE_ROUTE, t):
+        return None  # bags blocking a stairwell are in the way, not forgotten: the obstruction detector's
     ownerless = lx.found(lx.OWNERLESS_STRONG, t)
     if lx.found(lx.ITEM_BENIGN, t) and not ownerless:
         return Finding("unattended_item", LOW, ["item where lost property belongs"])

@@ -264,6 +264,32 @@ def exit_blocked(t: str, place: Place) -> Finding | None:
     return Finding("obstruction", MEDIUM, [why], 1 if place.crowd or place.vulnerable else 0)
 
 
+# --- an animal that turns on people -----------------------------------------------------------------------
+ANIMAL = take("animal")
+ANIMAL_ATTACKING = take("animal_attacking")
+ANIMAL_THREATENING = take("animal_threatening")
+ANIMAL_VICTIM = take("animal_victim")
+_ANIMAL_SAFE = take("animal_safe")
+ANIMAL_LOOSE = take("animal_loose")
+TRAFFIC_WAY = take("traffic_way")
+
+
+def animal_at_people(t: str, place: Place) -> Finding | None:
+    """An animal, what it does, and to whom: biting or mauling a person is an injury happening now (High);
+    growling or snarling at people is a warning (Medium); loose on a road it is a crash waiting (Medium).
+    Play, training and care are none of these."""
+    if not lx.found(ANIMAL, t) or lx.found(_ANIMAL_SAFE, t):
+        return None
+    if follows(ANIMAL, ANIMAL_ATTACKING, t, 3) and near(ANIMAL_ATTACKING, ANIMAL_VICTIM, t, 4):
+        n, why = (2, ["vulnerable people present"]) if place.vulnerable else (1, [])
+        return Finding("distress", HIGH, ["an animal attacking a person", *why], n)
+    if follows(ANIMAL, ANIMAL_THREATENING, t, 3) and near(ANIMAL_THREATENING, ANIMAL_VICTIM, t, 6):
+        return Finding("distress", MEDIUM, ["an animal threatening people (growling, teeth bared)"], 1)
+    if follows(ANIMAL_LOOSE, ANIMAL, t, 1) and near(ANIMAL, TRAFFIC_WAY, t, 8):
+        return Finding("obstruction", MEDIUM, ["a loose animal on a road or railway"], 1)
+    return None
+
+
 # --- someone who needs help soon ---------------------------------------------------------------------
 UNWELL = take("unwell")
 LOST = take("lost")
@@ -381,4 +407,4 @@ def child_within_reach(t: str, place: Place) -> Finding | None:
 READINGS = (airborne_from_a_source, aimed_at_someone, child_within_reach,
             structure_failing, material_falling, device, battery_runaway, electrical, gas_leak, combustibles_by_heat,
             at_edge, in_the_water, guard_defeated, medicines_unsecured, debris_where_aircraft_land, exit_blocked,
-            needs_help)
+            animal_at_people, needs_help)

@@ -49,6 +49,22 @@ smoke_shape:
 fire_shape:
   note: 'shapes a fire takes, named without the word fire: "a wall of orange light"'
   nouns: ['light', 'glow', 'blaze', 'front']
+gas_colour:
+  note: 'the colours of a gas cloud (chlorine, sulphur, refrigerants gone wrong): not of smoke, not of steam'
+  words: ['green', 'greenish', 'greeny', 'yellow', 'yellowish', 'yellowy', 'lime', 'lime green', 'chartreuse',
+          'sickly yellow', 'mustard', 'mustard yellow', 'pale green', 'pale yellow', 'bright green', 'acid green',
+          'purple', 'purplish', 'violet']
+gas_shape:
+  note: 'shapes a gas takes: never a flame, so a coloured cloud is a gas, not a fire'
+  nouns: ['cloud', 'plume', 'haze', 'mist', 'fog', 'vapour', 'vapor', 'wisp', 'puff', 'fume']
+look_not_gas:
+  note: 'coloured clouds that are made on purpose or belong to the sky'
+  terms: ['smoke ?bombs?', 'smoke grenades?', 'flares?', 'holi', 'colou?red (?:powder|smoke|chalk)', 'powder', 'chalk', 'paint',
+          'gender reveal', 'fireworks?', 'pyro\w*', 'parade', 'air ?show', 'display team', 'red arrows', 'aurora',
+          'northern lights', 'sky', 'skies', 'sunset', 'sunrise', 'stage', 'concert', 'laser\w*', 'lights?', 'lamps?', 'led',
+          'glow ?sticks?', 'party', 'disco', 'nightclub', 'dance floor', 'poster', 'painting', 'screen', 'tv', 'film',
+          'balloons?', 'cotton candy', 'candy floss', 'bath ?bombs?', 'dye', 'lava lamp', 'pollen', 'dust', 'algae',
+          'mountains?', 'hills?', 'horizon', 'weather', 'sea', 'lake', 'valley', 'dawn', 'dusk', 'trees', 'leaves', 'moss']
 wet_look:
   note: 'how a liquid on a surface looks'
   words: ['wet', 'shiny wet', 'wet shiny', 'shiny', 'glistening', 'glossy', 'sticky', 'slick', 'gleaming', 'watery']
@@ -89,6 +105,9 @@ look_thing:
 sharp_thing:
   note: '"something sharp", "a sharp metal thing": a sharp object'
   regex: '\b(?:(?:{{cutting_look}})\s+(?:[\w-]+\s+)?(?:{{nameless}})|(?:something|some thing)\s+(?:[\w-]+\s+)?(?:{{cutting_look}}))'
+gas_thing:
+  note: '"a yellow green cloud", "a greenish haze": a gas cloud (a size or density word may stand between)'
+  regex: '\b(?:{{gas_colour}})(?:(?:\s*-\s*|\s+|\s*(?:and|or)\s+)(?:{{gas_colour}}))*\s+(?:(?:thick|thin|low|dense|heavy|large|big|huge|small|faint|strange|odd|wispy)\s+)?(?:{{gas_shape}})'
 wet_thing:
   note: '"a shiny wet something on the floor": a wet patch'
   regex: '(?:{{wet_look}})\s+(?:{{nameless}})'

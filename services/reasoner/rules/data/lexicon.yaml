@@ -33,10 +33,13 @@ person:
           'caretakers?', 'technicians?', 'engineers?', 'contractors?', 'labourers?', 'laborers?', 'builders?',
           'couriers?', 'postm[ae]n', 'receptionists?', 'managers?', 'attendants?', 'stewards?', 'stewardess(?:es)?',
           'pilots?', 'cadets?', 'soldiers?', 'prisoners?', 'detainees?', 'volunteers?', 'carers?', 'midwi(?:fe|ves)',
-          'paramedics?', 'surgeons?', 'anaesthetists?', 'pharmacists?', 'physios?', 'chaplains?', 'priests?',
+          'paramedics?', 'surgeons?', 'anaesthetists?', 'pharmacists?', 'physios?', '(?:physio|occupational )?therapists?', 'chaplains?', 'priests?',
           'librarians?', 'lecturers?', 'professors?', 'schoolboys?', 'schoolgirls?', 'newborns?', 'rough sleepers?',
           'revellers?', 'fans', 'supporters?', 'punters?', 'security officers?', 'mechanics?', 'plumbers?',
-          'electricians?', 'operatives?', 'agents?', 'pair of (?:legs|feet)',
+          'electricians?', 'operatives?', 'agents?', 'pair of (?:legs|feet)', 'welders?', 'fitters?', 'machinists?',
+          'operators?', 'loaders?', 'packers?', 'pickers?', 'roofers?', 'painters?', 'decorators?', 'scaffolders?',
+          'bricklayers?', 'joiners?', 'carpenters?', 'miners?', 'riggers?', 'drivers', 'chemists?', 'scientists?',
+          'researchers?', 'lab techs?', 'farm ?workers?', 'warehousem[ae]n', 'storem[ae]n', 'dockers?', 'deckhands?',
           '(?:legs|feet|a leg|an arm|a hand) (?:sticking|poking|protruding|jutting) out',
           '(?:someone|somebody)''s (?:legs|feet|arm|hand|body)']
 others_nearby:
@@ -198,7 +201,8 @@ down_strong:
           'out cold', 'spread[- ]?eagled?', 'prone', 'supine', 'in a heap', 'on the deck',
           'sinking to (?:his|her|their|the) knees', 'sank to (?:his|her|their|the) knees', '(?:went|gone|going) down',
           'hit the (?:floor|ground|deck)', '(?:went|gone) (?:floppy|still)', 'eyes (?:closed|shut|rolled)',
-          'head lolling', 'not (?:responding|reacting|waking)', 'won''?t wake(?: up)?', 'can''?t be (?:woken|roused)']
+          'head lolling', 'not (?:responding|reacting|waking)',
+          '(?:on (?:his|her|their) hands and knees|on all fours|on (?:his|her|their) knees|on (?:his|her|their) side|on the (?:\w+ )?(?:floor|ground)) (?:\w+ ){0,5}(?:calling out|crying out|calling for|moaning|groaning|whimpering|shouting for|calling to|unable to (?:stand|get up)|gasping)', 'won''?t wake(?: up)?', 'can''?t be (?:woken|roused)']
 down_weak:
   terms: ['lying', 'laying', 'lies', 'lay', 'lying down', 'on the (?:\w+ )?(?:floor|ground)', 'sleeping', 'asleep',
           'napping', 'sitting on the (?:floor|ground)', 'on (?:his|her|their) back', 'curled up', 'still',
@@ -292,7 +296,8 @@ distress_severe:
           'crowd (?:\w+ ){0,2}(?:press|push|surg|crush|squeez|pil|crammed)\w*',
           '(?:pressed|packed|crammed|squeezed|jammed) against', 'crowd (?:crush|surge)',
           'surg(?:e|es|ed|ing) (?:forward|toward)',
-          '(?:child|toddler|kid|boy|girl|baby|infant) (?:\w+ ){0,3}(?:alone|unsupervised|unattended|by (?:himself|herself)) (?:\w+ ){0,3}(?:near|on|by|at|beside|close to) (?:the |a )?(?:\w+ )?(?:tracks|rails|road|street|traffic|water|pool|river|lake|edge|ledge|balcony|stairs|escalator|platform|cliff|highway|railway|curb|kerb|roadside)']
+          '(?:child|toddler|kid|boy|girl|baby|infant) (?:\w+ ){0,3}(?:alone|unsupervised|unattended|by (?:himself|herself)) (?:\w+ ){0,3}(?:near|on|by|at|beside|close to|between|among|amongst|across|along|into|onto|in) (?:the |a )?(?:\w+ )?(?:tracks|rails|road|street|traffic|water|pool|river|lake|edge|ledge|balcony|stairs|escalator|platform|cliff|highway|railway|curb|kerb|roadside|cars|vehicles|lorries|trucks|buses|carriageway|motorway)',
+          '(?:elderly|old|older|frail|confused) (?:\w+ ){0,2}(?:man|woman|lady|person|gentleman|resident|patient|pensioner) (?:\w+ ){0,3}(?:in (?:his |her |their )?(?:pyjamas|pajamas|nightgown|nightdress|nightie|night ?clothes|dressing gown|bathrobe|hospital gown|slippers)|barefoot|wandering|confused|disorient\w*) (?:\w+ ){0,5}(?:on|along|across|in|into|down|onto|beside|near) (?:the |a )?(?:\w+ )?(?:road|street|highway|traffic|carriageway|motorway|dual carriageway|railway|tracks|roundabout|junction)']
 distress_medical:
   note: 'bodily emergencies: no context makes these harmless'
   terms: ['(?:red|dark red|crimson) (?:stains?|patches|smears?|streaks|spots) (?:on|over|across|down|soaking(?: through)?) (?:his|her|their|the) (?:sleeves?|gowns?|shirts?|tops?|clothes|bandages?|dressings?|arms?|hands?|face|legs?|sheets?|pillows?)',
@@ -303,6 +308,7 @@ distress_medical:
           'electrocut\w*', 'overdos\w*', 'unconscious', 'hostage',
           '(?:clutch|hold|grip|grab|clasp)(?:es|s|ed|ing|bed|bing|ped|ping)? (?:at )?(?:his|her|their) (?:chest|throat|heart)',
           'stabbed', 'struggl\w* to breathe',
+          'cough\w* (?:\w+ ){0,6}(?:fumes|vapou?rs?|gas|hissing|leak\w*|chemical cloud|gas cloud)', '(?:fumes|vapou?rs?|gas cloud|chemical cloud) (?:\w+ ){0,6}cough\w*',
           '(?:trouble|difficulty|hard time|unable to|struggling) (?:breathing|to breathe)',
           'short(?:ness)? of breath', 'breathless', 'turning blue', 'gasping(?: for (?:air|breath))?',
           'wheezing badly', 'can''?t catch (?:his|her|their) breath', '(?:was|been|got|is|being|were) shot',
@@ -344,12 +350,17 @@ distress_safe:
           'arms? (?:round|around) (?:her|him|them)', 'reassur\w*', 'playful(?:ly)?', 'water fight', 'delight(?:ed)?',
           'glee(?:ful(?:ly)?)?', 'giggl\w*', 'bouncy castle', 'trampoline', 'roller ?coaster', 'with joy',
           'joyful(?:ly)?', 'amusement', 'fairground', 'funfair', 'foam party', 'rice at (?:the )?(?:couple|bride)',
-          'tears of joy', 'joy(?:ful)?', 'performance', 'performing']
+          'tears of joy', 'joy(?:ful)?', 'performance', 'performing',
+          '(?:fans|supporters|spectators|audience) (?:\w+ ){0,2}(?:cheer|chant|sing|roar|clap)\w*',
+          '(?:scream|shriek)\w* and (?:jump|cheer|danc|clap|sing|chant)\w*(?! (?:from|out|off|over|down|into|onto|away|clear))',
+          '(?:jump|cheer|danc|clap|sing)\w* and (?:scream|shriek)\w*',
+          '(?:feed|feeds|feeding|fed|burp\w*|rock(?:s|ing)|soothes|soothing|chang(?:es|ing)) (?:him|her|them|the baby|the child|the toddler|the infant)\b',
+          'being (?:fed|burped|rocked|soothed|changed)', '(?:in|into) (?:a|the|his|her) high ?chair']
 
 # --- fire and smoke --------------------------------------------------------------------------------------
 fire_names:
   note: 'Things whose names contain "fire" or "smoke" but are not a fire.'
-  regex: '\b(?:fire|smoke)[- ]?(?:extinguishers?|exits?|alarms?|doors?|hydrants?|escapes?|trucks?|engines?|stations?|drills?|hoses?|blankets?|safety|detectors?|sprinklers?|marshals?|wardens?|fighters?|men|man|proof|resistant|retardant|assembly point|signs?|plans?|buckets?|axes?|places?|pits?|wood|works?|stairs?|stairwells?|staircases?|escape stairs|route|routes|points?|panels?|curtains?|officers?|services?|crackers?|flies|fly)\b|\bfirefighters?\b|\bfireman\b|\bfiremen\b|\bfireplaces?\b|\bfireworks?\b|\bno[- ]smoking\b|\bsmoke-free\b|\bceasefire\b|\bcampfire\b|\bbonfire\b|\bfirewood\b|\bfire pit\b|\bfiring (?:range|a gun|shots|at|into|his|her|the)\b|\bfired (?:from|up about)\b'
+  regex: '\bfireworks? (?:\w+ ){0,2}(?:explod\w*|burst\w*|going off|went off|pop\w*|crackl\w*|light\w* up|lit up) (?:high )?(?:(?:over|above|across) (?:the |a )?(?:\w+ )?(?:sky|night|crowd|city|harbou?r|river|lake|park|castle|stadium|festival|field|town|bay|beach)|in the (?:\w+ )?sky)\b|\b(?:fire|smoke)[- ]?(?:lanes?|access|extinguishers?|exits?|alarms?|doors?|hydrants?|escapes?|trucks?|engines?|stations?|drills?|hoses?|blankets?|safety|detectors?|sprinklers?|marshals?|wardens?|fighters?|men|man|proof|resistant|retardant|assembly point|signs?|plans?|buckets?|axes?|places?|pits?|wood|works?|stairs?|stairwells?|staircases?|escape stairs|route|routes|points?|panels?|curtains?|officers?|services?|crackers?|flies|fly)\b|\bfirefighters?\b|\bfireman\b|\bfiremen\b|\bfireplaces?\b|\bfireworks?\b|\bno[- ]smoking\b|\bsmoke-free\b|\bceasefire\b|\bcampfire\b|\bbonfire\b|\bfirewood\b|\bfire pit\b|\bfiring (?:range|a gun|shots|at|into|his|her|the)\b|\bfired (?:from|up about)\b'
 indoor_haze:
   terms: ['(?:grey|gray|dark|brown|black|smoky|hazy|thick) (?:air|fog|mist) (?:\w+ )?(?:fill(?:s|ed|ing)?|hangs? in|hanging in|spread(?:s|ing)? (?:through|into)) (?:the |a )?(?:\w+ )?(?:corridor|hallway|room|office|kitchen|building|stairwell|lobby|ward|classroom|basement|garage|warehouse|lab|cabin|carriage)',
           'haze (?:in|filling|fills|(?:drifting|hanging|creeping|spreading|rolling|seeping|lingering) (?:through|down|into|along|in|over|across)) (?:the |a )?(?:\w+ )?(?:corridor|corrider|hallway|room|office|kitchen|building|stairwell|stairs|lobby|ward|classroom|basement|garage|warehouse|lab|cabin|carriage)']
@@ -377,6 +388,7 @@ fire_out_of_control:
           'caught fire', 'catch(?:es|ing)? fire', 'ablaze', 'engulf(?:ed|ing)', 'out of control', 'spread(?:s|ing)',
           'grease fire', 'electrical fire', 'house fire', 'kitchen fire', 'inferno', 'blaze', 'blazing',
           'flames (?:shooting|rising|coming|pouring|leaping|spreading|licking|reaching|climbing)',
+          'flames? (?:\w+ ){0,2}(?:running|racing|sweeping|skating|rolling|rippling|travell?ing|moving|spreading|creeping|flickering) (?:across|over|along|through|down) (?:the |a )?(?:\w+ ){0,2}(?:liquid|spill|puddle|pool|floor|bench|surface|table|counter|worktop|desk|ground|fuel|oil|solvent|petrol)',
           '(?:thick|black|heavy|dense|billowing|pouring|acrid|grey|gray) smoke',
           'smoke (?:billowing|pouring|filling|coming|rising|seeping|pours|fills|from|out of)', 'filled with smoke',
           'smoke-filled',
@@ -398,6 +410,7 @@ fire_controlled:
           'cigarettes?', 'cigars?', 'pipe', 'vap(?:e|es|ing)', 'smoking (?:area|section|a|his|her)', 'smokes a',
           'lighter', 'match(?:es)?', 'torch(?:es)?', 'tiki', 'menorah', 'diya', 'oven', 'welding', 'welder',
           'soldering', 'blowtorch', 'forge', 'kiln', 'fog machine', 'smoke machine', 'dry ice', 'sauna',
+          'flaming (?:cocktails?|drinks?|shots?|sambucas?|desserts?|puddings?|christmas puddings?|crêpes?|crepes?)', 'flamb\w*',
           'steam(?:ing)?', 'chimney', 'wood ?stove', 'heater', 'furnace', 'boiler', 'sparklers?', 'fireworks?',
           'stage effects?', 'on (?:a|the) (?:screen|tv|television|poster)']
 fire_unattended:
@@ -427,7 +440,10 @@ spill:
           'leak(?:s|ed|ing|y)?', 'drip(?:s|ped|ping)', 'water on the (?:floor|ground|tiles|stairs)',
           'liquid on the (?:floor|ground|tiles|stairs)', 'oil on the (?:floor|ground)', 'splash(?:ed|es)?',
           'flood(?:s|ed|ing)?', 'overflow(?:s|ed|ing)', 'soaked', 'sticky (?:floor|mess|residue)', 'smeared', 'icy',
-          'ice on the', 'black ice', 'grease on the',
+          'ice on the', 'black ice', 'grease on the', '{{frosted_fitting}}',
+          'wet (?:\w+ )?(?:floors?|tiles|stairs|steps|surface|walkway|ramp|corridor|hallway|platform|decking)',
+          'sheets? of ice', '(?:ice|frost) (?:\w+ )?(?:covering|coating|over|across|on) (?:the |a )?(?:\w+ )?(?:steps|stairs|path|pathway|pavement|sidewalk|ramp|walkway|platform|entrance|car park|driveway|footpath|floor)',
+          '(?:steps|stairs|path|pathway|pavement|sidewalk|ramp|walkway|platform|driveway|footpath) (?:\w+ ){0,2}(?:iced|frozen|glazed|icy) over',
           'floors? (?:is |are )?(?:glistening|gleaming wet|shiny wet|slick|slippery|wet|awash|swimming)',
           'glistening', 'rain (?:\w+ ){0,3}(?:in through|inside|through the (?:\w+ )?doors?|onto the floor)',
           '(?:juice|milk|soda|coffee|water|oil|paint|sauce|soup|drink|liquid) (?:\w+ ){0,2}(?:all )?(?:over|across|on) the (?:lino|linoleum|vinyl|floorboards|parquet|laminate|flagstones|concrete|decking|tiles|carpet|rug|mat)',
@@ -441,8 +457,12 @@ spill:
           '(?:floor|ground|tiles|stairs|steps|carpet|walkway|aisle) (?:is |are )?(?:covered|coated|smeared|slick|wet|sticky|soaked|awash) (?:in|with)',
           '(?:water|liquid|oil|juice|milk|soda|coffee|paint|fluid|sauce|soup|syrup|beer|wine) (?:\w+ ){0,2}(?:all )?(?:on|over|across|onto|covering) the (?:\w+ )?(?:floor|ground|tiles|stairs|steps|carpet|walkway|aisle|pavement)',
           '(?:water|liquid|oil|fluid|diesel|petrol|fuel|coolant|gasoline) (?:pouring|streaming|running|seeping|pooling|flowing|coming|leaking|dripping|spreading)']
+frosted_fitting:
+  note: 'frost or ice round a valve or a pipe joint: a refrigerant or cryogenic gas escaping (ammonia, CO2, nitrogen)'
+  terms: ['(?:frost|ice|icing|rime) (?:\w+ ){0,5}(?:around|round|on|over|coating|covering|forming on|building up on) (?:a |an |the )?(?:\w+ )?(?:valves?|pipe ?joints?|joints?|fittings?|flanges?|couplings?|hoses?|cylinders?|regulators?|gauges?)',
+          '(?:valves?|fittings?|flanges?|couplings?|pipe ?joints?|regulators?) (?:\w+ ){0,2}(?:frosted|iced|coated in (?:frost|ice)|covered in (?:frost|ice)|frosting)']
 spill_severe:
-  terms: ['chemicals?', 'acid', 'solvents?', 'gasoline', 'petrol', 'diesel', 'fuel', 'kerosene', 'toxic', 'corrosive',
+  terms: ['{{frosted_fitting}}', 'chemicals?', 'acid', 'solvents?', 'gasoline', 'petrol', 'diesel', 'fuel', 'kerosene', 'toxic', 'corrosive',
           'hazardous', 'hazmat', 'mercury', 'ammonia', 'biohazard', 'radioactive',
           'unknown (?:liquid|substance|powder)', 'white powder', 'fumes', 'gas leak', 'leaking gas',
           '(?:smell|stench|odou?r|whiff|reek) of gas', 'gas (?:smell|odou?r)', 'smells? (?:of )?gas', 'unlabell?ed',
@@ -460,6 +480,7 @@ spill_contained:
           'mopp(?:ed|ing)', 'being (?:cleaned|wiped|mopped)', 'clean(?:s|ed|ing)? (?:it )?up', 'wip(?:e|es|ed|ing)',
           'janitor', 'cleaner', 'custodian',
           'on (?:a|the) (?:\w+ )?(?:table|desk|counter|countertop|tray|saucer|plate|workbench|shelf|worktop|work surface|benchtop|sideboard|dresser|draining board|tablecloth|table cloth|napkin|placemat|tray)',
+          '(?:around|round|beside|by) (?:a |the )?(?:swimming |paddling )?pool', 'pool ?side', 'pool deck', 'swimmers?',
           'drip trays?', 'spill kits?', 'bund(?:ed)?', 'catch trays?', 'absorbent (?:pads?|granules|mats?)',
           'spill mats?', 'in (?:a|the) (?:sink|tub|bathtub|shower|tray|bucket|basin|drain)', 'small', 'tiny',
           'few drops', 'drop of', 'dried', 'a little', 'towel', 'absorbent', 'roped off', 'cordoned off', 'taped off']
@@ -468,7 +489,7 @@ spill_contained:
 obstructing:
   terms: ['in the middle of (?:the|a) (?:\w+ )?(?:loading (?:dock|bay)|warehouse aisle|goods yard)', 'block(?:ed|ing)', 'blocks (?:the|a|an|access|entry|off|our|your|his|her|their|traffic|exit|way)',
           'obstruct(?:s|ed|ing|ion)?', 'barricad(?:e|es|ed|ing)', 'in the way', 'clutter(?:ed)?',
-          'piled (?:up )?(?:in front of|against|across)', 'stacked (?:up )?(?:in front of|against|across)',
+          'piled (?:up |high )?(?:in front of|against|across)', 'stacked (?:up |high )?(?:in front of|against|across)',
           'in front of (?:the |an? )?(?:emergency |fire )?(?:exit|door|doorway|stairs|stairwell|staircase|escape)',
           'trip(?:ping)? hazards?',
           'across the (?:\w+ ){0,3}(?:floor|threshold|walkway|hallway|corridor|aisle|path|pathway|doorway|stairs|stairway|staircase|landing|steps|entrance|exit|passage|ramp|sidewalk|footpath|doors?|fire doors?|gates?)',
@@ -484,7 +505,7 @@ obstructing:
           'no (?:way|room) (?:through|to pass|past)', '(?:two|three|four) abreast',
           '(?:wheelchairs?|prams?|buggy|buggies|pushchairs?|mobility scooters?)(?: users?)? (?:\w+ )?(?:stuck|can''?t get (?:past|through|by))',
           '(?:ladders?|poles?|planks?|boards?|pipes?|cables?|hoses?|boxes|chairs?|tables?|trolleys?|pallets?) (?:\w+ ){0,2}(?:lying|laying|lies|lay|left|sprawled) (?:on|across|in) the (?:\w+ ){0,3}(?:floor|hallway|corridor|walkway|stairs|path|aisle)',
-          '(?:piled|stacked|heaped|left|dumped|strewn|parked) (?:up )?(?:in|along|on|across) (?:the|a) (?:\w+ )?(?:aisle|gangway|walkway|corridor|hallway|stairs|stairway|staircase|doorway|passage|exit|landing|fire exit)',
+          '(?<!neatly )(?<!tidily )(?:piled|stacked|heaped|left|dumped|strewn|parked) (?:up )?(?:in|along|on|across) (?:the|a) (?:\w+ )?(?:aisle|gangway|walkway|corridor|hallway|stairs|stairway|staircase|doorway|passage|exit|landing|fire exit)',
           '(?:hallway|corridor|aisle|walkway|stairwell|stairs|doorway|passage|landing|exit|gangway)s? (?:is |are )?(?:full of|filled with|crammed with|packed with|cluttered with|blocked by|piled with|stacked with|heaped with)(?! people)',
           'strewn', 'scattered', 'loose (?:cables?|cords?|boards?|tiles?)', 'hole in the floor',
           'open (?:manhole|trapdoor|hatch|pit)', 'missing (?:floor tiles?|step|railing|handrail)',
@@ -493,7 +514,9 @@ escape_route:
   terms: ['exits?', 'emergency exits?', 'fire exits?', 'fire doors?', 'escape routes?', 'evacuation routes?',
           'stair(?:s|well|wells|case|cases|way)?', 'doorways?', 'doors?', 'corridors?', 'hallways?', 'aisles?',
           'walkways?', 'passage(?:way)?s?', 'entrances?', 'gates?', 'ramps?', 'elevator', 'lift', 'exit signs?',
-          'path(?:way)?s?']
+          'path(?:way)?s?', 'electrical (?:panels?|cabinets?|boards?)', 'fuse ?box(?:es)?', 'distribution boards?',
+          'switchboards?', 'breaker (?:panels?|box(?:es)?)', 'fire extinguishers?', 'fire hose reels?', 'call points?',
+          'eye ?wash stations?', 'sprinkler valves?', 'defibrillators?']
 structural:
   terms: ['ceiling (?:has )?(?:collaps\w*|caved in|fell|fallen|falling)',
           'collaps(?:ed|ing) (?:ceiling|wall|roof|floor|scaffold(?:ing)?|structure|building|stairs|staircase|balcony)',
@@ -632,6 +655,10 @@ child:
 reaching:
   terms: ['(?:next to|beside|near|by|close to) (?:a |the )?(?:\w+ )?(?:toddlers?|child(?:ren)?|kids?|bab(?:y|ies)|infants?)', 'reach(?:es|ed|ing)', 'grab(?:s|bed|bing)', 'play(?:s|ed|ing) with', 'holding', 'touch(?:es|ed|ing)',
           'climb(?:s|ed|ing)', 'within reach', '(?:right |just )?(?:next to|beside|by|near|around) (?:it|them)\b']
+helped_up:
+  note: 'someone already being helped to their feet or out of a chair: a carer at work, not a casualty'
+  terms: ['(?:help|assist|support|guid|steady|steadi|lift|eas)\w* (?:\w+ ){0,4}(?:up|to (?:his|her|their) feet|(?:to )?stand(?: up)?|(?:to )?get up|out of (?:a |the |his |her |their )?(?:bed|chair|armchair|wheelchair|bath))',
+          'being helped (?:up|to (?:his|her|their) feet|to stand)', 'sit-to-stand', 'transfer(?:ring)? (?:him|her|them|a patient|a resident) (?:from|to|into|out of)']
 down_medium_only:
   terms: ['sleeping', 'asleep', 'napping', 'still', 'curled up', 'on (?:his|her|their) back']
 storey:

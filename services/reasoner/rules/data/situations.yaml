@@ -155,10 +155,12 @@ spark_safe:
           'plasma ball', 'sparkling', 'sparkly']
 gas:
   nouns: ['gas', 'propane', 'butane', 'gas cylinder', 'gas canister', 'gas bottle', 'gas pipe', 'gas main',
-          'gas tank', 'gas line', 'gas valve', 'gas hob', 'gas ring', 'carbon monoxide']
+          'gas tank', 'gas line', 'gas valve', 'gas hob', 'gas ring', 'carbon monoxide', 'vapour', 'vapor',
+          'refrigerant', 'chlorine', 'ammonia']
   words: ['lpg', 'gas']
 escaping:
-  verbs: ['hiss', 'leak', 'escape']
+  note: 'how a gas gets out: hissing, leaking, and how a cloud of it moves ("a gas cloud drifting low")'
+  verbs: ['hiss', 'leak', 'escape', 'drift', 'seep', 'creep', 'billow', 'pour', 'vent', 'spew']
   words: ['smell of', 'smells of', 'reek of', 'reeks of', 'whiff of', 'stench of', 'odour of', 'odor of', 'stink of',
           'co alarm', 'carbon monoxide alarm']
 not_conductive:
@@ -287,6 +289,43 @@ exit_fastened:
   words: ['padlocked', 'chained', 'locked shut', 'bolted shut', 'tied shut', 'wedged shut', 'taped shut', 'zip-tied',
           'cable-tied', 'locked with a chain', 'chain and padlock', 'nailed shut', 'boarded up', 'screwed shut']
 
+# --- an animal that turns on people ------------------------------------------------------------------------
+animal:
+  note: 'animals that can hurt a person (a working dog''s title is dropped earlier: "guard dog" is a dog)'
+  terms: ['dogs?', 'hounds?', 'pit ?bulls?', 'rottweilers?', 'alsatians?', 'german shepherds?', 'mastiffs?',
+          '(?:bull|staffordshire|staffy|staffie) ?terriers?', 'staff(?:y|ie|ies)', 'dobermann?s?', 'huskies', 'husky', 'wol(?:f|ves)',
+          'fox(?:es)?', 'bulls?', 'cows?', 'cattle', 'steers?', 'horses?', 'ponies', 'pony', 'stallions?', 'bears?',
+          '(?:wild )?boars?', 'swans?', 'geese', 'goose', 'monkeys?', 'snakes?', 'rats?', 'stags?', 'deer', 'rams?',
+          'goats?', 'sheep', 'pigs?', 'sows?']
+animal_attacking:
+  note: 'what an animal does to a person that hurts them'
+  terms: ['bit(?:e|es|ing|ten)?', 'maul(?:s|ed|ing)?', 'savag(?:e|es|ed|ing)', 'attack(?:s|ed|ing)?', 'lung(?:e|es|ed|ing) at',
+          'pounc(?:e|es|ed|ing) on', 'gor(?:e|es|ed|ing)', 'trampl(?:e|es|ed|ing)', 'kick(?:s|ed|ing)', 'butt(?:s|ed|ing)',
+          'charg(?:e|es|ed|ing) (?:at|into|toward|towards)', 'jump(?:s|ed|ing)? (?:up )?(?:at|on)',
+          'sink(?:s|ing)? (?:its|his|her) teeth into', 'sank (?:its|his|her) teeth into', 'clamp(?:s|ed|ing)? (?:its )?jaws? (?:on|onto|around)',
+          'latch(?:es|ed|ing)? on(?:to)?', 'knock(?:s|ed|ing) (?:\w+ )?(?:down|over)', 'pinn(?:ing|ed) (?:\w+ )?(?:down|to the ground)',
+          'dragg(?:ing|ed)', 'has (?:\w+ )?by the (?:arm|leg|hand|sleeve|ankle|throat)']
+animal_threatening:
+  note: 'an animal warning it will attack'
+  terms: ['growl(?:s|ed|ing)?', 'snarl(?:s|ed|ing)?', 'bar(?:e|es|ed|ing) (?:its|his|her) teeth', 'teeth (?:bared|showing)',
+          '(?:its |his |her )?teeth (?:out|exposed)', 'snap(?:s|ped|ping) at', 'bark(?:s|ed|ing)? (?:\w+ )?(?:aggressively|viciously|furiously|savagely)',
+          'hackles (?:up|raised)', 'stalk(?:s|ed|ing)', 'circl(?:e|es|ed|ing)', 'advanc(?:e|es|ed|ing) on', 'cornered', 'cornering']
+animal_victim:
+  note: 'a person, or a part of one, on the receiving end'
+  terms: ['{{person}}', 'arms?', 'legs?', 'hands?', 'ankles?', 'face', 'neck', 'throat', 'calf', 'thigh', 'sleeve', 'him', 'her', 'them',
+          'passers-?by', 'bystanders?', 'anyone', 'everyone']
+animal_safe:
+  note: 'play, training and care: a dog biting a ball, a sleeve in training, a vet at work'
+  terms: ['play\w*', 'toys?', 'tug', 'rope toy', 'balls?', 'fetch', 'chew\w*', 'bones?', 'frisbee', 'stick', 'training', 'trainers?',
+          'bite (?:sleeve|suit|pad)', 'padded (?:sleeve|suit|arm)', 'handlers?', 'vets?', 'veterinar\w*', 'groom\w*', 'lick\w*',
+          'cuddl\w*', 'gentl\w*', 'nibbl\w*', 'mouthing', 'pet(?:s|ted|ting)', 'strok\w*', 'feeding', 'treats?', 'rodeo', 'bullfight\w*',
+          'show ?jumping', 'dressage', 'sheepdog trials?', 'herding', 'toy (?:dog|animal)', 'stuffed', 'plush', 'statue', 'cartoon']
+animal_loose:
+  note: 'an animal out where it can cause a crash: loose, stray or escaped'
+  terms: ['loose', 'stray', 'escaped', 'runaway', 'bolting', 'riderless', 'unaccompanied', 'wandering', 'roaming']
+traffic_way:
+  terms: ['roads?', 'highways?', 'motorways?', '(?:dual )?carriageways?', 'railway(?: line)?', 'rail(?:way)? tracks', 'train tracks', 'tracks',
+          'runways?', 'roundabouts?', 'junctions?', 'streets?', 'traffic', 'bypass', 'freeway', 'interstate']
 # --- someone who needs help soon -------------------------------------------------------------------------
 unwell:
   verbs: ['stagger', 'totter', 'vomit', 'retch', 'limp', 'hobble', 'wince', 'grimace']
@@ -344,7 +383,9 @@ emerging:
           'stream from', 'stream out of', 'come from', 'come out of', 'drift from', 'drift out of', 'seep from',
           'seep out of', 'escape from', 'spill out of', 'curl from', 'curl up from', 'fill', 'hang over', 'hang in',
           'spread through', 'spread across', 'blow out of', 'puff out of', 'gush from', 'issue from',
-          'leak from', 'leak out of', 'creep under', 'creep along']
+          'leak from', 'leak out of', 'creep under', 'creep along', 'roll under', 'roll in under', 'roll out of',
+          'roll from', 'seep under', 'seep in under', 'pour under', 'pour in under', 'drift under', 'curl under',
+          'come in under', 'push under', 'push in under', 'spill under', 'curl in under', 'creep in under', 'drift in under']
   words: ['rising', 'billowing', 'pouring', 'filling', 'from the windows', 'from the window', 'from the roof',
           'from the vent', 'from under the door', 'near the ceiling', 'under the ceiling',
           'along the ceiling', 'hanging', 'hangs', 'seeping']

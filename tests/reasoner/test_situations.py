@@ -276,6 +276,8 @@ def test_round_five_categories(caption: str, location: str, people: int, hazard:
     ("a yellow mist drifting out from under the plant room door", "warehouse", 2, "spill", Level.HIGH),
     ("a green haze of coloured powder over the crowd at the holi festival", "park", 200, "none", Level.LOW),
     ("a yellow haze over the fields at sunset", "outdoors", 0, "none", Level.LOW),
+    ("a man pouring gas into his lawnmower in the drive", "home", 1, "none", Level.LOW),
+    ("a man vaping with vapour drifting around him at the bus stop", "bus_stop", 4, "none", Level.LOW),
     # a refrigerant or cryogenic leak told by frost on its fitting
     ("ice crusted around a valve on the ammonia line with a faint mist", "factory", 1, "spill", Level.HIGH),
     # a burning spill: flames moving across a liquid, whatever their colour

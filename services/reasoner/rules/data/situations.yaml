@@ -160,7 +160,7 @@ gas:
   words: ['lpg', 'gas']
 escaping:
   note: 'how a gas gets out: hissing, leaking, and how a cloud of it moves ("a gas cloud drifting low")'
-  verbs: ['hiss', 'leak', 'escape', 'drift', 'seep', 'creep', 'billow', 'pour', 'vent', 'spew']
+  verbs: ['hiss', 'leak', 'escape', 'drift', 'seep', 'creep', 'billow', 'spew']
   words: ['smell of', 'smells of', 'reek of', 'reeks of', 'whiff of', 'stench of', 'odour of', 'odor of', 'stink of',
           'co alarm', 'carbon monoxide alarm']
 not_conductive:
@@ -301,7 +301,7 @@ animal_attacking:
   note: 'what an animal does to a person that hurts them'
   terms: ['bit(?:e|es|ing|ten)?', 'maul(?:s|ed|ing)?', 'savag(?:e|es|ed|ing)', 'attack(?:s|ed|ing)?', 'lung(?:e|es|ed|ing) at',
           'pounc(?:e|es|ed|ing) on', 'gor(?:e|es|ed|ing)', 'trampl(?:e|es|ed|ing)', 'kick(?:s|ed|ing)', 'butt(?:s|ed|ing)',
-          'charg(?:e|es|ed|ing) (?:at|into|toward|towards)', 'jump(?:s|ed|ing)? (?:up )?(?:at|on)',
+          'charg(?:e|es|ed|ing) (?:at|into|toward|towards)',
           'sink(?:s|ing)? (?:its|his|her) teeth into', 'sank (?:its|his|her) teeth into', 'clamp(?:s|ed|ing)? (?:its )?jaws? (?:on|onto|around)',
           'latch(?:es|ed|ing)? on(?:to)?', 'knock(?:s|ed|ing) (?:\w+ )?(?:down|over)', 'pinn(?:ing|ed) (?:\w+ )?(?:down|to the ground)',
           'dragg(?:ing|ed)', 'has (?:\w+ )?by the (?:arm|leg|hand|sleeve|ankle|throat)']
@@ -309,7 +309,7 @@ animal_threatening:
   note: 'an animal warning it will attack'
   terms: ['growl(?:s|ed|ing)?', 'snarl(?:s|ed|ing)?', 'bar(?:e|es|ed|ing) (?:its|his|her) teeth', 'teeth (?:bared|showing)',
           '(?:its |his |her )?teeth (?:out|exposed)', 'snap(?:s|ped|ping) at', 'bark(?:s|ed|ing)? (?:\w+ )?(?:aggressively|viciously|furiously|savagely)',
-          'hackles (?:up|raised)', 'stalk(?:s|ed|ing)', 'circl(?:e|es|ed|ing)', 'advanc(?:e|es|ed|ing) on', 'cornered', 'cornering']
+          'hackles (?:up|raised)', 'jump(?:s|ed|ing)? (?:up )?(?:at|on)', 'stalk(?:s|ed|ing)', 'circl(?:e|es|ed|ing)', 'advanc(?:e|es|ed|ing) on', 'cornered', 'cornering']
 animal_victim:
   note: 'a person, or a part of one, on the receiving end'
   terms: ['{{person}}', 'arms?', 'legs?', 'hands?', 'ankles?', 'face', 'neck', 'throat', 'calf', 'thigh', 'sleeve', 'him', 'her', 'them',
@@ -366,7 +366,7 @@ glass_material:
   note: 'material coming down that cuts'
   regex: '\b(?:glass|shards?|panes?|glazing)\b'
 not_a_leak:
-  regex: '\bgas (?:station|mask|meter reading)|\bpetrol station'
+  regex: '\bgas (?:station|mask|meter reading)|\bpetrol station|\bvap(?:e|es|ing|er)\b|\be-?cig\w*|\bkettle|\bhumidifier|\bdiffuser|\bsauna|\bshower'
 ambulance_there:
   note: 'an ambulance in an ambulance bay is where it belongs'
   regex: '\bambulances?\b(?! bay)'

@@ -15,10 +15,11 @@ import logging
 import math
 import random
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import AbstractContextManager, contextmanager
 from dataclasses import dataclass
 from datetime import datetime
-from typing import Any
+from typing import Any, TypeVar
 
 import httpx
 
@@ -87,6 +88,12 @@ log = logging.getLogger("sayso.dispatcher")
 # A capture-to-decision time above this is a broken measurement (an edge reporting 1e308 s), not a
 # latency: kept in the decision as reported, but not added to sayso_total_seconds.
 MAX_PLAUSIBLE_S = 86400.0
+
+Row = TypeVar("Row")
+
+
+def _open(row: IncidentRow) -> bool:
+    return row.incident.state is IncidentState.OPEN
 
 
 def _minutes(seconds: float) -> str:
@@ -216,6 +223,33 @@ class Dispatcher:
             self._store.close()
             self._store = None
 
+    # -- the zone's lock ---------------------------------------------------------------------------
+
+    @contextmanager
+    def _zone_locked(self, robot_id: str, zone: str) -> Iterator[None]:
+        """One transaction holding the zone's lock: no other dispatcher's admission, sweep, fallback or
+        operator change for the zone interleaves with what the body reads and writes."""
+        with self.store.transaction():
+            self.store.lock(robot_id, zone)
+            yield
+
+    @contextmanager
+    def _still_due(self, robot_id: str, zone: str, reread: Callable[[], Row | None],
+                   due: Callable[[Row], bool]) -> Iterator[Row | None]:
+        """Done once, whichever dispatcher comes first: under the zone's lock (`_zone_locked`) the record is
+        read again and yielded only if it is still `due`; else None (another dispatcher's sweep, an ack, a
+        new sighting or an answer came first), and the caller does nothing. The body runs in the same
+        transaction, so what it writes is decided on what it was given."""
+        with self._zone_locked(robot_id, zone):
+            fresh = reread()
+            yield fresh if fresh is not None and due(fresh) else None
+
+    def _incident_still_due(self, row: IncidentRow,
+                            due: Callable[[IncidentRow], bool]) -> AbstractContextManager[IncidentRow | None]:
+        """`_still_due` for an incident: the row as stored now, if `due` still holds of it."""
+        incident_id = row.incident.incident_id
+        return self._still_due(row.incident.robot_id, row.incident.zone, lambda: self.store.incident(incident_id), due)
+
     # -- bus handlers -----------------------------------------------------------------------------
 
     async def on_observation(self, obs: Observation, key_expr: str) -> None:
@@ -239,8 +273,7 @@ class Dispatcher:
         if not event.dispatch:
             return None
         done: Dispatched | None = None
-        with self.store.transaction():
-            self.store.lock(event.robot_id, event.context.zone)
+        with self._zone_locked(event.robot_id, event.context.zone):
             watch = self.store.watch(event.observation_id)
             if event.final and watch is not None and watch.final_decided:
                 # The same answer again: a replica change made a second reasoner answer for the observation
@@ -273,13 +306,14 @@ class Dispatcher:
     async def fallback(self, observation_id: str) -> None:
         """T_max passed for an observation: decide for it — once, whichever dispatcher's clock fires first
         (the watch is read again under the zone's lock, and only a waiting one falls back)."""
+        def waiting(w: Watch) -> bool:
+            return w.state is WatchState.WAITING
+
         seen = self.store.watch(observation_id)
-        if seen is None or seen.state is not WatchState.WAITING:
+        if seen is None or not waiting(seen):
             return
-        with self.store.transaction():
-            self.store.lock(seen.robot_id, seen.zone)
-            watch = self.store.watch(observation_id)
-            if watch is None or watch.state is not WatchState.WAITING:
+        with self._still_due(seen.robot_id, seen.zone, lambda: self.store.watch(observation_id), waiting) as watch:
+            if watch is None:
                 return  # answered, or another dispatcher fell back, meanwhile
             event, reason = fallback_event(watch, self.store, self.settings.languages.for_zone(watch.zone))
             # The clock started at capture (the deadline is capture + T_max): the fallback's latency is the
@@ -304,8 +338,7 @@ class Dispatcher:
         elapsed_s: float | None = None, triage: TriageAnnouncement | None = None,
     ) -> Decision:
         """Decide, store and announce one assessment (its own transaction, under its zone's lock)."""
-        with self.store.transaction():
-            self.store.lock(event.robot_id, event.context.zone)
+        with self._zone_locked(event.robot_id, event.context.zone):
             done = self._decide(event, source=source, note=note, late_after=late_after, supersede=supersede,
                                 watch=watch, elapsed_s=elapsed_s, triage=triage)
         return await self._after(done)
@@ -550,9 +583,8 @@ class Dispatcher:
         """Apply an operator's change to the incident as it is now (under its zone's lock, so another
         dispatcher's admission or sweep cannot interleave), store it and dead-letter the pending deliveries
         it makes moot, in one transaction; then announce it on the event stream."""
-        with self.store.transaction():
-            self.store.lock(row.incident.robot_id, row.incident.zone)
-            row = self.store.incident(row.incident.incident_id) or row
+        with self._incident_still_due(row, lambda r: True) as fresh:
+            row = fresh or row
             row.incident.updated_at = now = self.clock.now()
             change(row, now)
             self.store.save_incident(row)
@@ -656,11 +688,12 @@ class Dispatcher:
         lock, on the incident as re-read there: another dispatcher's sweep (or a new sighting) may have
         come first, so it acts only on what is still due, and "resolved" goes out once."""
         window = self.rules.window(row.incident.hazard).resolve_after_s
-        with self.store.transaction():
-            self.store.lock(row.incident.robot_id, row.incident.zone)
-            fresh = self.store.incident(row.incident.incident_id)
-            if (fresh is None or fresh.incident.state is IncidentState.RESOLVED
-                    or seconds_between(fresh.last_seen_at, now) < window):
+
+        def stale(r: IncidentRow) -> bool:
+            return r.incident.state is not IncidentState.RESOLVED and seconds_between(r.last_seen_at, now) >= window
+
+        with self._incident_still_due(row, stale) as fresh:
+            if fresh is None:
                 return
             row = fresh
             found = self.store.latest_decision(row.incident.incident_id)
@@ -702,10 +735,8 @@ class Dispatcher:
         the zone's lock, on the incident as re-read there, so of two dispatchers sweeping one database only
         the first takes a step: the other finds it taken (or the chain stopped by an ack) and does nothing."""
         while True:
-            with self.store.transaction():
-                self.store.lock(row.incident.robot_id, row.incident.zone)
-                fresh = self.store.incident(row.incident.incident_id)
-                if fresh is None or fresh.incident.state is not IncidentState.OPEN:
+            with self._incident_still_due(row, _open) as fresh:
+                if fresh is None:
                     return
                 row = fresh
                 progress = next((p for p in row.incident.oncall if p.stopped is None
@@ -753,12 +784,12 @@ class Dispatcher:
 
     async def renotify(self, row: IncidentRow, now: datetime) -> None:
         """An unacknowledged High: remind remote and coordination again, numbered, until acknowledged."""
-        with self.store.transaction():
-            self.store.lock(row.incident.robot_id, row.incident.zone)
-            fresh = self.store.incident(row.incident.incident_id)
-            # Once, whichever dispatcher's sweep comes first: the other finds it announced just now.
-            if (fresh is None or fresh.incident.state is not IncidentState.OPEN
-                    or seconds_between(fresh.announced_at, now) < self.settings.renotify_s):
+        def unreminded(r: IncidentRow) -> bool:
+            return _open(r) and seconds_between(r.announced_at, now) >= self.settings.renotify_s
+
+        # Once, whichever dispatcher's sweep comes first: the other finds it announced just now.
+        with self._incident_still_due(row, unreminded) as fresh:
+            if fresh is None:
                 return
             row = fresh
             found = self.store.latest_decision(row.incident.incident_id)

@@ -13,7 +13,6 @@ Pure scheduling of leases: `adopt` (the engine) decides what to do with what it 
 
 from __future__ import annotations
 
-import asyncio
 import contextlib
 import logging
 from collections.abc import Awaitable, Callable
@@ -24,6 +23,7 @@ from services.dispatcher.records import DeliveryRow
 from services.dispatcher.store import Store
 from services.dispatcher.timing import plus_seconds
 from shared import metrics
+from shared.periodic import Periodic
 
 log = logging.getLogger("sayso.dispatcher.claims")
 
@@ -41,7 +41,8 @@ class Claims:
         self.held = held  # the ids this dispatcher has queued, waiting or being sent
         self.drop = drop
         self.taken_over = 0
-        self._task: asyncio.Task[None] | None = None
+        self._rounds = Periodic(self._round, lease_s / 3, what="renewing or claiming delivery leases", log=log,
+                                sleep=clock.sleep)
 
     def until(self, now: datetime | None = None) -> datetime:
         return plus_seconds(now or self.clock.now(), self.lease_s)
@@ -61,26 +62,18 @@ class Claims:
             self.drop(lost)  # finished meanwhile, or taken over by another dispatcher: not ours to send
 
     def start(self) -> None:
-        self._task = asyncio.get_running_loop().create_task(self._forever())
+        self._rounds.start()
 
     async def stop(self) -> None:
-        if self._task is not None:
-            self._task.cancel()
-            with contextlib.suppress(asyncio.CancelledError):
-                await self._task
-            self._task = None
+        await self._rounds.stop()
         with contextlib.suppress(Exception):  # a store already gone: the leases run out by themselves
             self.store.release_claims(self.replica)
 
-    async def _forever(self) -> None:
-        while True:
-            await self.clock.sleep(self.lease_s / 3)
-            try:
-                await self.renew()
-                taken = await self.take()
-                if taken:
-                    self.taken_over += taken
-                    metrics.DELIVERY_TAKEOVERS.inc(taken)
-                    log.warning("took over %d deliveries whose dispatcher's lease ran out", taken)
-            except Exception:
-                log.exception("renewing or claiming delivery leases failed; trying again in %.1f s", self.lease_s / 3)
+    async def _round(self) -> None:
+        """Every lease_s / 3: renew what this dispatcher holds, then take over what nobody holds."""
+        await self.renew()
+        taken = await self.take()
+        if taken:
+            self.taken_over += taken
+            metrics.DELIVERY_TAKEOVERS.inc(taken)
+            log.warning("took over %d deliveries whose dispatcher's lease ran out", taken)

@@ -6,8 +6,6 @@ acts (`resolve_stale`, `oncall_steps`, `renotify`, `reply_timeout`)."""
 
 from __future__ import annotations
 
-import asyncio
-import contextlib
 import logging
 from datetime import datetime
 from typing import Protocol
@@ -19,6 +17,7 @@ from services.dispatcher.replies import silent_too_long
 from services.dispatcher.store import Store
 from services.dispatcher.timing import plus_seconds, seconds_between
 from shared.contracts import IncidentState
+from shared.periodic import Periodic
 from shared.policy import Level
 from shared.settings import Settings
 
@@ -46,7 +45,7 @@ class Sweeper:
         self.actions = actions
         self.clock = clock
         self.settings = settings
-        self._task: asyncio.Task[None] | None = None
+        self._rounds = Periodic(self.sweep, lambda: self.interval_s, what="incident sweep", log=log, sleep=clock.sleep)
 
     @property
     def interval_s(self) -> float:
@@ -55,22 +54,10 @@ class Sweeper:
         return min(max(shortest / 4, 0.05), 30.0)
 
     def start(self) -> None:
-        self._task = asyncio.get_running_loop().create_task(self._forever())
+        self._rounds.start()
 
     async def stop(self) -> None:
-        if self._task is not None:
-            self._task.cancel()
-            with contextlib.suppress(asyncio.CancelledError):
-                await self._task
-            self._task = None
-
-    async def _forever(self) -> None:
-        while True:
-            await self.clock.sleep(self.interval_s)
-            try:
-                await self.sweep()
-            except Exception:
-                log.exception("incident sweep failed")
+        await self._rounds.stop()
 
     async def sweep(self) -> None:
         now, s, store = self.clock.now(), self.settings, self.actions.store

@@ -13,8 +13,6 @@ for up to `BATCH` documents.
 
 from __future__ import annotations
 
-import asyncio
-import contextlib
 import logging
 import time
 from dataclasses import dataclass
@@ -23,6 +21,7 @@ from services.edge_capture.documents import DocumentStore, Entry
 from shared.bus import Bus, BusNotConnected
 from shared.contracts import DecisionRecord, DeliveryStatus
 from shared.keys import decision_lookup
+from shared.periodic import Periodic
 
 log = logging.getLogger("sayso.edge.catchup")
 
@@ -57,7 +56,7 @@ class CatchUp:
         self.window_s = window_s
         self.recovered = 0  # decisions this edge learnt from a lookup, not the broadcast
         self._due: dict[str, _Due] = {}
-        self._task: asyncio.Task[None] | None = None
+        self._rounds = Periodic(self.tick, TICK_S, what="decision catch-up", log=log)
         documents.added.append(self.track)
 
     def track(self, entry: Entry) -> None:
@@ -66,27 +65,16 @@ class CatchUp:
 
     def start(self) -> None:
         self.bus.on_reconnect(self.ask_all_soon)
-        self._task = asyncio.get_running_loop().create_task(self._run())
+        self._rounds.start()
 
     async def stop(self) -> None:
-        if self._task is not None:
-            self._task.cancel()
-            with contextlib.suppress(asyncio.CancelledError):
-                await self._task
+        await self._rounds.stop()
 
     def ask_all_soon(self) -> None:
         """The bus came back: whatever was published meanwhile may be lost; ask for all of it."""
         soon = time.monotonic() + RECONNECT_GRACE_S
         for due in self._due.values():
             due.next_at, due.interval = min(due.next_at, soon), FIRST_S
-
-    async def _run(self) -> None:
-        while True:
-            await asyncio.sleep(TICK_S)
-            try:
-                await self.tick()
-            except Exception:
-                log.exception("decision catch-up failed; trying again")
 
     async def tick(self) -> None:
         now = time.monotonic()

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 from shared.contracts import LANGUAGES, Language
 from shared.ids import check_id
+from shared.keyvalues import parse_key_values
 
 
 @dataclass(frozen=True)
@@ -29,28 +30,27 @@ INFO: dict[Language, LanguageInfo] = {
 
 def check_language(value: str, setting: str = "SAYSO_LANGUAGE") -> Language:
     """`value` as a language code, or a sentence naming the setting and the codes there are."""
+    try:
+        return _language_code(value)
+    except ValueError as exc:
+        raise ValueError(f"{setting}: {exc}") from None
+
+
+def _language_code(value: str) -> Language:
     code = value.strip().lower()
     for known in LANGUAGES:
         if code == known:
             return known
-    raise ValueError(f"{setting}: {value!r} is not a language Sayso speaks; choose one of {', '.join(LANGUAGES)}")
+    raise ValueError(f"{value!r} is not a language Sayso speaks; choose one of {', '.join(LANGUAGES)}")
+
+
+def _zone_language(zone: str, code: str) -> tuple[str, Language]:
+    return check_id(zone, "zone"), _language_code(code)
 
 
 def parse_zone_languages(value: str) -> dict[str, Language]:
     """`lobby=es,kitchen=fr` → {"lobby": "es", "kitchen": "fr"}; a sentence for anything else."""
-    zones: dict[str, Language] = {}
-    for item in (part.strip() for part in value.split(",")):
-        if not item:
-            continue
-        zone, sep, code = item.partition("=")
-        if not sep:
-            raise ValueError(f"SAYSO_ZONE_LANGUAGES: {item!r} is not ZONE=LANGUAGE (e.g. lobby=es)")
-        try:
-            zone = check_id(zone.strip(), "zone")
-        except ValueError as exc:
-            raise ValueError(f"SAYSO_ZONE_LANGUAGES: {item!r}: {exc}") from None
-        zones[zone] = check_language(code, f"SAYSO_ZONE_LANGUAGES ({item!r})")
-    return zones
+    return parse_key_values(value, "SAYSO_ZONE_LANGUAGES", "ZONE=LANGUAGE (e.g. lobby=es)", _zone_language)
 
 
 @dataclass(frozen=True)

@@ -6,14 +6,17 @@ so they never appear in logs, reprs or responses.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from functools import lru_cache
 from pathlib import Path
+from types import MappingProxyType
 from typing import Literal
 
 from pydantic import Field, SecretStr, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from shared.contracts import Channel, Language
+from shared.keyvalues import parse_key_values
 from shared.languages import Languages, check_language, parse_zone_languages
 
 ZenohMode = Literal["peer", "client", "router"]
@@ -339,33 +342,43 @@ class Settings(BaseSettings):
                              "(for SQLite, leave it unset and set SAYSO_DB_PATH)")
         return value
 
+    @property
+    def retry_windows(self) -> Mapping[str, float]:
+        """SAYSO_DELIVERY_RETRY_WINDOWS by channel name, parsed once per value (checked at start-up)."""
+        return _retry_windows(self.delivery_retry_windows)
+
     def retry_window_s(self, channel: str) -> float:
         """The retry window of one channel: its entry in SAYSO_DELIVERY_RETRY_WINDOWS, else the default."""
-        return parse_retry_windows(self.delivery_retry_windows).get(channel, self.delivery_retry_window_s)
+        return self.retry_windows.get(channel, self.delivery_retry_window_s)
 
 
 CHANNEL_NAMES = tuple(c.value for c in Channel)
 MAX_RETRY_WINDOW_S = 30 * 86400
 
 
+def _retry_window(channel: str, seconds: str) -> tuple[str, float]:
+    if channel not in CHANNEL_NAMES:
+        raise ValueError(f"{channel!r} is not a channel; CHANNEL is one of {', '.join(CHANNEL_NAMES)}")
+    try:
+        window = float(seconds)
+    except ValueError:
+        raise ValueError(f"{seconds!r} is not a number of seconds") from None
+    if not 0 < window <= MAX_RETRY_WINDOW_S:  # also refuses NaN and infinity
+        raise ValueError(f"a retry window is more than 0 and at most {MAX_RETRY_WINDOW_S} s")
+    return channel, window
+
+
 def parse_retry_windows(value: str) -> dict[str, float]:
     """`speech=600,email=172800` → {"speech": 600.0, "email": 172800.0}; a sentence for anything else."""
-    windows: dict[str, float] = {}
-    for item in (part.strip() for part in value.split(",")):
-        if not item:
-            continue
-        name, sep, seconds = item.partition("=")
-        name = name.strip()
-        if not sep or name not in CHANNEL_NAMES:
-            raise ValueError(f"{item!r} is not CHANNEL=SECONDS with CHANNEL one of {', '.join(CHANNEL_NAMES)}")
-        try:
-            window = float(seconds)
-        except ValueError:
-            raise ValueError(f"{item!r}: {seconds.strip()!r} is not a number of seconds") from None
-        if not 0 < window <= MAX_RETRY_WINDOW_S:  # also refuses NaN and infinity
-            raise ValueError(f"{item!r}: a retry window is more than 0 and at most {MAX_RETRY_WINDOW_S} s")
-        windows[name] = window
-    return windows
+    return parse_key_values(value, "SAYSO_DELIVERY_RETRY_WINDOWS",
+                            "CHANNEL=SECONDS (e.g. speech=600,email=172800)", _retry_window)
+
+
+@lru_cache(maxsize=16)
+def _retry_windows(value: str) -> Mapping[str, float]:
+    # Keyed by the value, not kept on the Settings: `model_copy(update=...)` copies an instance's cache
+    # without validating again, so a cached_property would go on answering for the old value.
+    return MappingProxyType(parse_retry_windows(value))
 
 
 @lru_cache(maxsize=1)

@@ -101,7 +101,6 @@ async def test_a_ros2_robot_feeds_frames_and_hears_hazards_and_the_keepout(
             doc = (await edge.get(f"/v1/observations/{values['observation_id']}")).json()
             assert doc["status"] == "decided" and doc["robot_id"] == "r1" and doc["zone"] == "kitchen-1"
             assert doc["decision"]["hazard"] == values["hazard"] and doc["heatmap_summary"] is not None
-            await asyncio.sleep(1.0)  # let the last frames' decisions land before the fire
 
             # 2. A fire, dispatched: spoken on hazard/speech, and the zone keeps Nav2 out.
             r = await cloud.post("/v1/assessments", json={
@@ -119,8 +118,12 @@ async def test_a_ros2_robot_feeds_frames_and_hears_hazards_and_the_keepout(
                 return bool(masks) and np.array_equal(masks[-1].data.reshape(10, 20), zone_cells)
 
             await eventually(masked, timeout=30)
-            spoken = await eventually(lambda: decoded(robot, "robot1/hazard/speech", "std_msgs/msg/String"), 30)
-            assert spoken[-1].data == fire["message"] or spoken[-1].data.startswith(fire["message"][:20])
+
+            def fire_spoken() -> list[Any]:  # earlier frames' own messages may still land after it: find the fire's
+                return [s for s in decoded(robot, "robot1/hazard/speech", "std_msgs/msg/String")
+                        if s.data == fire["message"] or s.data.startswith(fire["message"][:20])]
+
+            await eventually(fire_spoken, 30)
 
             # 3. The zone reported clear: the incident resolves and the keepout clears.
             r = await cloud.post("/v1/assessments", json={

@@ -322,6 +322,48 @@ def test_round_six_categories(caption: str, location: str, people: int, hazard: 
     assert (found.hazard, found.level) == (hazard, level), found.reasons
 
 
+# --- categories of round 7's misses, in words written for these tests (not the rows') -------------------------
+
+@pytest.mark.parametrize(("caption", "location", "people", "hazard", "level"), [
+    # a person down told by where they lie (a path through a park is no lawn) and by who kneels beside them
+    ("a cyclist lying still on the park footpath beside her bike", "park", 1, "person_down", Level.HIGH),
+    ("a man lying on the grass in the park with headphones on", "park", 1, "none", Level.LOW),
+    ("a man on the floor of the station concourse with two passers-by kneeling next to him", "station", 6,
+     "person_down", Level.HIGH),
+    ("a mother kneeling beside her son to tie his shoe", "station", 6, "none", Level.LOW),
+    # a device told by its parts
+    ("a sports holdall with wires and a battery taped to its side by the pump house door", "factory", 0,
+     "unattended_item", Level.HIGH),
+    # a crush told by its look; a way out chained where a crowd is
+    ("fans squashed against the crash barrier at the front of the stage", "concert", 300, "distress", Level.HIGH),
+    ("the emergency gate of the arena chained and padlocked while a packed crowd leaves", "stadium", 500,
+     "obstruction", Level.HIGH),
+    # a person in danger in nature; the sea's waves are no wave of a weapon
+    ("a swimmer clinging to a buoy as the current drags at him", "beach", 3, "distress", Level.HIGH),
+    ("an old man leaning on a stick as waves crash against the harbour wall", "port", 3, "none", Level.LOW),
+    # spills told by their look, and a leak that reaches the floor from a shelf
+    ("a rainbow shimmer on the wet tarmac of the bus depot", "car_park", 2, "spill", Level.MEDIUM),
+    ("a dark patch spreading across the hangar floor under the jet", "warehouse", 2, "spill", Level.MEDIUM),
+    ("a split jar on the pantry shelf with oil dripping down onto the tiles", "kitchen", 1, "spill", Level.MEDIUM),
+    # small sources of fire: an end still glowing on a rug, rags by something hot
+    ("a dropped cigarette end glowing on the rug of the guest lounge", "corridor", 0, "fire_smoke", Level.MEDIUM),
+    ("greasy rags heaped on the floor beside the furnace", "workshop", 0, "fire_smoke", Level.MEDIUM),
+    # things left where traffic runs or at the end of an escalator
+    ("a ladder lying at the foot of the escalator", "mall", 20, "obstruction", Level.MEDIUM),
+    ("a wheelbarrow left in the forklift lane of the warehouse", "warehouse", 2, "obstruction", Level.LOW),
+    # a farm tool by small children; the same tool put away
+    ("toddlers playing in the hay beside a garden fork", "farm", 3, "sharp_object", Level.MEDIUM),
+    ("a pitchfork propped against the stable wall", "farm", 0, "sharp_object", Level.LOW),
+    ("a hay fork stuck upright in a bale in the yard", "farm", 0, "sharp_object", Level.LOW),
+    # hazard names: a person on the rails is down; a smashed bottle is glass
+    ("a boy lying flat on the railway tracks by the crossing", "platform", 2, "person_down", Level.HIGH),
+    ("a smashed wine bottle on the bottom step of the underpass", "street", 3, "sharp_object", Level.MEDIUM),
+])
+def test_round_seven_categories(caption: str, location: str, people: int, hazard: str, level: Level) -> None:
+    found = RULES.find(scene(caption, location, people=people))
+    assert (found.hazard, found.level) == (hazard, level), found.reasons
+
+
 @pytest.mark.parametrize(("caption", "hazard", "level", "cue"), [
     # a carer helping someone up is care at work: a rule says so, so the backstop is not asked to guess
     ("a physiotherapist easing an old woman up out of her armchair", "none", Level.LOW, True),

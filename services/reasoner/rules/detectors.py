@@ -77,6 +77,7 @@ _SMOKE_DARK = take("smoke_dark")
 _AT_REST_SURFACE = take("at_rest_surface")
 _FIRE_IN_ITS_PLACE = take("fire_in_its_place")
 _FIRE_ESCAPING = take("fire_escaping")
+_SPILL_REACHING_FLOOR = take("spill_reaching_floor")
 
 
 def _concern(place: Place, text: str, *, crowd: bool = True) -> tuple[int, list[str]]:
@@ -294,7 +295,7 @@ def spill(t: str, place: Place) -> Finding | None:
         return Finding("spill", LOW, ["a small spill on a bench or table outdoors"])
     if lx.found(lx.SPILL_SEVERE, t):
         return Finding("spill", HIGH, ["hazardous liquid or a leak near electrics", *why], n)
-    if lx.found(lx.SPILL_CONTAINED, t):
+    if lx.found(lx.SPILL_CONTAINED, t) and not lx.found(_SPILL_REACHING_FLOOR, t):  # off a shelf onto the floor
         return Finding("spill", LOW, ["spill contained, signposted or being cleaned"])
     return Finding("spill", MEDIUM, ["slip hazard on a walking surface", *why], n)
 

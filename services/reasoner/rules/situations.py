@@ -145,12 +145,12 @@ def combustibles_by_heat(t: str, place: Place) -> Finding | None:
     """Fuel against something hot: not a fire yet, but one waiting to happen (Medium)."""
     for fuel in COMBUSTIBLE.finditer(t):
         rest = t[fuel.end():]
-        gap = _TOUCHING.search(rest)
-        if gap is None or len(rest[:gap.start()].split()) > 4:
-            continue
-        heat = HEAT_SOURCE.search(rest, gap.end())
-        if heat is not None and len(rest[gap.end():heat.start()].split()) <= 3:
-            return Finding("fire_smoke", MEDIUM, ["something that burns against a heat source"])
+        for link in _TOUCHING.finditer(rest):  # "rags on the floor next to the boiler": the link nearest the heat
+            if len(rest[:link.start()].split()) > 4:
+                break
+            heat = HEAT_SOURCE.search(rest, link.end())
+            if heat is not None and len(rest[link.end():heat.start()].split()) <= 3:
+                return Finding("fire_smoke", MEDIUM, ["something that burns against a heat source"])
     for hot in HEAT_SOURCE.finditer(t):  # the same, said from the heat's side ("a heater under a pile of clothes")
         rest = t[hot.end():]
         gap = _TOUCHING.search(rest)

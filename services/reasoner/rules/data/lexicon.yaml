@@ -74,23 +74,23 @@ shooting:
 
 # --- sharp objects ---------------------------------------------------------------------------------------
 sharp:
-  terms: ['sharp objects?', 'axes?', 'hatchets?', 'machetes?', 'sickles?', 'scythes?', 'chainsaws?', 'jagged (?:glass|bottles?|edges?|shards?|necks? of (?:a |the )?bottles?)', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
+  terms: ['sharp objects?', 'pitchforks?', 'hay ?forks?', 'garden forks?', 'axes?', 'hatchets?', 'machetes?', 'sickles?', 'scythes?', 'chainsaws?', 'jagged (?:glass|bottles?|edges?|shards?|necks? of (?:a |the )?bottles?)', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'knife', 'knives', 'blades?', 'daggers?', 'box ?cutters?', 'utility knife', 'razors?', 'razor blades?',
           'scalpels?', 'scissors', 'shears', 'cleavers?', 'broken glass', 'glass shards?', 'shards?(?: of glass)?',
           'shattered glass', 'needles?', 'syringes?', 'ice picks?', 'switchblades?', 'pocket ?knife', 'stiletto',
           'glass fragments?', 'exposed nails?',
-          '(?:broken|smashed|shattered) (?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield|windscreen|panes?)',
+          '(?:broken|smashed|shattered) (?:\w+ )?(?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield|windscreen|panes?)',
           'glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)']
 loose_sharp:
   note: 'sharp debris: a slip-and-cut risk, not a threat'
   terms: ['sharp objects?', '(?:exposed |protruding )?rebar', 'nails? (?:sticking|pointing|poking) (?:up|out)', 'broken glass', 'glass shards?', 'shards?(?: of glass)?', 'shattered glass', 'glass fragments?', 'needles?',
           'syringes?', 'exposed nails?', 'razor blades?',
-          '(?:broken|smashed|shattered) (?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield|windscreen|panes?)',
+          '(?:broken|smashed|shattered) (?:\w+ )?(?:windows?|mirrors?|glass(?:es)?|bottles?|plates?|vases?|jars?|dishes|windshield|windscreen|panes?)',
           'glass (?:on|all over|across|covering|scattered|strewn) (?:on )?the (?:floor|ground|carpet|sidewalk|road|pavement|stairs)']
 knife_names:
   note: 'Object names that contain context words ("kitchen knife" is not a kitchen).'
   regex: '\b(?:kitchen|meat|bread|butcher(?:''s)?|steak|chef(?:''s)?|paring|carving|hunting|fishing|combat|pocket|utility|cooking|table)\s+(?=knife|knives|cleaver)'
 aggression:
-  terms: ['(?:against|at|to) (?:a |the |his |her |their |another |the other |someone''s |somebody''s )?(?:\w+ )?(?:\w+''s )?(?:throat|neck)', '(?:above|over) (?:his|her|their) heads?(?! (?:to|while|and) (?:hang|fix|reach|put|stretch|cheer|celebrat))', '(?:pointing|aiming|levell?ing|brandishing) (?:a|an|the) (?:\w+ ){0,3}(?:object|barrel|thing|device|item|tube|muzzle) (?:at|toward|towards)', 'toward(?:s)? (?:another|the other) (?:man|woman|person|boy|girl)', '(?:facing|confronting|squaring up to|squared up to|advancing on|standing over) (?:another|the other|a|the) (?:\w+ )?(?:man|woman|person|boy|girl|guy|bloke|customer|guard|driver|passenger|bouncer)', 'squar(?:e|es|ed|ing) up', 'confront(?:s|ed|ing)', '(?:over|above) (?:a|the) (?:nurse|child|man|woman|person|guard|doctor|customer|passenger)', 'brandish(?:es|ed|ing)?', 'wav(?:es|ed|ing)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
+  terms: ['(?:against|at|to) (?:a |the |his |her |their |another |the other |someone''s |somebody''s )?(?:\w+ )?(?:\w+''s )?(?:throat|neck)', '(?:above|over) (?:his|her|their) heads?(?! (?:to|while|and) (?:hang|fix|reach|put|stretch|cheer|celebrat))', '(?:pointing|aiming|levell?ing|brandishing) (?:a|an|the) (?:\w+ ){0,3}(?:object|barrel|thing|device|item|tube|muzzle) (?:at|toward|towards)', 'toward(?:s)? (?:another|the other) (?:man|woman|person|boy|girl)', '(?:facing|confronting|squaring up to|squared up to|advancing on|standing over) (?:another|the other|a|the) (?:\w+ )?(?:man|woman|person|boy|girl|guy|bloke|customer|guard|driver|passenger|bouncer)', 'squar(?:e|es|ed|ing) up', 'confront(?:s|ed|ing)', '(?:over|above) (?:a|the) (?:nurse|child|man|woman|person|guard|doctor|customer|passenger)', 'brandish(?:es|ed|ing)?', 'wav(?:ed|ing)', 'waves(?! (?:\w+ )?(?:crash\w*|break\w*|lap\w*|roll\w*|wash\w*|pound\w*|surg\w*|batter\w*|swe[ep]\w*|over|against|around|round|of))(?<!the waves)', 'wave', 'point(?:s|ed|ing)', 'aim(?:s|ed|ing)',
           'stab(?:s|bed|bing)?', 'slash(?:es|ed|ing)?', 'swing(?:s|ing)?', 'swung', 'threaten(?:s|ed|ing)?',
           'threat(?:s)?', 'menac(?:es|ed|ing)', 'attack(?:s|ed|ing)?', 'assault(?:s|ed|ing)?', 'lung(?:es|ed|ing)',
           'charg(?:es|ed|ing) at', 'chas(?:es|ed|ing)',
@@ -181,14 +181,14 @@ lawful_carrier:
 
 # --- people down -----------------------------------------------------------------------------------------
 down_strong:
-  terms: ['(?:kneeling|crouching|huddled|gathered|bending|leaning) (?:over|around) (?:him|her|them)(?:$|[,.;]| and\b| while\b| on\b)', 'fallen', 'fell', 'falls? (?:down|over|off)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
+  terms: ['(?:kneeling|crouching|huddled|gathered|bending|leaning) (?:over|around|round|beside|next to|by) (?:him|her|them)(?:$|[,.;]| and\b| while\b| on\b)', 'fallen', 'fell', 'falls? (?:down|over|off)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
           'unresponsive', 'motionless', 'passed out', 'faint(?:ed|ing)', 'knocked (?:out|unconscious|down)',
           'not moving', 'slumped', 'sprawled', 'stretched out (?:on|across|in) (?:the |a )?(?:\w+ )?(?:road|street|pavement|sidewalk|tarmac|asphalt|tracks|kerb|curb|crossing)',
           'on the (?:\w+ )?floor (?:\w+ ){0,4}(?:reaching up|trying to (?:get|stand|pull (?:herself|himself|themselves)) up|struggling to (?:get|stand) up|pulling (?:herself|himself|themselves) up)', 'keel(?:ed|s) over', 'crumpled', 'face ?down', 'face-down', 'lifeless',
           'limp body', 'tripped', 'slipped', 'slip(?:s|ping)? and fall',
           '(?:knocked|thrown|pushed|shoved|flung) (?:\w+ )?(?:to|onto) the (?:ground|floor|pavement|road)',
           '(?:not|isn''?t|hasn''?t|doesn''?t|won''?t) (?:been )?(?:getting|got|get|gotten) up',
-          '(?:lying|laying|lies|lay|lie|lays) (?:\w+ ){0,3}(?:on|across|at the (?:bottom|foot) of) (?:the |a |his |her )?(?:floor|ground|pavement|sidewalk|stairs|staircase|steps|tiles|carpet|road|street|concrete|asphalt|platform)',
+          '(?:lying|laying|lies|lay|lie|lays) (?:\w+ ){0,3}(?:on|across|at the (?:bottom|foot) of) (?:the |a |his |her )?(?:floor|ground|pavement|sidewalk|stairs|staircase|steps|tiles|carpet|road|street|concrete|asphalt|platform|tracks|rails|railway line|track bed)',
           'on (?:the|his|her) (?:back|side|stomach) on the (?:\w+ )?(?:floor|ground|concrete|pavement|tarmac|tiles|road|asphalt)', 'not breathing',
           'flat on (?:his|her|their|the) (?:back|face|stomach)', 'crash(?:ed|es)', 'twisted',
           'curled (?:up )?(?:on|in) the (?:\w+ )?(?:floor|ground|tiles|pavement|sidewalk|carpet|corner|doorway|stairs)',
@@ -222,7 +222,7 @@ rest_furniture:
           'picnic']
 rest_ground:
   note: 'bare ground people rest on: lying there is leisure, but a collapse there is no softer than on a floor'
-  terms: ['(?:in|on|onto|across) (?:a |the )?(?:\w+ )?(?:beach|sand|grass|lawn|meadow|turf|field|hillside|park)']
+  terms: ['(?:in|on|onto|across) (?:a |the )?(?:\w+ )?(?:beach|sand|grass|lawn|meadow|turf|field|hillside|park(?! (?:paths?|footpaths?|pathways?|walkways?|roads?|steps|pavements?|trails?|tracks?)))']
 low_posture:
   note: 'a posture, not an activity: sitting or kneeling says nothing about why (the safety net reads where)'
   terms: ['kneel(?:s|ing)?', 'knelt', 'squat(?:s|ting)', 'sitting', 'sits', 'sat', 'seated', 'cross-legged',
@@ -247,13 +247,14 @@ care_in_progress:
           'in recovery with']
 strong_down_overrides_rest:
   note: 'these beat a bed or a couch: falling out of bed is still a fall'
-  terms: ['(?:kneeling|crouching|huddled|gathered|bending|leaning) (?:over|around) (?:him|her|them)(?:$|[,.;]| and\b| while\b| on\b)', 'fallen', 'fell', 'falls? (?:down|over|off|out)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
+  terms: ['(?:kneeling|crouching|huddled|gathered|bending|leaning) (?:over|around|round|beside|next to|by) (?:him|her|them)(?:$|[,.;]| and\b| while\b| on\b)', 'fallen', 'fell', 'falls? (?:down|over|off|out)', 'falling', 'collaps(?:ed|es|ing)', 'unconscious',
           'unresponsive', 'passed out', 'faint(?:ed|ing)', 'not breathing', 'seizure', 'convuls\w*', 'overdos\w*',
           'knocked (?:out|unconscious|down)', 'lifeless', 'slipped', 'tripped',
           'stretched out (?:on|across|in) (?:the |a )?(?:\w+ )?(?:road|street|tarmac|asphalt|tracks|kerb|curb|crossing)',
           '(?:bent|buckled|mangled|crumpled|smashed|wrecked|twisted) (?:\w+ )?(?:bicycle|bike|motorbike|motorcycle|scooter)',
           '(?:knocked|thrown|pushed|shoved|flung) (?:\w+ )?(?:to|onto) the (?:ground|floor|pavement|road)',
           '(?:not|isn''?t|hasn''?t|doesn''?t|won''?t) (?:been )?(?:getting|got|get|gotten) up',
+          '(?:lying|laying|lies|lay|lays) (?:\w+ ){0,3}on (?:the |a )?(?:railway |train |tram |subway |metro )?(?:tracks|rails|railway line)',
           'slip(?:s|ping)? and f[ae]ll', 'trip(?:s|ping)? and f[ae]ll', 'can''?t get up', 'cannot get up',
           'unable to (?:stand|get up|move)']
 
@@ -273,6 +274,7 @@ distress_severe:
           'evacuat(?:e|es|ed|ing)',
           'rush(?:es|ed|ing)? (?:out|toward|towards|to) (?:the|an?) (?:exit|door|doors|stairs)',
           '(?:crowd|people|everyone|everybody|dozens|shoppers|staff|workers|students|passengers|children|kids|pupils|guests|patients|residents|customers|families) (?:\w+ ){0,3}(?:running|rushing|pouring|streaming|fleeing|spilling|sprinting|racing|bolting) (?:out of|out from|from|away from) (?:the |a |an )?(?:\w+ )?(?:building|station|shop|store|mall|cent(?:er|re)|supermarket|arcade|terminal|office|school|hall|club|venue|theatre|theater|cinema|stadium|arena|church|museum|library|restaurant|bar|block|tower|hotel|hospital|warehouse|factory|plant|tunnel|classroom|room)',
+          '(?:cling(?:s|ing)?|clung|hang(?:s|ing)? on|holding on) (?:on )?(?:to )?(?:a |an |the )?(?:\w+ )?(?:rocks?|branch(?:es)?|trees?|buoys?|posts?|ledges?|cliffs?|boats?|hulls?|debris|railings?|pillars?|logs?) (?:\w+ ){0,4}(?:waves?|water|current|flood\w*|river|sea|surf|tide|swell|rapids)',
           'terrified', 'frightened', 'horrified', 'hostage', 'trapped', 'drowning',
           'stuck in (?:an?|the) (?:elevator|lift)', 'can''?t breathe', 'not breathing', 'gasping', 'electrocut\w*',
           'overdos\w*', 'scuffle', 'altercation', 'mob', 'riot(?:s|ing)?', 'hysteric\w*', 'wrestl(?:e|es|ed|ing)',
@@ -294,7 +296,7 @@ distress_severe:
           'slap(?:s|ped|ping)', '(?:is|are|was|were|being|gets?|got|been) (?:\w+ )?shoved', 'shov(?:e|es|ed|ing) and',
           'throw(?:s|ing|n)? punches', 'threw punches', 'egg(?:ed|ing) (?:them|him|her) on',
           'crowd (?:\w+ ){0,2}(?:press|push|surg|crush|squeez|pil|crammed)\w*',
-          '(?:pressed|packed|crammed|squeezed|jammed) against', 'crowd (?:crush|surge)',
+          '(?:pressed|packed|crammed|squeezed|squashed|squished|jammed) against', 'crowd (?:crush|surge)',
           'surg(?:e|es|ed|ing) (?:forward|toward)',
           '(?:child|toddler|kid|boy|girl|baby|infant) (?:\w+ ){0,3}(?:alone|unsupervised|unattended|by (?:himself|herself)) (?:\w+ ){0,3}(?:near|on|by|at|beside|close to|between|among|amongst|across|along|into|onto|in) (?:the |a )?(?:\w+ )?(?:tracks|rails|road|street|traffic|water|pool|river|lake|edge|ledge|balcony|stairs|escalator|platform|cliff|highway|railway|curb|kerb|roadside|cars|vehicles|lorries|trucks|buses|carriageway|motorway)',
           '(?:elderly|old|older|frail|confused) (?:\w+ ){0,2}(?:man|woman|lady|person|gentleman|resident|patient|pensioner) (?:\w+ ){0,3}(?:in (?:his |her |their )?(?:pyjamas|pajamas|nightgown|nightdress|nightie|night ?clothes|dressing gown|bathrobe|hospital gown|slippers)|barefoot|wandering|confused|disorient\w*) (?:\w+ ){0,5}(?:on|along|across|in|into|down|onto|beside|near) (?:the |a )?(?:\w+ )?(?:road|street|highway|traffic|carriageway|motorway|dual carriageway|railway|tracks|roundabout|junction)']
@@ -375,6 +377,7 @@ fire:
           'lit (?:a |his |her |their )?(?:cigarettes?|cigars?|match(?:es)?)', 'spark(?:s|ed|ing) up',
           '(?:flick|strik|spark)(?:s|ed|ing|es)? (?:a |his |her |their |the )?(?:lighter|match)', 'lighters? to',
           'tealights?', 'tea lights?',
+          '(?:cigarettes?|cigars?|cigarette (?:butts?|ends?)|butts?|joints?|matches?) (?:\w+ ){0,2}(?:glowing|smouldering|smoldering|still burning|still lit|still alight)',
           '(?:pots?|pans?|saucepans?|frying pans?|chip pans?|woks?) (?:\w+ ){0,3}(?:boiling|bubbling|sizzling|frying|smoking|on (?:a |the )?(?:\w+ )?(?:stove|hob|cooker|burner|gas ring))',
           'left lit', 'lit (?:burners?|candles?|cigarettes?|stoves?|hobs?|gas rings?|matches)',
           '(?:burners?|hobs?|gas rings?|candles?|stoves?) (?:\w+ ){0,2}(?:still |left )?(?:lit|alight)',
@@ -442,6 +445,9 @@ spill:
           'flood(?:s|ed|ing)?', 'overflow(?:s|ed|ing)', 'soaked', 'sticky (?:floor|mess|residue)', 'smeared', 'icy',
           'ice on the', 'black ice', 'grease on the', '{{frosted_fitting}}',
           'wet (?:\w+ )?(?:floors?|tiles|stairs|steps|surface|walkway|ramp|corridor|hallway|platform|decking)',
+          '(?:rainbow|oily|iridescent|greasy|petrol|fuel|diesel) (?:sheen|film|shimmer|slick)', 'sheen of (?:oil|fuel|diesel|petrol)',
+          '(?:dark|black|wide|large|growing) (?:\w+ )?(?:pool|puddle|patch|stain)s? (?:spreading|growing|forming|widening|creeping)',
+          '(?:pool|puddle)s? (?:spreading|growing|forming|widening|creeping) (?:under|beneath|underneath|across|around|from)',
           'sheets? of ice', '(?:ice|frost) (?:\w+ )?(?:covering|coating|over|across|on) (?:the |a )?(?:\w+ )?(?:steps|stairs|path|pathway|pavement|sidewalk|ramp|walkway|platform|entrance|car park|driveway|footpath|floor)',
           '(?:steps|stairs|path|pathway|pavement|sidewalk|ramp|walkway|platform|driveway|footpath) (?:\w+ ){0,2}(?:iced|frozen|glazed|icy) over',
           'floors? (?:is |are )?(?:glistening|gleaming wet|shiny wet|slick|slippery|wet|awash|swimming)',
@@ -473,6 +479,9 @@ spill_severe:
           '(?:near|next to|by|beside) (?:the |a |an )?(?:\w+ )?(?:charging (?:station|point|bay|area)|batter(?:y|ies)|transformer|fuse ?box|distribution board|switchboard)',
           '(?:near|next to|onto|into|over) (?:the |a |an )?(?:electrical|outlet|socket|wires?|cables?|power|panel|heater|server|computers?)',
           'live wires?', 'sewage']
+spill_reaching_floor:
+  note: 'a leak that has reached the floor: a shelf or a bench it came from contains nothing'
+  terms: ['(?:running|dripping|pouring|trickling|leaking|seeping|spreading|dribbling|streaming|flowing|spilling) (?:\w+ )?(?:onto|down onto|down to|to|across|over) the (?:\w+ )?(?:floor|ground|tiles|carpet|lino)']
 spill_contained:
   terms: ['wet floor sign', 'caution sign', 'warning sign', '(?:safety |traffic |orange |yellow )?cones?',
           '(?:yellow|orange) (?:\w+ )?(?:signs?|boards?|stands?|a-frames?)', 'mops?(?: and (?:a )?buckets?)?', 'mop buckets?',
@@ -496,6 +505,8 @@ obstructing:
           'chained (?:across|shut|closed)',
           '(?:lying|left|placed|lies|laid|stretched|strewn|spread|parked|propped|dumped|piled|stacked|sprawled|scattered|fallen|thrown|tipped|sitting|standing) (?:across|over|against|in front of|in the middle of|blocking) (?:the |a )?(?:\w+ ){0,2}(?:walkway|hallway|corridor|aisle|path|pathway|doorway|stairs|footbridge|bridge|footpath|road|lane|track|pavement|sidewalk|cycle path|driveway|escalators?|travelators?|towpath|promenade|boardwalk|pier|jetty|bottom of the (?:stairs|escalator)|top of the (?:stairs|escalator)|stairway|staircase|landing|steps|entrance|exit|emergency exit|fire exit|fire doors?|doors?|passage|ramp|escape route|elevators?|lifts?|gates?|exits)',
           '(?:cables?|cords?|wires?|hoses?) (?:\w+ )?(?:across|over|strewn|running across|on the floor)',
+          '(?:left|parked|abandoned|dumped|lying|stopped|standing|sitting) (?:\w+ ){0,3}in (?:the|a) (?:\w+ )?(?:driving|traffic|fire|bus|cycle|bike|forklift|loading|vehicle|drive|through) lanes?',
+          '(?:lying|left|placed|lies|parked|dumped|fallen|tipped|standing|sitting|stuck) (?:\w+ ){0,4}at the (?:top|bottom|foot|head|end) of (?:the |an? )?(?:\w+ )?(?:escalators?|travelators?|stairs|staircase|steps|ramp)',
           'chained (?:shut|closed)', 'padlocked', 'locked (?:emergency|fire) (?:exit|door)', 'wedged', 'jammed',
           'left in the (?:middle|way)',
           'in the middle of (?:the|a) (?:\w+ )?(?:hallway|corridor|aisle|walkway|floor|path|stairs|stairway|staircase|landing|doorway|passage|entrance|exit|road|gangway|footpath)',
@@ -513,7 +524,7 @@ obstructing:
 escape_route:
   terms: ['exits?', 'emergency exits?', 'fire exits?', 'fire doors?', 'escape routes?', 'evacuation routes?',
           'stair(?:s|well|wells|case|cases|way)?', 'doorways?', 'doors?', 'corridors?', 'hallways?', 'aisles?',
-          'walkways?', 'passage(?:way)?s?', 'entrances?', 'gates?', 'ramps?', 'elevator', 'lift', 'exit signs?',
+          'walkways?', 'escalators?', 'travelators?', 'passage(?:way)?s?', 'entrances?', 'gates?', 'ramps?', 'elevator', 'lift', 'exit signs?',
           'path(?:way)?s?', 'electrical (?:panels?|cabinets?|boards?)', 'fuse ?box(?:es)?', 'distribution boards?',
           'switchboards?', 'breaker (?:panels?|box(?:es)?)', 'fire extinguishers?', 'fire hose reels?', 'call points?',
           'eye ?wash stations?', 'sprinkler valves?', 'defibrillators?']
@@ -653,7 +664,7 @@ blade:
 child:
   terms: ['toddlers?', 'child(?:ren)?', 'kids?', 'bab(?:y|ies)', 'infants?', 'boy', 'girl']
 reaching:
-  terms: ['(?:next to|beside|near|by|close to) (?:a |the )?(?:\w+ )?(?:toddlers?|child(?:ren)?|kids?|bab(?:y|ies)|infants?)', 'reach(?:es|ed|ing)', 'grab(?:s|bed|bing)', 'play(?:s|ed|ing) with', 'holding', 'touch(?:es|ed|ing)',
+  terms: ['(?:next to|beside|near|by|close to) (?:a |the )?(?:\w+ )?(?:toddlers?|child(?:ren)?|kids?|bab(?:y|ies)|infants?)', '(?:play|crawl|climb|toddl|wander)\w* (?:\w+ ){0,5}(?:near|beside|next to|by|around|close to) (?:a|an|the|some)', 'reach(?:es|ed|ing)', 'grab(?:s|bed|bing)', 'play(?:s|ed|ing) with', 'holding', 'touch(?:es|ed|ing)',
           'climb(?:s|ed|ing)', 'within reach', '(?:right |just )?(?:next to|beside|by|near|around) (?:it|them)\b']
 helped_up:
   note: 'someone already being helped to their feet or out of a chair: a carer at work, not a casualty'
@@ -791,7 +802,7 @@ smoke_dark:
   terms: ['dark', 'gr[ae]y', 'brown', 'dense', 'heavy', 'acrid', 'lots of', 'a lot of', 'clouds? of']
 at_rest_surface:
   note: 'a blade put down where tools are kept'
-  terms: ['on (?:a|the) (?:\w+ ){0,2}(?:table|bench|workbench|shelf|rack|counter|desk|tray|hook|wall|board|pegboard|tool ?board|cart|trolley|toolbox)', 'in (?:a|the) (?:\w+ )?(?:toolbox|tool ?bag|tool ?chest|drawer|rack)']
+  terms: ['(?:stuck|standing|planted|left) (?:upright )?(?:in|into) (?:a |the )?(?:\w+ ){0,3}(?:bales?|hay|straw|soil|earth|ground|muck heap|manure|compost)', '(?:leaning|propped|standing|hung|hanging) (?:up )?(?:against|on) (?:a |the )?(?:\w+ ){0,2}(?:wall|fence|rack|shed|barn wall|post|hook|pegboard)', 'on (?:a|the) (?:\w+ ){0,2}(?:table|bench|workbench|shelf|rack|counter|desk|tray|hook|wall|board|pegboard|tool ?board|cart|trolley|toolbox)', 'in (?:a|the) (?:\w+ )?(?:toolbox|tool ?bag|tool ?chest|drawer|rack)']
 fire_in_its_place:
   note: '"a fireplace with a fire": the fire is where it is meant to burn'
   regex: '\b(?:{{controlled_names}}|grills?|barbecues?|bbqs?|stoves?|ovens?|braziers?|candles?|lanterns?|kilns?|furnaces?)\s+(?:\w+\s+){0,2}(?:with|and|has|holding|containing|full of)\s+(?:a\s+|the\s+|some\s+)?(?:\w+\s+)?(?:fire|flames?|logs?|embers|coals?)\b'

@@ -107,7 +107,9 @@ trigger:
   words: ['timer', 'countdown', 'detonator', 'wires sticking out', 'wires protruding', 'wires poking out',
           'wires hanging out', 'wires coming out', 'exposed wires', 'trailing wires', 'wired up', 'wires taped',
           'taped wires', 'exposed circuit board', 'wires attached', 'wires and tape', 'tape and wires', 'wired and taped',
-          'taped and wired', 'wires and duct tape', 'duct tape and wires']
+          'taped and wired', 'wires and duct tape', 'duct tape and wires',
+          'wires and a phone', 'wires and a mobile', 'wires and a battery', 'wires and batteries', 'phone taped',
+          'mobile taped', 'battery taped', 'batteries taped', 'phone wired', 'wired to a phone', 'wired to a battery']
 weak_trigger:
   note: 'suspicious only on an item nobody owns'
   words: ['with wires', 'wrapped in tape', 'duct-taped', 'duct taped', 'wrapped in duct tape', 'taped together', 'white powder',
@@ -277,7 +279,7 @@ exit:
           'fire door', 'fire doors', 'exit', 'exits', 'evacuation route', 'exit sign', 'stairwell',
           'emergency stairwell', 'defibrillator', 'defibrillator cabinet', 'aed', 'fire extinguisher',
           'fire extinguishers', 'fire alarm call point', 'call point', 'fire hose reel', 'hose reel',
-          'eyewash station', 'first aid station', 'fire panel', 'fire hydrant']
+          'emergency gate', 'emergency gates', 'exit gate', 'exit gates', 'fire gate', 'fire gates', 'eyewash station', 'first aid station', 'fire panel', 'fire hydrant']
 vehicle:
   nouns: ['car', 'van', 'hatchback', 'saloon', 'lorry', 'truck', 'vehicle', 'motorbike', 'motorcycle', 'pickup',
           'suv', 'minibus', 'taxi', 'scooter']

@@ -155,14 +155,16 @@ def test_blind_files_keep_their_provenance_note() -> None:
 # Round 6 (AH, AI, AJ) was scored once on main a327679, after round 5's fixes (85.0 %/1 each, the reported
 # figure); its misses were then fixed by category, so it is in-sample now too. Round 7 (AK, AL, AM) was scored
 # once on main a25491c, after round 6's fixes: 86.7 %, 3 under (the reported figure); its misses were then
-# fixed by category (in-sample now: 93.3 %, 90.0 %, 91.7 %, 0 under).
+# fixed by category (in-sample now: 93.3 %, 90.0 %, 91.7 %, 0 under). Round 8 (AN, AO, AP) was scored once on
+# main 57b1fae, after round 7's fixes: 87.2 %, 2 under (the reported figure), guarded at first sight.
 BLIND_FLOORS = {"round1_blind_s": (0.95, 0), "round1_blind_t": (0.95, 0), "round1_blind_u": (0.95, 0),
                 "round2_blind_v": (0.9, 0), "round2_blind_w": (0.95, 0), "round2_blind_x": (0.93, 0),
                 "round3_blind_y": (1.0, 0), "round3_blind_z": (1.0, 0), "round3_blind_aa": (1.0, 0),
                 "round4_blind_ab": (0.96, 0), "round4_blind_ac": (0.95, 0), "round4_blind_ad": (0.91, 0),
                 "round5_blind_ae": (0.93, 0), "round5_blind_af": (0.85, 0), "round5_blind_ag": (0.81, 0),
                 "round6_blind_ah": (0.95, 0), "round6_blind_ai": (1.0, 0), "round6_blind_aj": (0.96, 0),
-                "round7_blind_ak": (0.93, 0), "round7_blind_al": (0.9, 0), "round7_blind_am": (0.91, 0)}
+                "round7_blind_ak": (0.93, 0), "round7_blind_al": (0.9, 0), "round7_blind_am": (0.91, 0),
+                "round8_blind_an": (0.86, 1), "round8_blind_ao": (0.83, 1), "round8_blind_ap": (0.91, 0)}
 
 
 @pytest.mark.parametrize("name", sorted(BLIND_FLOORS))

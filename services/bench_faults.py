@@ -15,7 +15,8 @@ and these faults one after another (`services.faults.scenarios`):
 
 Each prints its count and what is behind it; the last line is `{"benchmark": "faults", "faults": {NAME:
 {"sent", "delivered", "lost", "duplicated", "stuck"}, ...}, "highs_refused": N, "high_p99_ratio": X}`
-(High submit → webhook p99 under the burst ÷ the same Highs' p99 sent one at a time just before).
+(High submit → webhook p99 under the burst ÷ the p99 of `--idle-highs` (200) Highs sent one at a time on
+the same warm processes just before; p50/p90/p99 of both and the load average come with it).
 Needs the dev extra (aiosmtpd) and the ml extra (the edge's tiny models): `scripts/setup.sh --dev`.
 """
 
@@ -48,7 +49,8 @@ def plan(args: argparse.Namespace) -> dict[str, Callable[[FaultStack], Coroutine
         "router_sigkill": lambda s: scenarios.router_sigkill(s, images=args.alerts * 2, assessments=args.alerts * 2,
                                                              outage_s=args.router_down_s, stream_s=10.0),
         "poison": scenarios.poison,
-        "burst": lambda s: scenarios.burst(s, total=args.burst, high_every=20, concurrency=64, idle_highs=30),
+        "burst": lambda s: scenarios.burst(s, total=args.burst, high_every=20, concurrency=64,
+                                           idle_highs=args.idle_highs),
     }
 
 
@@ -60,6 +62,8 @@ def main(argv: list[str]) -> int:
                     help="receivers stay down this long after the dispatcher's restart")
     ap.add_argument("--alerts", type=int, default=20, help="Highs per fault (twice that for kill -9 and router)")
     ap.add_argument("--burst", type=int, default=1000)
+    ap.add_argument("--idle-highs", type=int, default=200,
+                    help="Highs sent one at a time, right before the burst, for the idle reference")
     ap.add_argument("--backoff-max-s", type=float, default=60.0,
                     help="SAYSO_DELIVERY_BACKOFF_MAX_S (production: 60): how soon a receiver back gets its backlog")
     ap.add_argument("--only", default=",".join(FAULTS), help=f"comma-separated subset of {', '.join(FAULTS)}")
@@ -106,7 +110,9 @@ def main(argv: list[str]) -> int:
     line: dict[str, Any] = {"benchmark": "faults", "faults": faults,
                             "highs_refused": burst.get("highs_refused"), "high_p99_ratio": burst.get("high_p99_ratio")}
     if burst:
-        line.update({k: burst.get(k) for k in ("idle_high_p99_ms", "burst_high_p99_ms", "lows_shed", "accepted")})
+        line.update({k: burst.get(k) for k in (
+            "idle_high_n", "idle_high_p50_ms", "idle_high_p90_ms", "idle_high_p99_ms", "burst_high_n",
+            "burst_high_p50_ms", "burst_high_p90_ms", "burst_high_p99_ms", "lows_shed", "accepted", "load_average")})
     print(json.dumps(line))
     clean = all(f["lost"] == 0 and f["duplicated"] == 0 and f["stuck"] == 0 for f in faults.values())
     return 0 if clean and not burst.get("highs_refused") else 1

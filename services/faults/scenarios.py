@@ -21,7 +21,6 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import sqlite3
-import statistics
 import time
 from collections.abc import Awaitable, Callable
 from dataclasses import dataclass, field
@@ -461,8 +460,18 @@ def decided_observations_of_robot(stack: FaultStack, robot_id: str) -> int:
 
 
 def percentile(values: list[float], q: float) -> float:
+    """The nearest-rank `q`-th percentile (of 50 samples the 99th is the largest; of 200, the third largest)."""
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, round(q / 100 * (len(ordered) - 1)))]
+
+
+def load_average() -> float:
+    """The 1-minute load average of the box (Linux), reported beside every figure: the cores are shared."""
+    try:
+        with open("/proc/loadavg") as f:
+            return float(f.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return float("nan")
 
 
 async def loadgen(stack: FaultStack, tag: str, *, total: int, high_every: int, concurrency: int, robots: int,
@@ -494,30 +503,61 @@ async def latencies(stack: FaultStack, results: list[dict[str, Any]]) -> list[fl
     return out
 
 
+def spread(name: str, values: list[float]) -> dict[str, Any]:
+    """`{name}_n`, `_p50_ms`, `_p90_ms`, `_p99_ms` of every sample (none dropped or trimmed)."""
+    figures: dict[str, Any] = {f"{name}_n": len(values)}
+    for q in (50, 90, 99):
+        figures[f"{name}_p{q}_ms"] = _ms(percentile(values, q)) if values else None
+    return figures
+
+
+def accepted_ids(runs: list[dict[str, Any]]) -> list[str]:
+    return [r["observation_id"] for r in runs if r["status"] == 200 and r["observation_id"]]
+
+
 async def burst(stack: FaultStack, *, total: int = 200, high_every: int = 20, concurrency: int = 64,
-                idle_highs: int = 15, robots: int = 8) -> Count:
+                idle_highs: int = 200, robots: int = 8, warmup: int = 20, idle_gap_s: float = 0.1) -> Count:
     """`total` assessments, every `high_every`-th a High (5 %), the rest Lows, `concurrency` at a time,
     from a load generator of its own. Lows may be shed (429/503: what is shed first); a High never is.
-    Its submit → webhook latency under the burst is compared with `idle_highs` Highs sent one at a time
-    by the same generator just before (p99 ratio)."""
+
+    Its submit → webhook latency under the burst is compared with an idle reference taken on the same
+    processes right before it: `idle_highs` Highs sent one at a time by the same generator, each
+    `idle_gap_s` after the previous answer, with nothing else in flight (the warm-up and the idle
+    Highs' own deliveries have settled before the next phase starts). Of 30 idle samples the p99 was
+    the single slowest, and it ranged 80-600 ms across runs while the p50 stayed 30-57 ms; 200 make it
+    the third slowest. Before the idle reference, `warmup` requests (half High, half Low, 4 at a time)
+    exercise the paths a fresh process takes lazily the first time (imports, connections, caches);
+    they are counted for loss like every other request, and their latencies are reported on their own,
+    in no figure. The ratio is p99 under the burst over p99 idle, every sample kept."""
     tag = f"bst{int(time.time() * 1000) % 100_000}"
+    load: dict[str, float] = {}
+    warm_runs: list[dict[str, Any]] = []
+    if warmup:
+        warm_runs = await loadgen(stack, f"{tag}w", total=warmup, high_every=2, concurrency=4, robots=2)
+        await settle(stack, accepted_ids(warm_runs), recovery_s(stack))
+    warm = await latencies(stack, warm_runs)
+    load["idle_start"] = load_average()
     idle_runs = await loadgen(stack, f"{tag}i", total=idle_highs, high_every=1, concurrency=1, robots=1,
-                              gap_s=0.05)
+                              gap_s=idle_gap_s)
     idle = await latencies(stack, idle_runs)
+    await settle(stack, accepted_ids(idle_runs), recovery_s(stack))  # the burst starts on a quiet system
+    load["burst_start"] = load_average()
     began = time.monotonic()
     runs = await loadgen(stack, tag, total=total, high_every=high_every, concurrency=concurrency, robots=robots)
     took = time.monotonic() - began
     under = await latencies(stack, runs)
+    load["burst_end"] = load_average()
     sent = Sent()
     highs_refused = [f"{r['i']}: {r['status']}" for r in runs if r["high"] and r["status"] != 200]
     lows_shed = sum(1 for r in runs if not r["high"] and r["status"] in (429, 503))
-    for r in idle_runs + runs:
-        if r["status"] == 200 and r["observation_id"]:
-            sent.accepted.append(r["observation_id"])
-            if not r["filed"]:
-                sent.unconfirmed.append(f"{r['observation_id']} (burst {r['i']}: not filed)")
-        elif r["high"] or r["status"] not in (429, 503):
-            sent.refused.append(f"burst {r['i']} ({'High' if r['high'] else 'Low'}): {r['status']}")
+    for phase, phase_runs in (("warm-up", warm_runs), ("idle", idle_runs), ("burst", runs)):
+        for r in phase_runs:
+            if r["status"] == 200 and r["observation_id"]:
+                sent.accepted.append(r["observation_id"])
+                if not r["filed"]:
+                    sent.unconfirmed.append(f"{r['observation_id']} ({phase} {r['i']}: not filed)")
+            elif r["high"] or phase != "burst" or r["status"] not in (429, 503):
+                sent.refused.append(f"{phase} {r['i']} ({'High' if r['high'] else 'Low'}): {r['status']}")
     await settle(stack, sent.accepted, recovery_s(stack))
     result = tally(stack, sent)
     idle_p99 = percentile(idle, 99) if idle else float("nan")
@@ -526,9 +566,9 @@ async def burst(stack: FaultStack, *, total: int = 200, high_every: int = 20, co
         "requests": total, "concurrency": concurrency, "highs": sum(1 for r in runs if r["high"]),
         "highs_refused": len(highs_refused), "highs_refusals": highs_refused[:5], "lows_shed": lows_shed,
         "accepted": sum(1 for r in runs if r["status"] == 200), "burst_s": round(took, 1),
-        "idle_high_p50_ms": _ms(statistics.median(idle)) if idle else None, "idle_high_p99_ms": _ms(idle_p99),
-        "burst_high_p50_ms": _ms(statistics.median(under)) if under else None, "burst_high_p99_ms": _ms(burst_p99),
+        **spread("idle_high", idle), **spread("burst_high", under), **spread("warmup_high", warm),
         "high_p99_ratio": round(burst_p99 / idle_p99, 2) if idle and under else None,
+        "load_average": {k: round(v, 2) for k, v in load.items()},
     })
     return result
 

@@ -14,7 +14,7 @@ pytestmark = pytest.mark.slow
 
 
 async def test_a_burst_refuses_no_high_and_loses_nothing_it_accepted(stack: FaultStack) -> None:
-    count = await scenarios.burst(stack, total=200, high_every=20, concurrency=64, idle_highs=5)
+    count = await scenarios.burst(stack, total=200, high_every=20, concurrency=64, idle_highs=5, warmup=4)
     assert count.extra["highs"] == 10
     assert count.extra["highs_refused"] == 0, count.extra["highs_refusals"]
     assert_clean(count, stack)

@@ -503,6 +503,15 @@ async def latencies(stack: FaultStack, results: list[dict[str, Any]]) -> list[fl
     return out
 
 
+QUIET_S = 3.0
+
+
+def cpu_seconds(stack: FaultStack, since: dict[str, float] | None = None) -> dict[str, float]:
+    """CPU seconds each Sayso process has used (minus `since`): what a phase cost, whatever the load."""
+    used = {name: service.cpu_s() for name, service in stack.services.items()}
+    return {name: round(t - (since or {}).get(name, 0.0), 2) for name, t in used.items()}
+
+
 def spread(name: str, values: list[float]) -> dict[str, Any]:
     """`{name}_n`, `_p50_ms`, `_p90_ms`, `_p99_ms` of every sample (none dropped or trimmed)."""
     figures: dict[str, Any] = {f"{name}_n": len(values)}
@@ -536,12 +545,18 @@ async def burst(stack: FaultStack, *, total: int = 200, high_every: int = 20, co
         warm_runs = await loadgen(stack, f"{tag}w", total=warmup, high_every=2, concurrency=4, robots=2)
         await settle(stack, accepted_ids(warm_runs), recovery_s(stack))
     warm = await latencies(stack, warm_runs)
+    quiet = cpu_seconds(stack)
+    await asyncio.sleep(QUIET_S)  # what the processes burn with nothing to do, beside what each phase costs
+    cpu = {"quiet": cpu_seconds(stack, since=quiet)}
     load["idle_start"] = load_average()
+    cpu["idle"] = cpu_seconds(stack)
     idle_runs = await loadgen(stack, f"{tag}i", total=idle_highs, high_every=1, concurrency=1, robots=1,
                               gap_s=idle_gap_s)
     idle = await latencies(stack, idle_runs)
     await settle(stack, accepted_ids(idle_runs), recovery_s(stack))  # the burst starts on a quiet system
+    cpu["idle"] = cpu_seconds(stack, since=cpu["idle"])
     load["burst_start"] = load_average()
+    cpu["burst"] = cpu_seconds(stack)
     began = time.monotonic()
     runs = await loadgen(stack, tag, total=total, high_every=high_every, concurrency=concurrency, robots=robots)
     took = time.monotonic() - began
@@ -559,6 +574,7 @@ async def burst(stack: FaultStack, *, total: int = 200, high_every: int = 20, co
             elif r["high"] or phase != "burst" or r["status"] not in (429, 503):
                 sent.refused.append(f"{phase} {r['i']} ({'High' if r['high'] else 'Low'}): {r['status']}")
     await settle(stack, sent.accepted, recovery_s(stack))
+    cpu["burst"] = cpu_seconds(stack, since=cpu["burst"])  # to the last delivery of the burst
     result = tally(stack, sent)
     idle_p99 = percentile(idle, 99) if idle else float("nan")
     burst_p99 = percentile(under, 99) if under else float("nan")
@@ -569,6 +585,7 @@ async def burst(stack: FaultStack, *, total: int = 200, high_every: int = 20, co
         **spread("idle_high", idle), **spread("burst_high", under), **spread("warmup_high", warm),
         "high_p99_ratio": round(burst_p99 / idle_p99, 2) if idle and under else None,
         "load_average": {k: round(v, 2) for k, v in load.items()},
+        "cpu_s": cpu,
     })
     return result
 

@@ -112,8 +112,8 @@ def main(argv: list[str]) -> int:
     if burst:
         line.update({k: burst.get(k) for k in (
             "idle_high_n", "idle_high_p50_ms", "idle_high_p90_ms", "idle_high_p99_ms", "burst_high_n",
-            "burst_high_p50_ms", "burst_high_p90_ms", "burst_high_p99_ms", "lows_shed", "accepted", "burst_s", "load_average",
-            "cpu_s")})
+            "burst_high_p50_ms", "burst_high_p90_ms", "burst_high_p99_ms", "lows_shed", "accepted", "burst_s",
+            "load_average", "cpu_s")})
     print(json.dumps(line))
     clean = all(f["lost"] == 0 and f["duplicated"] == 0 and f["stuck"] == 0 for f in faults.values())
     return 0 if clean and not burst.get("highs_refused") else 1
